@@ -1,0 +1,14 @@
+# One message on the global team channel (default /bite/team).
+# kind: HEARTBEAT, READY, COMMIT, FACT, NACK, DIGEST.
+time stamp
+string sender
+string kind
+uint64 counter          # per-sender counter: orders a sender's messages, defeats replays
+string barrier          # READY/COMMIT: the barrier identity (which decision of which entry)
+string[] team           # READY: the barrier's members; COMMIT: members whose READY was used
+string[] nodes          # READY: candidates the sender found; COMMIT: one 'robot=n1|n2' per member
+Fact[] facts            # READY: sender's condition facts; FACT: the versions sent
+string[] recipients     # FACT: robots that should take the versions; NACK: the origin asked
+uint64[] seqs           # FACT: per-recipient channel sequence; NACK/DIGEST: sequences
+string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
+uint8[] tag             # HMAC-SHA256 over the rest, when a team key is set

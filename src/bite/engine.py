@@ -1,0 +1,536 @@
+"""One robot's BITE (BITE-SPEC §2) as a state machine: events in, actions out.
+
+The engine never sleeps and never does I/O. Its shell (the ROS node `BITE.py`, or
+`bite.sim`) feeds it what happened (a team message, a condition fact from the knowledge
+base, an allocate/vote answer, a behaviour's exit, the clock) and carries out what it
+returns (send, start, stop, call a method, inform the knowledge base, publish an event,
+halt). Every wait is "until this event": barriers complete when the last READY arrives,
+monitoring reacts to the fact that makes a termination condition true.
+
+How teammates stay in agreement:
+- each barrier has an identity derived from the stack entry it decides for
+  (`expand:<entry>` before ALLOCATE, `next:<entry>` before VOTE), and entry identities are
+  derived from the decisions that created them, so a READY never counts for another barrier;
+- a READY carries the sender's candidate nodes and its condition facts (the INFORM of lines
+  8, 30 and 35); the decision is computed from the READYs the barrier collected (its basis),
+  which every member collects alike, so members whose knowledge arrived in different orders
+  still decide alike;
+- a member that already decided answers a late READY with a COMMIT holding its basis, which
+  the late member adopts: retransmission plus COMMIT make loss delay a decision, never block
+  it, and a robot silent past the failure timeout is no longer waited for.
+"""
+from __future__ import annotations
+
+import hashlib
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
+
+from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
+from bite.messages import (COMMIT, ENGINE_KINDS, HEARTBEAT, READY, CallAllocate, CallVote,
+                           Counters, EngineEvent, Entry, Halt, Inform, Send, StartEntry,
+                           StopEntry, TeamMsg)
+from bite.plan import Plan
+from bite.stackinfo import StackItem
+
+EXPANDING = "EXPANDING"
+VOTING = "VOTING"
+MONITORING = "MONITORING"
+HALTED = "HALTED"
+IDLE = "IDLE"
+
+Outcome = Tuple[Tuple[str, ...], Tuple[str, ...]]   # (members whose READY counted, C)
+
+
+@dataclass(frozen=True)
+class EngineConfig:
+    """Timing and policy knobs; seconds on whatever clock the shell feeds in."""
+
+    heartbeat_period: float = 0.2
+    retry_period: float = 0.2
+    failure_timeout: float = 2.0
+    max_restarts: int = 2
+    remember_barriers: int = 512
+
+
+def entry_ident(*parts: object) -> str:
+    """A short identity that every robot computes alike from the same decision."""
+    text = "\x1f".join(str(p) for p in parts)
+    return hashlib.sha1(text.encode("utf-8")).hexdigest()[:12]
+
+
+@dataclass
+class _Barrier:
+    """waitForTeam: this robot waits at `ident` for every live member's READY."""
+
+    ident: str
+    kind: str                    # "expand" or "next"
+    subject: Entry               # the entry expanded, or the entry that terminated
+    members: Tuple[str, ...]
+    mine: TeamMsg
+    readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
+    last_sent: float = 0.0
+    outcome: Optional[Outcome] = None
+    request: int = 0
+
+
+class Engine:
+    """BITE for one robot. Public methods return the actions to carry out, in order."""
+
+    def __init__(self, robot: str, plan: Plan, team: Iterable[str],
+                 config: EngineConfig = EngineConfig(),
+                 policy: Optional[FusePolicy] = None) -> None:
+        self.robot = robot
+        self.plan = plan
+        self.team: Tuple[str, ...] = tuple(sorted(set(team)))
+        if robot not in self.team:
+            raise ValueError(f"robot '{robot}' is not in the team {list(self.team)}")
+        self.config = config
+        self.facts = KnowledgeStore(policy)
+        self.condition_keys = plan.condition_keys()
+        self.stack: List[Entry] = []
+        self.running: Dict[str, Entry] = {}
+        self.phase = IDLE
+        self.barrier: Optional[_Barrier] = None
+        self.failed: Set[str] = set()
+        self.counters = Counters()
+        self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
+        self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
+        self._early: "OrderedDict[str, Dict[str, Tuple[Fact, ...]]]" = OrderedDict()
+        self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
+        self._commit_sent: Dict[Tuple[str, str], float] = {}
+        self._last_heard: Dict[str, float] = {}
+        self._restarts: Dict[str, int] = {}
+        self._started: Dict[str, float] = {}
+        self._requests = 0
+        self._counter = 0
+        self._now = 0.0
+        self._next_heartbeat = 0.0
+        self._out: List[object] = []
+
+    # ----------------------------------------------------------------- inputs
+    def start(self, now: float) -> List[object]:
+        """Lines 0-4: the whole team runs the root; expand it."""
+        self._now = now
+        for member in self.team:
+            self._last_heard[member] = now
+        root = Entry(entry_ident("root", self.plan.root, self.team), self.plan.root,
+                     self.team)
+        self._push(root)
+        self._heartbeat()
+        return self._flush()
+
+    def on_message(self, msg: TeamMsg, now: float) -> List[object]:
+        """A message from the team channel (any kind; the engine keeps its own)."""
+        self._now = now
+        if msg.sender == self.robot:
+            return self._flush()
+        if msg.sender not in self.team:
+            return self._drop("foreign_sender")
+        if msg.sender in self.failed:
+            return self._drop("from_failed")
+        self._last_heard[msg.sender] = now
+        if msg.kind not in ENGINE_KINDS:
+            return self._flush()
+        self.counters.count(self.counters.received, msg.kind)
+        if self.phase == HALTED:
+            if msg.kind == READY:
+                self._answer_late_ready(msg)
+            return self._flush()
+        if msg.kind == HEARTBEAT:
+            self.peer_stacks[msg.sender] = tuple(msg.stack)
+        elif msg.kind == READY:
+            self._on_ready(msg)
+        elif msg.kind == COMMIT:
+            self._on_commit(msg)
+        return self._flush()
+
+    def on_fact(self, fact: Fact, now: float) -> List[object]:
+        """A fact version from the local knowledge base (conditions matter here)."""
+        self._now = now
+        if fact.key in self.condition_keys and self.facts.fuse(fact):
+            self._react()
+        return self._flush()
+
+    def on_allocate_answer(self, request: int, node: str, team: Sequence[str],
+                           params: str, now: float) -> List[object]:
+        """ALLOCATE's answer for this robot (lines 12-13)."""
+        self._now = now
+        barrier = self.barrier
+        if barrier is None or barrier.request != request or barrier.kind != "expand":
+            return self._flush()
+        candidates = barrier.outcome[1] if barrier.outcome else ()
+        new_team = tuple(sorted(set(team)))
+        if node not in candidates or self.robot not in new_team:
+            return self._method_failed(
+                f"allocation '{self.plan.node(barrier.subject.node).allocate_method}' "
+                f"answered node '{node}' team {list(new_team)}, which is not one of "
+                f"{list(candidates)} with this robot in it")
+        parent = barrier.subject
+        child = Entry(entry_ident(parent.ident, "/", node, new_team, params), node,
+                      new_team, params)
+        self._decided(barrier, child)
+        self._push(child)
+        return self._flush()
+
+    def on_vote_answer(self, request: int, node: str, params: str,
+                       now: float) -> List[object]:
+        """VOTE's answer (line 40): the next node for the same team; goto 4."""
+        self._now = now
+        barrier = self.barrier
+        if barrier is None or barrier.request != request or barrier.kind != "next":
+            return self._flush()
+        team, candidates = barrier.outcome or ((), ())
+        if node not in candidates:
+            return self._method_failed(
+                f"vote '{self.plan.node(barrier.subject.node).vote_method}' answered "
+                f"'{node}', which is not one of {list(candidates)}")
+        done = barrier.subject
+        follower = Entry(entry_ident(done.ident, ">", node, team, params), node, team,
+                         params)
+        self._decided(barrier, follower)
+        self._push(follower)
+        return self._flush()
+
+    def on_method_error(self, request: int, message: str, now: float) -> List[object]:
+        """The allocate/vote service could not be called or failed."""
+        self._now = now
+        if self.barrier is not None and self.barrier.request == request:
+            return self._method_failed(message)
+        return self._flush()
+
+    def on_behavior_exit(self, entry_id: str, code: int, now: float) -> List[object]:
+        """A behaviour process ended by itself: restart it per policy, or report it."""
+        self._now = now
+        entry = self.running.get(entry_id)
+        if entry is None:
+            return self._flush()
+        behavior = self.plan.node(entry.node).behavior
+        if code == 0:
+            self._event("FAILURE", entry, "behaviour returned by itself; the entry stays "
+                        "on the stack until its termination conditions hold")
+            self.running[entry_id] = entry
+            return self._flush()
+        tries = self._restarts.get(entry_id, 0)
+        if tries < self.config.max_restarts:
+            self._restarts[entry_id] = tries + 1
+            self._event("FAILURE", entry, f"behaviour crashed (exit {code}); restart "
+                        f"{tries + 1} of {self.config.max_restarts}")
+            self._out.append(StartEntry(entry, behavior))
+        else:
+            self._event("FAILURE", entry, f"behaviour crashed (exit {code}); gave up "
+                        f"after {tries} restarts")
+        return self._flush()
+
+    def on_tick(self, now: float) -> List[object]:
+        """Time passed: heartbeats, retransmissions, failure detection."""
+        self._now = now
+        if self.phase == HALTED:
+            return self._flush()
+        if now >= self._next_heartbeat:
+            self._heartbeat()
+        self._detect_failures()
+        barrier = self.barrier
+        if barrier is not None and barrier.outcome is None and \
+                now - barrier.last_sent >= self.config.retry_period:
+            self._send_ready(barrier)
+        return self._flush()
+
+    def next_deadline(self) -> Optional[float]:
+        """When on_tick next has something to do (None once halted)."""
+        if self.phase == HALTED:
+            return None
+        deadline = self._next_heartbeat
+        barrier = self.barrier
+        if barrier is not None and barrier.outcome is None:
+            deadline = min(deadline, barrier.last_sent + self.config.retry_period)
+        watch = [self._last_heard[m] + self.config.failure_timeout
+                 for m in self.team if m != self.robot and m not in self.failed]
+        return min([deadline] + watch)
+
+    # ---------------------------------------------------------- the algorithm
+    def _push(self, entry: Entry) -> None:
+        """PUSH then the expansion loop (lines 4-13) for the new top entry."""
+        self.stack.append(entry)
+        if self._check_termination():
+            return
+        children = self.plan.children.get(entry.node, ())
+        if not children:
+            self._settle()
+            return
+        self.phase = EXPANDING
+        self._enter_barrier("expand", entry, children, entry.team)
+
+    def _settle(self) -> None:
+        """Lines 14-18: stop what left the stack, start what is new, then monitor."""
+        on_stack = {e.ident for e in self.stack}
+        for ident in [i for i in self.running if i not in on_stack]:
+            self._stop(self.running[ident], "no longer on the stack")
+        for entry in self.stack:
+            if entry.ident not in self.running:
+                self.running[entry.ident] = entry
+                self._started[entry.ident] = self._now
+                self._out.append(StartEntry(entry, self.plan.node(entry.node).behavior))
+                self._event("START", entry)
+        self.barrier = None
+        self.phase = MONITORING
+        self._heartbeat()
+        self._check_termination()
+
+    def _react(self) -> None:
+        """A condition fact changed: termination first, then a pending barrier."""
+        if self.phase in (HALTED, IDLE):
+            return
+        self._check_termination()
+
+    def _terminated(self, entry: Entry) -> bool:
+        conds = self.plan.node(entry.node).termconds
+        return bool(conds) and all(self.facts.holds(c) for c in conds)
+
+    def _check_termination(self) -> bool:
+        """Lines 26-33: pop down to the top-most terminated entry; True if one was."""
+        index = next((i for i, e in enumerate(self.stack) if self._terminated(e)), None)
+        if index is None:
+            return False
+        done = self.stack[index]
+        for entry in reversed(self.stack[index:]):
+            if entry.ident in self.running:
+                self._stop(entry, f"'{done.node}' terminated")
+        del self.stack[index:]
+        self.barrier = None
+        followers = self.plan.followers.get(done.node, ())
+        self.phase = VOTING
+        self._enter_barrier("next", done, followers, done.team)
+        return True
+
+    def _enter_barrier(self, kind: str, subject: Entry, options: Sequence[str],
+                       members: Tuple[str, ...]) -> None:
+        """waitForTeam with INFORM: announce candidates and condition facts, then wait."""
+        ident = f"{kind}:{subject.ident}"
+        # The READY is a snapshot, fixed once made: retransmissions repeat it exactly, so
+        # every member counts the same facts from this robot.
+        mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident, team=members,
+                       nodes=self._qualifying(options, self.facts.holds),
+                       facts=self._my_facts())
+        barrier = _Barrier(ident, kind, subject, members, mine)
+        barrier.readies.update(self._early.pop(ident, {}))
+        barrier.readies[self.robot] = mine.facts
+        self.barrier = barrier
+        if len(members) > 1:
+            self._send_ready(barrier)
+        commit = self._early_commits.pop(ident, None)
+        if commit is not None:
+            self._decide(barrier, commit)
+        else:
+            self._try_complete(barrier)
+
+    def _my_facts(self) -> Tuple[Fact, ...]:
+        return tuple(self.facts.believed_facts(self.condition_keys))
+
+    def _qualifying(self, options: Sequence[str],
+                    holds: Callable[[str], bool]) -> Tuple[str, ...]:
+        """The options whose preconditions all hold (TEST, lines 7, 11, 34, 38)."""
+        return tuple(n for n in options
+                     if all(holds(c) for c in self.plan.node(n).preconds))
+
+    def _send_ready(self, barrier: _Barrier) -> None:
+        barrier.last_sent = self._now
+        self._send(barrier.mine)
+
+    def _try_complete(self, barrier: _Barrier) -> None:
+        if barrier.outcome is not None:
+            return
+        if all(m in barrier.readies or m in self.failed for m in barrier.members):
+            self._decide(barrier, self._outcome(barrier))
+
+    def _outcome(self, barrier: _Barrier) -> Outcome:
+        """C computed from what the barrier collected, alike on every member.
+
+        The condition facts of all counted READYs are merged by Lamport order (the latest
+        version of each key wins, whatever FUSE policy the knowledge base uses), and the
+        options whose preconditions hold in that merged view are the candidates.
+        """
+        merged: Dict[str, Fact] = {}
+        team = tuple(m for m in barrier.members if m in barrier.readies)
+        for member in team:
+            for fact in barrier.readies[member]:
+                held = merged.get(fact.key)
+                if held is None or (fact.clock, fact.origin) > (held.clock, held.origin):
+                    merged[fact.key] = fact
+        if barrier.kind == "expand":
+            options = self.plan.children.get(barrier.subject.node, ())
+        else:
+            options = self.plan.followers.get(barrier.subject.node, ())
+        return team, self._qualifying(
+            options, lambda key: key in merged and merged[key].value == TRUE)
+
+    def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
+        """The barrier completed: call the method on C, or handle an empty C."""
+        barrier.outcome = outcome
+        self._remember(self._completed, barrier.ident, outcome)
+        team, candidates = outcome
+        subject = self.plan.node(barrier.subject.node)
+        if not candidates:
+            self._no_candidates(barrier)
+            return
+        self._requests += 1
+        barrier.request = self._requests
+        if barrier.kind == "expand":
+            self._out.append(CallAllocate(barrier.request, subject.allocate_method,
+                                          candidates, team))
+        else:
+            self._out.append(CallVote(barrier.request, subject.vote_method, candidates,
+                                      team))
+
+    def _no_candidates(self, barrier: _Barrier) -> None:
+        """No child qualifies: the entry runs as a leaf. No follower: line 42 or Halt."""
+        if barrier.kind == "expand":
+            self._event("DECISION", barrier.subject, f"{barrier.ident}: no child's "
+                        "preconditions hold; the entry runs without children")
+            self._settle()
+            return
+        self._event("DECISION", barrier.subject, f"{barrier.ident}: no follower's "
+                    "preconditions hold")
+        if self.stack:
+            self._settle()
+        else:
+            self._halt(Halt(True, "plan finished"))
+
+    def _decided(self, barrier: _Barrier, entry: Entry) -> None:
+        self._event("DECISION", entry, barrier.ident)
+        self.barrier = None
+
+    def _method_failed(self, message: str) -> List[object]:
+        """A method gave no usable answer: report it and halt this robot (non-zero)."""
+        self._event("FAILURE", self.stack[-1] if self.stack else
+                    Entry("", "", self.team), message)
+        self._halt(Halt(False, message))
+        return self._flush()
+
+    def _halt(self, halt: Halt) -> None:
+        for entry in list(self.running.values()):
+            self._stop(entry, "halt")
+        self.stack.clear()
+        self.barrier = None
+        self.phase = HALTED
+        self._event("HALT", Entry("", "", self.team), halt.reason)
+        self._heartbeat()
+        self._out.append(halt)
+
+    # ------------------------------------------------------------- messages
+    def _on_ready(self, msg: TeamMsg) -> None:
+        facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
+        new = self.facts.fuse_all(facts)
+        if new:
+            self._out.append(Inform(tuple(new)))
+        if msg.barrier in self._completed:
+            self._answer_late_ready(msg)
+        elif self.barrier is not None and self.barrier.ident == msg.barrier:
+            if msg.sender in self.barrier.members:
+                if self.barrier.outcome is None:
+                    self.barrier.readies.setdefault(msg.sender, facts)
+            else:
+                self._drop("not_a_member")
+        else:
+            early = self._early.get(msg.barrier)
+            if early is None:
+                early = {}
+                self._remember(self._early, msg.barrier, early)
+            early.setdefault(msg.sender, facts)
+        if new:
+            self._react()
+        if self.barrier is not None:
+            self._try_complete(self.barrier)
+
+    def _answer_late_ready(self, msg: TeamMsg) -> None:
+        outcome = self._completed.get(msg.barrier)
+        if outcome is None:
+            return
+        key = (msg.barrier, msg.sender)
+        if self._now - self._commit_sent.get(key, -1e9) < self.config.retry_period:
+            return
+        self._commit_sent[key] = self._now
+        self._send(TeamMsg(sender=self.robot, kind=COMMIT, barrier=msg.barrier,
+                           team=outcome[0], nodes=outcome[1]))
+
+    def _on_commit(self, msg: TeamMsg) -> None:
+        if not msg.team or self.robot not in msg.team:
+            self._drop("bad_commit")
+            return
+        outcome: Outcome = (tuple(msg.team), tuple(msg.nodes))
+        barrier = self.barrier
+        if barrier is not None and barrier.ident == msg.barrier:
+            if barrier.outcome is None:
+                self._decide(barrier, outcome)
+        elif msg.barrier not in self._completed:
+            self._remember(self._early_commits, msg.barrier, outcome)
+
+    # ------------------------------------------------------------ liveness
+    def _heartbeat(self) -> None:
+        self._next_heartbeat = self._now + self.config.heartbeat_period
+        stack = tuple(StackItem(e.node, e.ident, e.team, self._started.get(e.ident, 0.0))
+                      .format() for e in self.stack if e.ident in self.running)
+        self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack,
+                           nodes=(self.phase,)))
+
+    def _detect_failures(self) -> None:
+        for member in self.team:
+            if member == self.robot or member in self.failed:
+                continue
+            if self._now - self._last_heard.get(member, self._now) > \
+                    self.config.failure_timeout:
+                self.failed.add(member)
+                self._event("FAILURE", Entry("", "", (member,)),
+                            f"robot '{member}' silent for more than "
+                            f"{self.config.failure_timeout:g} s: declared failed")
+                self._repair(member)
+        if self.barrier is not None:
+            self._try_complete(self.barrier)
+
+    def _repair(self, member: str) -> None:
+        """Team maintenance hook: see `bite.maintenance` (kept apart from the algorithm)."""
+
+    # ------------------------------------------------------------- helpers
+    def _stop(self, entry: Entry, reason: str) -> None:
+        if self.running.pop(entry.ident, None) is None:
+            return
+        self._started.pop(entry.ident, None)
+        self._out.append(StopEntry(entry, self.plan.node(entry.node).behavior, reason))
+        self._event("STOP", entry, reason)
+
+    def _event(self, kind: str, entry: Entry, detail: str = "") -> None:
+        behavior = self.plan.node(entry.node).behavior if entry.node else ""
+        self._out.append(EngineEvent(kind, entry.node, behavior, entry.team, entry.params,
+                                     entry.ident, detail))
+
+    def _send(self, msg: TeamMsg) -> None:
+        self._counter += 1
+        stamped = TeamMsg(sender=msg.sender, kind=msg.kind, counter=self._counter,
+                          barrier=msg.barrier, team=msg.team, nodes=msg.nodes,
+                          facts=msg.facts, recipients=msg.recipients, seqs=msg.seqs,
+                          stack=msg.stack, stamp=self._now)
+        self.counters.count(self.counters.sent, msg.kind)
+        self._out.append(Send(stamped))
+
+    def _drop(self, cause: str) -> List[object]:
+        self.counters.count(self.counters.dropped, cause)
+        return self._flush()
+
+    def _remember(self, table: "OrderedDict", key: str, value: object) -> None:
+        table[key] = value
+        table.move_to_end(key)
+        while len(table) > self.config.remember_barriers:
+            table.popitem(last=False)
+
+    def _flush(self) -> List[object]:
+        out, self._out = self._out, []
+        return out
+
+    # ------------------------------------------------------------- views
+    def waiting_for(self) -> Tuple[str, ...]:
+        """Members whose READY the current barrier still lacks."""
+        barrier = self.barrier
+        if barrier is None or barrier.outcome is not None:
+            return ()
+        return tuple(m for m in barrier.members
+                     if m not in barrier.readies and m not in self.failed)

@@ -1,0 +1,318 @@
+"""One robot's knowledge base (lines 21-25 of BITE-SPEC §2): RECEIVE, FUSE, INFORM.
+
+What makes it exact (the original looped, duplicated and dropped updates):
+- every update is a new version (`bite.knowledge.Fact`); duplicates are recognised by the
+  version's identity and never fused or delivered twice;
+- routing: the origin sends a version only to the teammates that need it: all of them for
+  condition keys (every engine tests those), and for other keys the robots whose running
+  behaviours depend on the key (dependencies.xml), as their heartbeats announce. Nothing is
+  echoed back to the origin and nobody relays: the origin itself catches up a robot that
+  starts depending on a key, with its versions made since that robot's start (delivered)
+  and the believed version if it made it (fused only, so counters do not count the past);
+- loss: each origin numbers what it sends each recipient; a recipient asks again (NACK) for
+  gaps, and a periodic DIGEST (the last number sent to each) reveals lost tails;
+- delivery: every version that is new to this robot after an entry started is queued for
+  that entry's behaviour process (`attach` returns the queue, so a process that starts late
+  misses nothing, then `Deliver` actions stream the rest).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
+
+from bite.knowledge import Fact, FusePolicy, KnowledgeStore
+from bite.messages import (DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters, Send,
+                           TeamMsg)
+from bite.plan import Plan
+from bite.stackinfo import StackItem, parse_stack
+
+CATCHUP = "catchup"
+
+
+@dataclass(frozen=True)
+class KbConfig:
+    digest_period: float = 1.0
+    nack_delay: float = 0.05
+    retry_period: float = 0.2
+    backlog_limit: int = 10000
+
+
+@dataclass(frozen=True)
+class Deliver:
+    """Hand `fact` to the behaviour processes of these local entries (their onReceive)."""
+
+    entries: Tuple[str, ...]
+    fact: Fact
+
+
+@dataclass(frozen=True)
+class ToEngine:
+    """A newly held condition fact for the local engine (monitoring, barriers)."""
+
+    fact: Fact
+
+
+class KnowledgeBase:
+    """The knowledge base of `robot`; public methods return actions to carry out."""
+
+    def __init__(self, robot: str, plan: Plan, team: Iterable[str],
+                 policy: Optional[FusePolicy] = None, config: KbConfig = KbConfig()) -> None:
+        self.robot = robot
+        self.plan = plan
+        self.team = tuple(sorted(set(team)))
+        self.config = config
+        self.store = KnowledgeStore(policy)
+        self.condition_keys = plan.condition_keys()
+        self.counters = Counters()
+        self.local: Dict[str, StackItem] = {}
+        self.backlog: Dict[str, List[Fact]] = {}
+        self.peer_entries: Dict[str, Dict[str, StackItem]] = {}
+        self._own: List[Tuple[float, Fact]] = []
+        self._next_seq: Dict[str, int] = {}
+        self._sent: Dict[str, Dict[int, Tuple[Tuple[Fact, ...], bool]]] = {}
+        self._got: Dict[str, Set[int]] = {}
+        self._contig: Dict[str, int] = {}
+        self._known_last: Dict[str, int] = {}
+        self._gap_since: Dict[str, float] = {}
+        self._nacked: Dict[str, float] = {}
+        self._counter = 0
+        self._now = 0.0
+        self._next_digest = 0.0
+        self._out: List[object] = []
+
+    # ----------------------------------------------------------------- reads
+    def value(self, key: str) -> str:
+        return self.store.value(key)
+
+    def attach(self, entry: str) -> List[Fact]:
+        """Every version queued for `entry` so far (empty for an unknown entry)."""
+        return list(self.backlog.get(entry, ()))
+
+    # ---------------------------------------------------------------- inputs
+    def local_update(self, key: str, value: str, now: float) -> List[object]:
+        """A behaviour of this robot wrote key := value: a new version, routed."""
+        self._now = now
+        fact = self.store.write(self.robot, key, value)
+        self._own.append((now, fact))
+        self._took(fact)
+        recipients = self._recipients(key)
+        if recipients:
+            self._send_facts(recipients, (fact,), catchup=False)
+        return self._flush()
+
+    def on_local_stack(self, items: Sequence[StackItem], now: float) -> List[object]:
+        """The local engine's running entries changed (from its status)."""
+        self._now = now
+        current = {item.ident: item for item in items}
+        for ident in list(self.local):
+            if ident not in current:
+                del self.local[ident]
+                self.backlog.pop(ident, None)
+        for ident, item in current.items():
+            if ident not in self.local:
+                self.local[ident] = item
+                self.backlog[ident] = []
+        return self._flush()
+
+    def on_inform(self, facts: Iterable[Fact], now: float) -> List[object]:
+        """Facts the local engine collected at a barrier (INFORM from teammates)."""
+        self._now = now
+        for fact in facts:
+            if self.store.fuse(fact):
+                self._took(fact)
+        return self._flush()
+
+    def on_message(self, msg: TeamMsg, now: float) -> List[object]:
+        self._now = now
+        if msg.sender == self.robot:
+            return self._flush()
+        if msg.sender not in self.team:
+            return self._drop("foreign_sender")
+        if msg.kind == HEARTBEAT:
+            self._on_heartbeat(msg)
+            return self._flush()
+        if msg.kind not in KNOWLEDGE_KINDS:
+            return self._flush()
+        if len(msg.recipients) != len(msg.seqs):
+            return self._drop("bad_fields")
+        self.counters.count(self.counters.received, msg.kind)
+        if msg.kind == FACT:
+            self._on_fact(msg)
+        elif msg.kind == NACK:
+            self._on_nack(msg)
+        elif msg.kind == DIGEST:
+            self._on_digest(msg)
+        return self._flush()
+
+    def on_tick(self, now: float) -> List[object]:
+        self._now = now
+        if now >= self._next_digest:
+            self._next_digest = now + self.config.digest_period
+            peers = tuple(sorted(self._next_seq))
+            if peers:
+                self._send(TeamMsg(sender=self.robot, kind=DIGEST, recipients=peers,
+                                   seqs=tuple(self._next_seq[p] - 1 for p in peers)))
+        for origin, since in list(self._gap_since.items()):
+            if now - since >= self.config.nack_delay and \
+                    now - self._nacked.get(origin, -1e9) >= self.config.retry_period:
+                missing = self._missing(origin)
+                if not missing:
+                    del self._gap_since[origin]
+                    continue
+                self._nacked[origin] = now
+                self._send(TeamMsg(sender=self.robot, kind=NACK, recipients=(origin,),
+                                   seqs=(0,), nodes=tuple(str(s) for s in missing[:64])))
+        return self._flush()
+
+    def next_deadline(self) -> float:
+        deadline = self._next_digest
+        for origin, since in self._gap_since.items():
+            deadline = min(deadline, max(since + self.config.nack_delay,
+                                         self._nacked.get(origin, -1e9) +
+                                         self.config.retry_period))
+        return deadline
+
+    # ------------------------------------------------------------ internals
+    def _recipients(self, key: str) -> Tuple[str, ...]:
+        if key in self.condition_keys:
+            return tuple(m for m in self.team if m != self.robot)
+        wanted = []
+        for peer, entries in self.peer_entries.items():
+            if peer != self.robot and any(key in self.plan.dependency_keys(item.node)
+                                          for item in entries.values()
+                                          if item.node in self.plan.nodes):
+                wanted.append(peer)
+        return tuple(sorted(wanted))
+
+    def _took(self, fact: Fact) -> None:
+        """A version new to this robot: queue it for the running entries."""
+        if self.local:
+            entries = tuple(sorted(self.local))
+            for ident in entries:
+                queue = self.backlog.setdefault(ident, [])
+                if len(queue) < self.config.backlog_limit:
+                    queue.append(fact)
+            self._out.append(Deliver(entries, fact))
+        if fact.key in self.condition_keys:
+            self._out.append(ToEngine(fact))
+
+    def _send_facts(self, recipients: Sequence[str], facts: Tuple[Fact, ...],
+                    catchup: bool) -> None:
+        seqs = []
+        for peer in recipients:
+            seq = self._next_seq.get(peer, 1)
+            self._next_seq[peer] = seq + 1
+            self._sent.setdefault(peer, {})[seq] = (facts, catchup)
+            seqs.append(seq)
+        self._send(TeamMsg(sender=self.robot, kind=FACT, recipients=tuple(recipients),
+                           seqs=tuple(seqs), facts=facts,
+                           nodes=(CATCHUP,) if catchup else ()))
+
+    def _on_fact(self, msg: TeamMsg) -> None:
+        if self.robot not in msg.recipients:
+            return
+        seq = msg.seqs[msg.recipients.index(self.robot)]
+        got = self._got.setdefault(msg.sender, set())
+        contig = self._contig.get(msg.sender, 0)
+        if seq <= contig or seq in got:
+            self.counters.count(self.counters.dropped, "duplicate")
+            return
+        got.add(seq)
+        while contig + 1 in got:
+            contig += 1
+            got.discard(contig)
+        self._contig[msg.sender] = contig
+        if self._missing(msg.sender):
+            self._gap_since.setdefault(msg.sender, self._now)
+        else:
+            self._gap_since.pop(msg.sender, None)
+        catchup = CATCHUP in msg.nodes
+        for fact in msg.facts:
+            if self.store.fuse(fact):
+                if catchup:
+                    if fact.key in self.condition_keys:
+                        self._out.append(ToEngine(fact))
+                else:
+                    self._took(fact)
+
+    def _missing(self, origin: str) -> List[int]:
+        """Sequences of `origin` known to exist (seen or digested) but not received."""
+        got = self._got.get(origin, set())
+        top = max(self._known_last.get(origin, 0), max(got, default=0))
+        contig = self._contig.get(origin, 0)
+        return [s for s in range(contig + 1, top + 1) if s not in got]
+
+    def _on_nack(self, msg: TeamMsg) -> None:
+        if msg.recipients != (self.robot,):
+            return
+        sent = self._sent.get(msg.sender, {})
+        for text in msg.nodes:
+            try:
+                seq = int(text)
+            except ValueError:
+                self.counters.count(self.counters.dropped, "bad_fields")
+                continue
+            if seq in sent:
+                facts, catchup = sent[seq]
+                self._send(TeamMsg(sender=self.robot, kind=FACT, recipients=(msg.sender,),
+                                   seqs=(seq,), facts=facts,
+                                   nodes=(CATCHUP,) if catchup else ()))
+
+    def _on_digest(self, msg: TeamMsg) -> None:
+        """The origin's last sequence for us: a lost tail shows up as a gap."""
+        if self.robot not in msg.recipients:
+            return
+        last = msg.seqs[msg.recipients.index(self.robot)]
+        if last > self._known_last.get(msg.sender, 0):
+            self._known_last[msg.sender] = last
+        if self._missing(msg.sender):
+            self._gap_since.setdefault(msg.sender, self._now)
+
+    def _on_heartbeat(self, msg: TeamMsg) -> None:
+        """A teammate's running entries: learn its interests, catch it up on new ones."""
+        items = parse_stack(msg.stack)
+        if items is None:
+            self.counters.count(self.counters.dropped, "bad_fields")
+            return
+        known = self.peer_entries.get(msg.sender, {})
+        current = {item.ident: item for item in items}
+        self.peer_entries[msg.sender] = current
+        for ident, item in current.items():
+            if ident in known or item.node not in self.plan.nodes:
+                continue
+            self._catch_up(msg.sender, item)
+
+    def _catch_up(self, peer: str, item: StackItem) -> None:
+        keys = set(self.plan.dependency_keys(item.node))
+        keys -= self.condition_keys
+        if not keys:
+            return
+        since = [f for stamp, f in self._own if f.key in keys and stamp >= item.started]
+        earlier = [f for f in self.store.believed_facts(keys)
+                   if f.origin == self.robot and f not in since]
+        already = self._sent_to(peer)
+        since = [f for f in since if f.ident not in already]
+        earlier = [f for f in earlier if f.ident not in already]
+        if since:
+            self._send_facts((peer,), tuple(since), catchup=False)
+        if earlier:
+            self._send_facts((peer,), tuple(earlier), catchup=True)
+
+    def _sent_to(self, peer: str) -> Set[Tuple[str, int]]:
+        return {f.ident for facts, _c in self._sent.get(peer, {}).values() for f in facts}
+
+    def _send(self, msg: TeamMsg) -> None:
+        self._counter += 1
+        self.counters.count(self.counters.sent, msg.kind)
+        self._out.append(Send(TeamMsg(sender=msg.sender, kind=msg.kind,
+                                      counter=self._counter, recipients=msg.recipients,
+                                      seqs=msg.seqs, facts=msg.facts, nodes=msg.nodes,
+                                      stamp=self._now)))
+
+    def _drop(self, cause: str) -> List[object]:
+        self.counters.count(self.counters.dropped, cause)
+        return self._flush()
+
+    def _flush(self) -> List[object]:
+        out, self._out = self._out, []
+        return out

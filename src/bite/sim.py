@@ -1,0 +1,275 @@
+"""N robots in one process: engines and knowledge bases on a faulty, seeded network.
+
+Each robot is an `Engine` plus a `KnowledgeBase` wired the way the ROS nodes are: both hear
+the team channel, the knowledge base forwards condition facts to the engine, the engine
+informs the knowledge base of barrier facts and of its running entries. The network delays
+(with jitter, hence reordering), drops and duplicates each copy of a message independently,
+and robots can be killed. Everything runs on a virtual clock from one seeded random source,
+so a seed always gives the same trace.
+"""
+from __future__ import annotations
+
+import heapq
+import itertools
+import random
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type
+
+from bite import protocols
+from bite.engine import HALTED, Engine, EngineConfig
+from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge import FusePolicy
+from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inform, Send,
+                           StartEntry, StopEntry, TeamMsg)
+from bite.plan import Plan
+from bite.simbehaviors import SAMPLE, SimBehavior, SimContext
+from bite.stackinfo import StackItem
+
+
+@dataclass(frozen=True)
+class NetConfig:
+    """The network: mean one-way delay, its jitter, and per-copy loss/duplication."""
+
+    delay: float = 0.002
+    jitter: float = 0.002
+    drop: float = 0.0
+    duplicate: float = 0.0
+
+
+@dataclass(frozen=True)
+class TraceLine:
+    time: float
+    robot: str
+    kind: str
+    node: str = ""
+    team: Tuple[str, ...] = ()
+    params: str = ""
+    detail: str = ""
+
+    def __str__(self) -> str:
+        team = ",".join(self.team)
+        text = f"{self.time:9.3f} {self.robot:>8} {self.kind:<8} {self.node}"
+        if self.kind in ("START", "STOP", "DECISION"):
+            text += f" [{team}]" + (f" ({self.params})" if self.params else "")
+        if self.detail and self.kind in ("FAILURE", "HALT"):
+            text += f" {self.detail}"
+        return text
+
+
+@dataclass
+class SimRobot:
+    name: str
+    engine: Engine
+    kb: KnowledgeBase
+    alive: bool = True
+    halted: Optional[Halt] = None
+    behaviors: Dict[str, Tuple[SimBehavior, SimContext]] = field(default_factory=dict)
+
+
+class Simulation:
+    """A team of simulated robots running one plan."""
+
+    def __init__(self, plan: Plan, robots: Sequence[str], seed: int = 0,
+                 net: NetConfig = NetConfig(), time_scale: float = 1.0,
+                 behaviors: Mapping[str, Type[SimBehavior]] = SAMPLE,
+                 engine_config: EngineConfig = EngineConfig(),
+                 policy: Callable[[], Optional[FusePolicy]] = lambda: None,
+                 spawn_delay: Tuple[float, float] = (0.05, 0.3),
+                 method_delay: float = 0.001) -> None:
+        self.plan = plan
+        self.rng = random.Random(seed)
+        self.net = net
+        self.time_scale = time_scale
+        self.behavior_classes = behaviors
+        self.spawn_delay = spawn_delay
+        self.method_delay = method_delay
+        self.now = 0.0
+        self.trace: List[TraceLine] = []
+        self.messages = 0
+        self._queue: List[Tuple[float, int, Callable[[], None]]] = []
+        self._seq = itertools.count()
+        self._ticks: Dict[str, float] = {}
+        team = tuple(sorted(robots))
+        self.robots: Dict[str, SimRobot] = {
+            name: SimRobot(name, Engine(name, plan, team, engine_config, policy()),
+                           KnowledgeBase(name, plan, team, policy(), KbConfig()))
+            for name in team}
+
+    # ------------------------------------------------------------ running
+    def at(self, delay: float, action: Callable[[], None]) -> None:
+        heapq.heappush(self._queue, (self.now + max(0.0, delay), next(self._seq), action))
+
+    def kill(self, name: str, at: float) -> None:
+        """Robot `name` stops dead at virtual time `at` (no goodbye message)."""
+        def die() -> None:
+            robot = self.robots[name]
+            if robot.alive and robot.halted is None:
+                robot.alive = False
+                for _behavior, ctx in robot.behaviors.values():
+                    ctx.stopped = True
+                robot.behaviors.clear()
+                self.trace.append(TraceLine(self.now, name, "KILLED"))
+        heapq.heappush(self._queue, (at, next(self._seq), die))
+
+    def run(self, until: float = 3600.0, max_events: int = 5_000_000) -> bool:
+        """Run until every live robot halted (True) or `until` virtual seconds pass."""
+        for robot in self.robots.values():
+            self._apply(robot, robot.engine.start(self.now))
+            self._schedule_tick(robot)
+        events = 0
+        while self._queue and events < max_events:
+            if all(r.halted is not None or not r.alive for r in self.robots.values()):
+                return True
+            when, _n, action = heapq.heappop(self._queue)
+            if when > until:
+                break
+            self.now = when
+            action()
+            events += 1
+        return all(r.halted is not None or not r.alive for r in self.robots.values())
+
+    def _schedule_tick(self, robot: SimRobot) -> None:
+        if not robot.alive or robot.halted is not None:
+            return
+        deadline = robot.engine.next_deadline()
+        kb_deadline = robot.kb.next_deadline()
+        when = kb_deadline if deadline is None else min(deadline, kb_deadline)
+        when = max(when, self.now + 1e-4)
+        if self._ticks.get(robot.name) == when:
+            return
+        self._ticks[robot.name] = when
+
+        def tick() -> None:
+            if self._ticks.get(robot.name) != when or not robot.alive or robot.halted:
+                return
+            self._apply(robot, robot.engine.on_tick(self.now))
+            self._apply(robot, robot.kb.on_tick(self.now))
+            self._schedule_tick(robot)
+        heapq.heappush(self._queue, (when, next(self._seq), tick))
+
+    # ------------------------------------------------------------ network
+    def _broadcast(self, sender: str, msg: TeamMsg) -> None:
+        self.messages += 1
+        for name, robot in self.robots.items():
+            if name == sender:
+                continue
+            copies = 0 if self.rng.random() < self.net.drop else 1
+            if copies and self.rng.random() < self.net.duplicate:
+                copies = 2
+            for _ in range(copies):
+                delay = max(0.0, self.rng.gauss(self.net.delay, self.net.jitter))
+                self.at(delay, lambda r=robot, m=msg: self._receive(r, m))
+
+    def _receive(self, robot: SimRobot, msg: TeamMsg) -> None:
+        if not robot.alive:
+            return
+        self._apply(robot, robot.kb.on_message(msg, self.now))
+        self._apply(robot, robot.engine.on_message(msg, self.now))
+        self._schedule_tick(robot)
+
+    # ------------------------------------------------------------ actions
+    def _apply(self, robot: SimRobot, actions: List[object]) -> None:
+        if not robot.alive:
+            return
+        for action in actions:
+            if isinstance(action, Send):
+                self._broadcast(robot.name, action.msg)
+            elif isinstance(action, ToEngine):
+                self._apply(robot, robot.engine.on_fact(action.fact, self.now))
+            elif isinstance(action, Inform):
+                self._apply(robot, robot.kb.on_inform(action.facts, self.now))
+            elif isinstance(action, Deliver):
+                for ident in action.entries:
+                    pair = robot.behaviors.get(ident)
+                    if pair is not None and getattr(pair[0], "attached", False):
+                        pair[0].on_receive(action.fact.key, action.fact.value)
+            elif isinstance(action, StartEntry):
+                self._start(robot, action.entry, action.behavior)
+            elif isinstance(action, StopEntry):
+                pair = robot.behaviors.pop(action.entry.ident, None)
+                if pair is not None:
+                    pair[1].stopped = True
+                self._local_stack(robot)
+            elif isinstance(action, (CallAllocate, CallVote)):
+                self._call_method(robot, action)
+            elif isinstance(action, EngineEvent):
+                self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
+                                            action.team, action.params, action.detail))
+            elif isinstance(action, Halt):
+                robot.halted = action
+        self._schedule_tick(robot)
+
+    def _local_stack(self, robot: SimRobot) -> None:
+        items = [StackItem(e.node, e.ident, e.team, 0.0)
+                 for e in robot.engine.stack if e.ident in robot.engine.running]
+        self._apply(robot, robot.kb.on_local_stack(items, self.now))
+
+    def _start(self, robot: SimRobot, entry: Entry, behavior: str) -> None:
+        cls = self.behavior_classes.get(behavior, SimBehavior)
+        ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
+                         read=robot.kb.value,
+                         write=lambda k, v, r=robot: self._write(r, k, v),
+                         schedule=self.at, rng=self.rng, time_scale=self.time_scale)
+        instance = cls(ctx)
+        old = robot.behaviors.get(entry.ident)
+        if old is not None:
+            old[1].stopped = True
+        robot.behaviors[entry.ident] = (instance, ctx)
+        self._local_stack(robot)
+
+        def spawned() -> None:
+            if ctx.stopped or not robot.alive:
+                return
+            setattr(instance, "attached", True)
+            for fact in robot.kb.attach(entry.ident):
+                if ctx.stopped:
+                    return
+                instance.on_receive(fact.key, fact.value)
+            instance.run()
+        self.at(self.rng.uniform(*self.spawn_delay), spawned)
+
+    def _write(self, robot: SimRobot, key: str, value: str) -> None:
+        if robot.alive and robot.halted is None:
+            self._apply(robot, robot.kb.local_update(key, value, self.now))
+
+    def _call_method(self, robot: SimRobot, call: object) -> None:
+        def answer() -> None:
+            if not robot.alive:
+                return
+            engine = robot.engine
+            try:
+                if isinstance(call, CallAllocate):
+                    fn = protocols.ALLOCATE_METHODS[call.method]
+                    got = fn(call.nodes, call.team, robot.name)
+                    actions = engine.on_allocate_answer(call.request, got.node, got.team,
+                                                        got.params, self.now)
+                else:
+                    assert isinstance(call, CallVote)
+                    choice = protocols.VOTE_METHODS[call.method](call.nodes, call.team,
+                                                                robot.name)
+                    actions = engine.on_vote_answer(call.request, choice.node,
+                                                    choice.params, self.now)
+            except (KeyError, protocols.ProtocolError) as error:
+                actions = engine.on_method_error(call.request, str(error), self.now)
+            self._apply(robot, actions)
+        self.at(self.method_delay, answer)
+
+    # ------------------------------------------------------------ results
+    def lines(self, robot: Optional[str] = None, kind: Optional[str] = None
+              ) -> List[TraceLine]:
+        return [t for t in self.trace if (robot is None or t.robot == robot) and
+                (kind is None or t.kind == kind)]
+
+    def halted_ok(self) -> bool:
+        return all((r.halted is not None and r.halted.ok) or not r.alive
+                   for r in self.robots.values())
+
+    def survivors(self) -> List[str]:
+        return [n for n, r in self.robots.items() if r.alive]
+
+    def engine_phase(self, name: str) -> str:
+        return self.robots[name].engine.phase
+
+
+def is_halted(sim: Simulation, name: str) -> bool:
+    return sim.robots[name].engine.phase == HALTED

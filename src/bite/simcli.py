@@ -1,0 +1,77 @@
+"""`bite_sim`: the sample mission on N simulated robots, with a faulty network.
+
+Prints each robot's trace and a one-line summary; exits 0 only when every robot halted
+after the sample's story (two attack rounds, each robot in its expected roles).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from typing import List, Optional
+
+from bite.plan import PlanError, load_plan, package_plan_paths
+from bite.sim import NetConfig, Simulation
+from bite.story import attack_rounds, check_sample
+
+PACKAGE_ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bite_sim", description=__doc__.split("\n")[0])
+    parser.add_argument("--robots", type=int, default=3, help="team size (>= 2)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--drop", type=float, default=0.0, help="loss probability per copy")
+    parser.add_argument("--delay", type=float, default=2.0, help="mean one-way delay, ms")
+    parser.add_argument("--duplicate", type=float, default=0.0,
+                        help="duplication probability per copy")
+    parser.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
+                        help="kill a robot at a virtual time (repeatable)")
+    parser.add_argument("--package-dir", default=PACKAGE_ROOT,
+                        help="package whose plan.xml/dependencies.xml to run")
+    parser.add_argument("--quiet", action="store_true", help="summary line only")
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.robots < 2:
+        print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
+        return 2
+    try:
+        plan = load_plan(*package_plan_paths(args.package_dir))
+    except PlanError as error:
+        print(error)
+        return 1
+    robots = [f"robot{i}" for i in range(1, args.robots + 1)]
+    net = NetConfig(delay=args.delay / 1000.0, jitter=args.delay / 1000.0,
+                    drop=args.drop, duplicate=args.duplicate)
+    sim = Simulation(plan, robots, seed=args.seed, net=net)
+    for item in args.kill:
+        name, _, when = item.partition("@")
+        if name not in sim.robots:
+            print(f"bite_sim: --kill {item}: no robot '{name}' (robots are {robots})")
+            return 2
+        sim.kill(name, float(when or 0))
+    began = time.perf_counter()
+    finished = sim.run()
+    wall = time.perf_counter() - began
+    if not args.quiet:
+        for robot in robots:
+            print(f"--- {robot}")
+            for line in sim.lines(robot):
+                print(line)
+    survivors = sim.survivors()
+    if args.kill:
+        problems = [f"{r}: {attack_rounds(sim.trace, r)} attack rounds, expected 2"
+                    for r in survivors if attack_rounds(sim.trace, r) != 2]
+    else:
+        problems = check_sample(sim.trace, robots)
+    if not finished or not sim.halted_ok():
+        problems.insert(0, "not every robot halted")
+    for problem in problems:
+        print("PROBLEM:", problem)
+    print(f"{'OK' if not problems else 'FAILED'}: {len(robots)} robots, seed {args.seed}, "
+          f"{len(survivors)} survived, {sim.now:.1f} s virtual in {wall:.3f} s real, "
+          f"{sim.messages} team messages, {len(sim.lines(kind='DECISION'))} decisions")
+    return 0 if not problems else 1
