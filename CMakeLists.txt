@@ -13,12 +13,14 @@ add_message_files(FILES
   Status.msg
   Counters.msg
   Delivery.msg
+  FactList.msg
 )
 add_service_files(FILES
   Allocate.srv
   Vote.srv
   GetKnowledge.srv
   Attach.srv
+  Update.srv
 )
 generate_messages(DEPENDENCIES std_msgs)
 
@@ -32,6 +34,7 @@ catkin_install_python(PROGRAMS
   src/Vote.py
   scripts/bite_check
   scripts/bite_sim
+  scripts/bite_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

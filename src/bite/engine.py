@@ -51,6 +51,7 @@ class EngineConfig:
     failure_timeout: float = 2.0
     max_restarts: int = 2
     remember_barriers: int = 512
+    startup_grace: float = 10.0      # a teammate never heard from is failed only after this
 
 
 def entry_ident(*parts: object) -> str:
@@ -95,6 +96,7 @@ class Engine:
         self.failed: Set[str] = set()
         self.counters = Counters()
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
+        self.halted_peers: Set[str] = set()
         self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
         self._early: "OrderedDict[str, Dict[str, Tuple[Fact, ...]]]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
@@ -113,7 +115,8 @@ class Engine:
         """Lines 0-4: the whole team runs the root; expand it."""
         self._now = now
         for member in self.team:
-            self._last_heard[member] = now
+            self._last_heard[member] = now + max(0.0, self.config.startup_grace -
+                                                 self.config.failure_timeout)
         root = Entry(entry_ident("root", self.plan.root, self.team), self.plan.root,
                      self.team)
         self._push(root)
@@ -139,6 +142,10 @@ class Engine:
             return self._flush()
         if msg.kind == HEARTBEAT:
             self.peer_stacks[msg.sender] = tuple(msg.stack)
+            if msg.nodes[:1] == (HALTED,):
+                self.halted_peers.add(msg.sender)
+                if self.barrier is not None:
+                    self._try_complete(self.barrier)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -225,10 +232,10 @@ class Engine:
     def on_tick(self, now: float) -> List[object]:
         """Time passed: heartbeats, retransmissions, failure detection."""
         self._now = now
-        if self.phase == HALTED:
-            return self._flush()
         if now >= self._next_heartbeat:
             self._heartbeat()
+        if self.phase == HALTED:
+            return self._flush()
         self._detect_failures()
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None and \
@@ -238,14 +245,15 @@ class Engine:
 
     def next_deadline(self) -> Optional[float]:
         """When on_tick next has something to do (None once halted)."""
-        if self.phase == HALTED:
-            return None
         deadline = self._next_heartbeat
+        if self.phase == HALTED:
+            return deadline
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
         watch = [self._last_heard[m] + self.config.failure_timeout
-                 for m in self.team if m != self.robot and m not in self.failed]
+                 for m in self.team if m != self.robot and m not in self.failed
+                 and m not in self.halted_peers]
         return min([deadline] + watch)
 
     # ---------------------------------------------------------- the algorithm
@@ -340,7 +348,8 @@ class Engine:
     def _try_complete(self, barrier: _Barrier) -> None:
         if barrier.outcome is not None:
             return
-        if all(m in barrier.readies or m in self.failed for m in barrier.members):
+        if all(m in barrier.readies or m in self.failed or m in self.halted_peers
+               for m in barrier.members):
             self._decide(barrier, self._outcome(barrier))
 
     def _outcome(self, barrier: _Barrier) -> Outcome:
@@ -475,7 +484,7 @@ class Engine:
 
     def _detect_failures(self) -> None:
         for member in self.team:
-            if member == self.robot or member in self.failed:
+            if member == self.robot or member in self.failed or member in self.halted_peers:
                 continue
             if self._now - self._last_heard.get(member, self._now) > \
                     self.config.failure_timeout:
@@ -527,6 +536,11 @@ class Engine:
         return out
 
     # ------------------------------------------------------------- views
+    def peers_done(self) -> bool:
+        """Every teammate has halted or failed: nobody can still need our COMMITs."""
+        return all(m == self.robot or m in self.failed or m in self.halted_peers
+                   for m in self.team)
+
     def waiting_for(self) -> Tuple[str, ...]:
         """Members whose READY the current barrier still lacks."""
         barrier = self.barrier

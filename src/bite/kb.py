@@ -80,6 +80,10 @@ class KnowledgeBase:
         self._next_digest = 0.0
         self._out: List[object] = []
 
+    def set_team(self, team: Iterable[str]) -> None:
+        """The team, once known (the original KnowledgeBase.py is not told it)."""
+        self.team = tuple(sorted(set(team)))
+
     # ----------------------------------------------------------------- reads
     def value(self, key: str) -> str:
         return self.store.value(key)

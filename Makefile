@@ -1,0 +1,19 @@
+# The two commands of the README: `make demo` (the sample mission with 3 robots) and
+# `make test` (every unit and rostest test). Both set up what is missing first.
+SHELL := /bin/bash
+.PHONY: build demo test bench lint
+
+build:
+	@tools/setup.sh
+
+demo: build
+	@tools/demo.sh
+
+test: build
+	@tools/test.sh
+
+bench: build
+	@tools/bench.sh
+
+lint: build
+	@source tools/env.sh && catkin_lint --strict -W2 .

@@ -1,0 +1,22 @@
+<!-- One BITE robot in its own namespace: knowledge base, main node, standard services. -->
+<launch>
+  <arg name="package" default="bite" doc="package whose plan.xml and BehaviorLauncher.py to run"/>
+  <arg name="robot" doc="this robot's name (also its namespace)"/>
+  <arg name="team" doc="the whole starting team, comma-separated"/>
+  <arg name="time_scale" default="1" doc="plan seconds per wall second (global /bite/time_scale)"/>
+  <arg name="services" default="true" doc="start the standard Allocate.py and Vote.py"/>
+  <arg name="output" default="screen"/>
+
+  <param name="/bite/time_scale" value="$(arg time_scale)"/>
+
+  <group ns="$(arg robot)">
+    <node if="$(arg services)" name="allocate" pkg="bite" type="Allocate.py"
+          args="$(arg robot)" output="log"/>
+    <node if="$(arg services)" name="vote" pkg="bite" type="Vote.py"
+          args="$(arg robot)" output="log"/>
+    <node name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
+          args="$(arg package) $(arg robot) $(arg team)" output="log"/>
+    <node name="bite" pkg="bite" type="BITE.py"
+          args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)"/>
+  </group>
+</launch>

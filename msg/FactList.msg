@@ -1,0 +1,2 @@
+# Fact versions passed between a robot's main node and its knowledge base.
+Fact[] facts

@@ -1,0 +1,16 @@
+#!/usr/bin/env python3
+"""BITE's main node for one robot: BITE.py <package> <robot> <member1,...,memberN>."""
+import sys
+
+from bite.ros.main import run_robot_node
+
+
+def build(settings, plan):
+    from bite.plan import package_plan_paths
+    from bite.ros.bite_node import BiteNode, check_registry
+    check_registry(plan, settings.package, package_plan_paths(settings.package_dir)[0])
+    return BiteNode(settings, plan)
+
+
+if __name__ == "__main__":
+    sys.exit(run_robot_node(sys.argv, "BITE.py", "bite", True, build))

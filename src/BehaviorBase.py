@@ -1,0 +1,262 @@
+"""BehaviorBase: the class a BITE behaviour subclasses. Copy this file into your package.
+
+It is self-contained on purpose: it needs only rospy, std_msgs and the bite package's
+message and service types, so your package keeps working when you copy it next to your
+behaviours (as with the original BITE), together with BehaviorLauncher.py.
+
+Lifecycle of one behaviour process (BITE starts one per stack entry ⟨node, team, params⟩):
+
+====================  ===================  =============================================
+callback              thread               when
+====================  ===================  =============================================
+``__init__``          main                 first, before ROS is connected: keep it light
+``onReceive(k, v)``   delivery thread      once per fact version this robot took in
+                                           after the entry started (teammates' updates
+                                           and this robot's own, repeats of a value
+                                           included); never twice for one version, never
+                                           two at a time; may run while ``run`` runs
+``run()``             main                 once, after the versions made so far were
+                                           delivered; return when done (the process then
+                                           only listens, until it is stopped)
+``onTerminate()``     terminate thread     once, when BITE stops the entry (or the
+                                           robot's BITE node is gone): stop actuators here
+====================  ===================  =============================================
+
+Framework methods, callable from any callback: ``getKnowledge(key)`` (a string; ``'False'``
+for an unknown key), ``update(key, value)``, ``sleep(seconds)`` (plan seconds, divided by
+the global parameter ``/bite/time_scale``; returns False at once when the entry is
+stopped), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
+``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
+``node`` (the plan node). After ``onTerminate`` returns the process ends; one that is still
+busy after BITE's grace period is killed, so long loops should check ``isStopped()``.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import queue
+import signal
+import sys
+import threading
+import traceback
+from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
+
+import rospy
+from std_msgs.msg import String
+
+from bite.msg import Delivery
+from bite.srv import Attach, GetKnowledge, Update
+
+EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
+
+
+class BehaviorBase:
+    """Subclass me; override run(), onReceive() and/or onTerminate()."""
+
+    def __init__(self, robotName: str, behaviorName: str,
+                 params: Union[Sequence[str], str] = ()) -> None:
+        self.robotName = robotName
+        self.behaviorName = behaviorName
+        if isinstance(params, str):
+            params = [p.strip() for p in params.split(",") if p.strip()]
+        self.params: List[str] = list(params)
+        self.team: List[str] = [robotName]
+        self.node = ""
+        self.entry = ""
+        self._stopped = threading.Event()
+        self._time_scale = 1.0
+        self._get: Optional[rospy.ServiceProxy] = None
+        self._update: Optional[rospy.ServiceProxy] = None
+
+    # ------------------------------------------------------ user callbacks
+    def run(self) -> None:
+        """The behaviour's main work (main thread). The default does nothing."""
+
+    def onReceive(self, key: str, value: str) -> None:
+        """A fact version arrived (delivery thread). The default ignores it."""
+
+    def onTerminate(self) -> None:
+        """The entry was stopped (terminate thread): stop what the behaviour drives."""
+
+    # --------------------------------------------------- framework methods
+    def getKnowledge(self, key: str) -> str:
+        """The robot's current belief about `key`, as a string ('False' when unknown)."""
+        assert self._get is not None, "getKnowledge is available once run() starts"
+        return str(self._get(key).value)
+
+    def update(self, key: str, value: object) -> None:
+        """Tell the robot's knowledge base key := value (a new version, even if equal)."""
+        assert self._update is not None, "update is available once run() starts"
+        self._update(str(key), str(value))
+
+    def sleep(self, seconds: float) -> bool:
+        """Wait `seconds` plan seconds; False (at once) if the entry is stopped."""
+        return not self._stopped.wait(max(0.0, seconds) / self._time_scale)
+
+    def isStopped(self) -> bool:
+        return self._stopped.is_set()
+
+    def log(self, text: str) -> None:
+        rospy.loginfo("[%s %s] %s", self.robotName, self.behaviorName, text)
+
+    # ------------------------------------------------- process machinery
+    def _bite_main(self, entry: str, team: Sequence[str], node: str) -> int:
+        """Run this behaviour as BITE's process for `entry`; returns the exit code."""
+        self.entry, self.team, self.node = entry, list(team) or [self.robotName], node
+        self._time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
+        rospy.wait_for_service("knowledge/update", timeout=30.0)
+        self._get = rospy.ServiceProxy("knowledge/get", GetKnowledge, persistent=True)
+        self._update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
+        deliveries = _Deliveries(self)
+        rospy.Subscriber("knowledge/deliveries", Delivery, deliveries.live, queue_size=10000,
+                         tcp_nodelay=True)
+        terminator = _Terminator(self)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_a: threading.Thread(
+                target=terminator.terminate, args=("signal",), daemon=True).start())
+        rospy.Subscriber("bite/terminate", String, terminator.on_message, queue_size=10)
+        threading.Thread(target=terminator.watch_parent, daemon=True).start()
+        attach = rospy.ServiceProxy("knowledge/attach", Attach)
+        rospy.wait_for_service("knowledge/attach", timeout=30.0)
+        deliveries.start(attach(entry).facts)
+        try:
+            if not self._stopped.is_set():
+                self.run()
+        except Exception:  # noqa: BLE001 - a crash is reported by exit code
+            if not self._stopped.is_set():
+                _crash(self, "run")
+        terminator.run_returned.set()
+        terminator.done.wait()
+        rospy.signal_shutdown("stopped by BITE")
+        return 0
+
+
+def _crash(behavior: BehaviorBase, where: str) -> None:
+    rospy.logerr("[%s %s] crashed in %s():\n%s", behavior.robotName, behavior.behaviorName,
+                 where, traceback.format_exc())
+    sys.stdout.flush()
+    sys.stderr.flush()
+    rospy.signal_shutdown("behaviour crashed")
+    os._exit(1)
+
+
+class _Deliveries:
+    """Feeds onReceive in order, each fact version once: backlog first, then live ones."""
+
+    def __init__(self, behavior: BehaviorBase) -> None:
+        self.behavior = behavior
+        self.queue: "queue.Queue[Tuple[str, str, str, int]]" = queue.Queue()
+        self.early: List[Tuple[str, str, str, int]] = []
+        self.attached = False
+        self.lock = threading.Lock()
+        self.seen: Set[Tuple[str, int]] = set()
+
+    def live(self, msg: Delivery) -> None:
+        if self.behavior.entry not in msg.entries:
+            return
+        item = (msg.fact.key, msg.fact.value, msg.fact.origin, int(msg.fact.clock))
+        with self.lock:
+            if not self.attached:
+                self.early.append(item)
+                return
+        self.queue.put(item)
+
+    def start(self, backlog: Sequence[object]) -> None:
+        with self.lock:
+            for fact in backlog:
+                self.queue.put((fact.key, fact.value, fact.origin, int(fact.clock)))
+            for item in self.early:
+                self.queue.put(item)
+            self.early.clear()
+            self.attached = True
+        threading.Thread(target=self._loop, daemon=True).start()
+
+    def _loop(self) -> None:
+        behavior = self.behavior
+        while not behavior.isStopped():
+            try:
+                key, value, origin, clock = self.queue.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            if (origin, clock) in self.seen or behavior.isStopped():
+                continue
+            self.seen.add((origin, clock))
+            try:
+                behavior.onReceive(key, value)
+            except Exception:  # noqa: BLE001 - a crash is reported by exit code
+                if not behavior.isStopped():
+                    _crash(behavior, "onReceive")
+
+
+class _Terminator:
+    """Ends the process once: on the terminate message, or when the BITE node is gone."""
+
+    def __init__(self, behavior: BehaviorBase) -> None:
+        self.behavior = behavior
+        self.run_returned = threading.Event()
+        self.done = threading.Event()
+        self.lock = threading.Lock()
+        self.parent = os.getppid()
+
+    def on_message(self, msg: String) -> None:
+        if self.behavior.entry in msg.data.split():
+            self.terminate("stopped by BITE")
+
+    def watch_parent(self) -> None:
+        while not self.done.wait(0.5):
+            if os.getppid() != self.parent:
+                self.terminate("the robot's BITE node is gone")
+                return
+
+    def terminate(self, why: str) -> None:
+        with self.lock:
+            if self.behavior._stopped.is_set():
+                return
+            self.behavior._stopped.set()
+        try:
+            self.behavior.onTerminate()
+        except Exception:  # noqa: BLE001 - still end the process
+            rospy.logerr("[%s %s] onTerminate() failed:\n%s", self.behavior.robotName,
+                         self.behavior.behaviorName, traceback.format_exc())
+        self.done.set()
+        if not self.run_returned.wait(EXIT_GRACE):
+            rospy.signal_shutdown(why)
+            sys.stdout.flush()
+            os._exit(0)
+
+
+def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
+    """BehaviorLauncher.py's work: pick the class from `registry` and run it.
+
+    `registry` maps behaviorName (as in plan.xml) to "module:Class"; modules are imported
+    from the launcher's folder only when their behaviour is run, and nothing is eval'ed.
+    """
+    parser = argparse.ArgumentParser(prog="BehaviorLauncher.py",
+                                     description="Run one BITE behaviour process.")
+    parser.add_argument("robot", nargs="?")
+    parser.add_argument("behavior", nargs="?")
+    parser.add_argument("params", nargs="?", default="")
+    parser.add_argument("--entry", default="")
+    parser.add_argument("--team", default="")
+    parser.add_argument("--node", default="")
+    parser.add_argument("--list", action="store_true", help="print registered behaviours")
+    args = parser.parse_args(rospy.myargv(list(argv))[1:])
+    if args.list:
+        print("\n".join(sorted(registry)))
+        return 0
+    if not args.robot or not args.behavior:
+        parser.print_usage(sys.stderr)
+        return 2
+    target = registry.get(args.behavior)
+    if target is None:
+        print(f"BehaviorLauncher.py: behaviour '{args.behavior}' is not registered; known: "
+              f"{sorted(registry)}. Add it to BEHAVIORS in BehaviorLauncher.py.",
+              file=sys.stderr)
+        return 2
+    module_name, _, class_name = target.partition(":")
+    cls = getattr(importlib.import_module(module_name), class_name)
+    rospy.init_node("behavior", disable_signals=True)
+    behavior = cls(args.robot, args.behavior, args.params)
+    return behavior._bite_main(args.entry, [t for t in args.team.split(",") if t],
+                               args.node)

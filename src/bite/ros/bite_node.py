@@ -1,0 +1,249 @@
+"""The main node of one robot: the engine on ROS (lines 1-18 and 26-44 of BITE-SPEC §2).
+
+One thread owns the engine: every callback only puts an item on a queue, and the main
+loop takes items, feeds the engine and carries out its actions. The loop waits on the
+queue until the engine's next deadline, never a fixed sleep, so a decision is taken the
+moment its last READY or fact arrives.
+"""
+from __future__ import annotations
+
+import queue
+import signal
+import subprocess
+import time
+from typing import List, Optional, Sequence, Tuple
+
+import roslib.packages
+import rospy
+from bite.msg import Counters as CountersMsg, Event, FactList, Status
+
+from bite.auth import Authenticator
+from bite.engine import Engine, EngineConfig
+from bite.messages import (CallAllocate, CallVote, EngineEvent, Halt, Inform, Send,
+                           StartEntry, StopEntry)
+from bite.plan import Plan
+from bite.ros.channel import TeamChannel
+from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
+from bite.ros.counters import counters_to_ros
+from bite.ros.methods import MethodCaller
+from bite.ros.settings import RobotSettings, param
+from bite.ros.spawner import Spawner
+
+POLL = 0.1          # how often behaviour processes are checked for exits
+LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
+
+
+class LauncherError(Exception):
+    """The package's BehaviorLauncher.py is missing or does not register a behaviour."""
+
+
+def registered_behaviors(package: str) -> List[str]:
+    """Ask the package's own BehaviorLauncher.py which behaviours it registers."""
+    paths = roslib.packages.find_node(package, "BehaviorLauncher.py")
+    if not paths:
+        raise LauncherError(f"package '{package}' has no executable BehaviorLauncher.py; "
+                            "copy it from bite's src/ into your package's src/ and "
+                            "chmod +x it")
+    try:
+        done = subprocess.run([paths[0], "--list"], capture_output=True, text=True,
+                              timeout=30, check=False)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        raise LauncherError(f"{paths[0]} --list failed: {error}") from None
+    if done.returncode != 0:
+        raise LauncherError(f"{paths[0]} --list failed: {done.stderr.strip()[-500:]}")
+    return done.stdout.split()
+
+
+def check_registry(plan: Plan, package: str, plan_file: str) -> None:
+    known = set(registered_behaviors(package))
+    missing = sorted(plan.behaviors() - known)
+    if missing:
+        where = ", ".join(f"{plan_file}:{n.line} node '{n.name}'" for n in
+                          plan.nodes.values() if n.behavior in missing)
+        raise LauncherError(f"behaviour(s) {missing} ({where}) are not registered in "
+                            f"{package}'s BehaviorLauncher.py (it knows {sorted(known)}); "
+                            "add them to its BEHAVIORS registry or fix behaviorName")
+
+
+class BiteNode:
+    """Wires the engine to the team channel, the knowledge base, services and processes."""
+
+    def __init__(self, settings: RobotSettings, plan: Plan) -> None:
+        self.settings = settings
+        self.plan = plan
+        config = EngineConfig(heartbeat_period=settings.heartbeat_period,
+                              retry_period=settings.retry_period,
+                              failure_timeout=settings.failure_timeout,
+                              max_restarts=settings.max_restarts)
+        self.engine = Engine(settings.robot, plan, settings.team, config)
+        self.queue: "queue.Queue[Tuple]" = queue.Queue()
+        self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
+        self.events_pub = rospy.Publisher("bite/events", Event, queue_size=1000)
+        self.status_pub = rospy.Publisher("bite/status", Status, queue_size=10, latch=True)
+        self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
+        self.inform_pub = rospy.Publisher("knowledge/inform", FactList, queue_size=1000)
+        self.changes_sub = rospy.Subscriber(
+            "knowledge/changes", FactList,
+            lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
+            queue_size=1000, tcp_nodelay=True)
+        auth = Authenticator(settings.key) if settings.key else None
+        if auth is None:
+            rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
+                          "messages are not authenticated")
+        self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
+                                   lambda m: self.queue.put(("msg", m)),
+                                   self.engine.counters, auth)
+        self.spawner = Spawner(settings.robot, settings.package, settings.grace,
+                               settings.behavior_output)
+        self.methods = MethodCaller(self.queue.put, settings.method_timeout)
+        self.halt: Optional[Halt] = None
+        self._halt_time = 0.0
+        self._last_status: Optional[tuple] = None
+        self._next_counters = 0.0
+        self._install_signal_handlers()
+
+    # ------------------------------------------------------------- running
+    def run(self) -> int:
+        self._wait_for_knowledge_base(10.0)
+        self._wait_for_listeners(int(param("wait_for_listeners", 0)), 15.0)
+        self._execute(self.engine.start(time.time()))
+        next_poll = 0.0
+        while not rospy.is_shutdown():
+            now = time.time()
+            deadline = self.engine.next_deadline() or now + POLL
+            wait = max(0.0, min(deadline, next_poll if self.spawner.pending() else
+                                now + 1.0) - now)
+            try:
+                item = self.queue.get(timeout=wait)
+            except queue.Empty:
+                item = None
+            if item is not None:
+                self._dispatch(item)
+            now = time.time()
+            if now >= next_poll:
+                next_poll = now + POLL
+                for ident, code in self.spawner.poll():
+                    self._execute(self.engine.on_behavior_exit(ident, code, now))
+            if now >= (self.engine.next_deadline() or now + 1.0):
+                self._execute(self.engine.on_tick(now))
+            if now >= self._next_counters:
+                self._next_counters = now + 1.0
+                self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
+                                                          self.engine.counters))
+            if self.halt is not None and (self.engine.peers_done() or
+                                          now - self._halt_time > LINGER):
+                break
+        self.spawner.shutdown()
+        self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
+                                                  self.engine.counters))
+        if self.halt is None:
+            return 1
+        return 0 if self.halt.ok else 1
+
+    def _wait_for_knowledge_base(self, timeout: float) -> None:
+        deadline = time.time() + timeout
+        while not rospy.is_shutdown() and time.time() < deadline:
+            if self.inform_pub.get_num_connections() > 0 and \
+                    self.changes_sub.get_num_connections() > 0:
+                return
+            time.sleep(0.01)
+        rospy.logwarn("bite: no knowledge base connected after %.0f s; start "
+                      "KnowledgeBase.py for robot %s", timeout, self.settings.robot)
+
+    def _wait_for_listeners(self, count: int, timeout: float) -> None:
+        """Hold the start until `count` nodes listen to bite/events (a recorder, a
+        monitor), so a recorded run contains its very first decision."""
+        deadline = time.time() + timeout
+        while count > 0 and not rospy.is_shutdown() and time.time() < deadline:
+            if self.events_pub.get_num_connections() >= count:
+                return
+            time.sleep(0.01)
+        if count > 0 and self.events_pub.get_num_connections() < count:
+            rospy.logwarn("bite: only %d of %d expected listeners on bite/events after "
+                          "%.0f s; starting anyway", self.events_pub.get_num_connections(),
+                          count, timeout)
+
+    def _dispatch(self, item: Tuple) -> None:
+        now = time.time()
+        kind = item[0]
+        if kind == "msg":
+            self._execute(self.engine.on_message(item[1], now))
+        elif kind == "facts":
+            for fact in item[1]:
+                self._execute(self.engine.on_fact(fact, now))
+        elif kind == "allocate":
+            _k, request, node, team, params = item
+            self._execute(self.engine.on_allocate_answer(request, node, team, params, now))
+        elif kind == "vote":
+            _k, request, node, params = item
+            self._execute(self.engine.on_vote_answer(request, node, params, now))
+        elif kind == "method_error":
+            self._execute(self.engine.on_method_error(item[1], item[2], now))
+
+    def _execute(self, actions: Sequence[object]) -> None:
+        for action in actions:
+            if isinstance(action, Send):
+                self.channel.send(action.msg)
+            elif isinstance(action, StartEntry):
+                self._start(action)
+            elif isinstance(action, StopEntry):
+                self.spawner.stop(action.entry)
+            elif isinstance(action, (CallAllocate, CallVote)):
+                self.methods.call(action)
+            elif isinstance(action, Inform):
+                self.inform_pub.publish(FactList(facts=[fact_to_ros(f)
+                                                        for f in action.facts]))
+            elif isinstance(action, EngineEvent):
+                self._publish_event(action)
+            elif isinstance(action, Halt):
+                self.halt = action
+                self._halt_time = time.time()
+        self._publish_status()
+
+    def _start(self, action: StartEntry) -> None:
+        try:
+            self.spawner.start(action.entry, action.behavior)
+        except Exception as error:  # noqa: BLE001 - roslaunch raises several kinds
+            rospy.logerr("bite: could not start %s: %s", action.entry.node, error)
+            self._execute(self.engine.on_behavior_exit(action.entry.ident, 127,
+                                                       time.time()))
+
+    def _publish_event(self, event: EngineEvent) -> None:
+        self.events_pub.publish(event_to_ros(self.settings.robot, event))
+        team = ",".join(event.team)
+        text = f"[{self.settings.robot}] {event.kind} {event.node}"
+        if event.kind in ("START", "STOP", "DECISION") and event.node:
+            text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
+        if event.detail and event.kind in ("FAILURE", "HALT", "STOP"):
+            text += f" ({event.detail})"
+        (rospy.logwarn if event.kind == "FAILURE" else rospy.loginfo)(text)
+
+    def _publish_status(self) -> None:
+        engine = self.engine
+        key = (engine.phase, tuple(e.ident for e in engine.stack),
+               tuple(sorted(engine.running)), engine.barrier.ident if engine.barrier else "",
+               engine.waiting_for(), tuple(sorted(engine.failed)))
+        if key == self._last_status:
+            return
+        self._last_status = key
+        self.status_pub.publish(Status(
+            stamp=rospy.Time.now(), robot=self.settings.robot, phase=engine.phase,
+            stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
+            barrier=key[3], waiting_for=list(key[4]), failed=list(key[5])))
+
+    # ------------------------------------------------------------- signals
+    def _install_signal_handlers(self) -> None:
+        """SIGINT/SIGTERM end the behaviour processes quickly, then chain to roslaunch's
+        and rospy's handlers (roslaunch's own shutdown would wait 15 s per process)."""
+        previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+        def handler(signum: int, frame: object) -> None:
+            self.spawner.shutdown()
+            chained = previous.get(signum)
+            if callable(chained):
+                chained(signum, frame)
+            rospy.signal_shutdown(f"signal {signum}")
+
+        for sig in previous:
+            signal.signal(sig, handler)
+

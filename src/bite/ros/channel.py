@@ -1,0 +1,70 @@
+"""The global team topic for one node: publish, and take in only acceptable messages."""
+from __future__ import annotations
+
+import threading
+from typing import Callable, Iterable, Optional, Set
+
+import rospy
+from bite.msg import TeamMessage
+
+from bite.auth import Authenticator
+from bite.messages import Counters, TeamMsg
+from bite.ros.convert import team_from_ros, team_to_ros
+from bite.validate import refusal
+
+
+class TeamChannel:
+    """Both nodes of a robot open one; each hands the accepted messages to its core."""
+
+    def __init__(self, robot: str, team: Iterable[str], topic: str,
+                 on_message: Callable[[TeamMsg], None], counters: Counters,
+                 auth: Optional[Authenticator] = None) -> None:
+        self.robot = robot
+        self.team = frozenset(team)
+        self.counters = counters
+        self.auth = auth
+        self._on_message = on_message
+        self._logged: Set[str] = set()
+        self._lock = threading.Lock()
+        self._pub = rospy.Publisher(topic, TeamMessage, queue_size=1000)
+        self._sub = rospy.Subscriber(topic, TeamMessage, self._receive, queue_size=1000,
+                                     tcp_nodelay=True)
+
+    def connected(self) -> int:
+        return self._pub.get_num_connections()
+
+    def send(self, msg: TeamMsg) -> None:
+        if self.auth is not None:
+            msg = self.auth.sign(msg)
+        self._pub.publish(team_to_ros(msg))
+
+    def _receive(self, ros_msg: TeamMessage) -> None:
+        try:
+            msg = team_from_ros(ros_msg)
+        except Exception:  # noqa: BLE001 - any undecodable message is counted, not fatal
+            self._refuse("malformed", "?")
+            return
+        if msg.sender == self.robot:
+            return
+        cause = refusal(msg, self.team)
+        if cause is None and self.auth is not None:
+            with self._lock:
+                cause = self.auth.check(msg)
+        if cause is not None:
+            self._refuse(cause, msg.sender)
+            return
+        try:
+            self._on_message(msg)
+        except Exception as error:  # noqa: BLE001 - a bad message must never kill a robot
+            self._refuse("handler_error", msg.sender)
+            rospy.logerr("bite: a %s message from %s could not be handled: %r", msg.kind,
+                         msg.sender, error)
+
+    def _refuse(self, cause: str, sender: str) -> None:
+        with self._lock:
+            self.counters.count(self.counters.dropped, cause)
+            first = cause not in self._logged
+            self._logged.add(cause)
+        if first:
+            rospy.logwarn("bite: ignoring team messages (%s), first from '%s'; further "
+                          "ones are only counted on bite/counters", cause, sender)

@@ -1,0 +1,53 @@
+"""Conversions between the core's dataclasses and the ROS messages of msg/."""
+from __future__ import annotations
+
+from typing import Iterable, List, Tuple
+
+import rospy
+from bite.msg import Event, Fact as FactMsg, StackEntry, TeamMessage
+
+from bite.knowledge import Fact
+from bite.messages import EngineEvent, Entry, TeamMsg
+
+
+def fact_to_ros(fact: Fact) -> FactMsg:
+    return FactMsg(key=fact.key, value=fact.value, origin=fact.origin, clock=fact.clock)
+
+
+def fact_from_ros(msg: FactMsg) -> Fact:
+    return Fact(int(msg.clock), msg.origin, msg.key, msg.value)
+
+
+def facts_from_ros(msgs: Iterable[FactMsg]) -> Tuple[Fact, ...]:
+    return tuple(fact_from_ros(m) for m in msgs)
+
+
+def team_to_ros(msg: TeamMsg) -> TeamMessage:
+    return TeamMessage(stamp=rospy.Time.from_sec(msg.stamp) if msg.stamp else rospy.Time(),
+                       sender=msg.sender, kind=msg.kind, counter=msg.counter,
+                       barrier=msg.barrier, team=list(msg.team), nodes=list(msg.nodes),
+                       facts=[fact_to_ros(f) for f in msg.facts],
+                       recipients=list(msg.recipients), seqs=list(msg.seqs),
+                       stack=list(msg.stack), tag=bytes(msg.tag))
+
+
+def team_from_ros(msg: TeamMessage) -> TeamMsg:
+    return TeamMsg(sender=msg.sender, kind=msg.kind, counter=int(msg.counter),
+                   barrier=msg.barrier, team=tuple(msg.team), nodes=tuple(msg.nodes),
+                   facts=facts_from_ros(msg.facts), recipients=tuple(msg.recipients),
+                   seqs=tuple(int(s) for s in msg.seqs), stack=tuple(msg.stack),
+                   stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
+
+
+def event_to_ros(robot: str, event: EngineEvent) -> Event:
+    return Event(stamp=rospy.Time.now(), robot=robot, kind=event.kind, node=event.node,
+                 behavior=event.behavior, team=list(event.team), params=event.params,
+                 entry=event.entry, detail=event.detail)
+
+
+def stack_to_ros(stack: Iterable[Entry], running: Iterable[str],
+                 behaviors: dict) -> List[StackEntry]:
+    live = set(running)
+    return [StackEntry(id=e.ident, node=e.node, behavior=behaviors.get(e.node, ""),
+                       team=list(e.team), params=e.params, running=e.ident in live)
+            for e in stack]

@@ -1,0 +1,125 @@
+"""The knowledge-base node of one robot (lines 21-25 of BITE-SPEC §2) on ROS.
+
+Serves the robot's behaviours (`knowledge/get`, `knowledge/update`, `knowledge/attach`,
+and the `knowledge/deliveries` stream for their onReceive), feeds the main node the
+condition facts it tests (`knowledge/changes`), takes the facts the main node collected at
+barriers (`knowledge/inform`) and its running entries (`bite/status`), and exchanges fact
+versions with teammates on the team channel. One lock serialises the core.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Optional, Sequence
+
+import rospy
+from bite.msg import Counters as CountersMsg, Delivery, FactList, Status
+from bite.srv import (Attach, AttachResponse, GetKnowledge, GetKnowledgeResponse, Update,
+                      UpdateResponse)
+
+from bite.auth import Authenticator
+from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge import make_policy
+from bite.messages import Send, TeamMsg
+from bite.plan import Plan
+from bite.ros.channel import TeamChannel
+from bite.ros.convert import fact_to_ros, facts_from_ros
+from bite.ros.counters import counters_to_ros
+from bite.ros.settings import RobotSettings
+from bite.stackinfo import StackItem
+
+LINGER = 3.0   # after the robot halted, keep answering NACKs this long
+
+
+class KnowledgeBaseNode:
+    def __init__(self, settings: RobotSettings, plan: Plan) -> None:
+        self.settings = settings
+        policy = make_policy(settings.fuse, settings.ranking)
+        self.kb = KnowledgeBase(settings.robot, plan, settings.team, policy, KbConfig())
+        self.lock = threading.RLock()
+        self.wake = threading.Event()
+        self.halted_at: Optional[float] = None
+        self.team_known = len(settings.team) > 1
+        self.deliveries_pub = rospy.Publisher("knowledge/deliveries", Delivery,
+                                              queue_size=10000, tcp_nodelay=True)
+        self.changes_pub = rospy.Publisher("knowledge/changes", FactList, queue_size=10000,
+                                           tcp_nodelay=True)
+        self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
+        auth = Authenticator(settings.key) if settings.key else None
+        self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
+                                   self._on_team, self.kb.counters, auth)
+        rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,
+                         tcp_nodelay=True)
+        rospy.Subscriber("bite/status", Status, self._on_status, queue_size=100)
+        rospy.Service("knowledge/get", GetKnowledge, self._get)
+        rospy.Service("knowledge/update", Update, self._update)
+        rospy.Service("knowledge/attach", Attach, self._attach)
+
+    # ------------------------------------------------------------ callbacks
+    def _on_team(self, msg: TeamMsg) -> None:
+        with self.lock:
+            self._execute(self.kb.on_message(msg, time.time()))
+
+    def _on_inform(self, msg: FactList) -> None:
+        with self.lock:
+            self._execute(self.kb.on_inform(facts_from_ros(msg.facts), time.time()))
+
+    def _on_status(self, msg: Status) -> None:
+        items = [StackItem(e.node, e.id, tuple(e.team), 0.0) for e in msg.stack if e.running]
+        with self.lock:
+            if not self.team_known and msg.stack:
+                # the root entry is run by the whole starting team
+                self.team_known = True
+                self.kb.set_team(msg.stack[0].team)
+                self.channel.team = frozenset(msg.stack[0].team)
+            self._execute(self.kb.on_local_stack(items, time.time()))
+            if msg.phase == "HALTED" and self.halted_at is None:
+                self.halted_at = time.time()
+        self.wake.set()
+
+    def _get(self, req: GetKnowledge) -> GetKnowledgeResponse:
+        with self.lock:
+            return GetKnowledgeResponse(value=self.kb.value(req.key))
+
+    def _update(self, req: Update) -> UpdateResponse:
+        if not req.key:
+            raise rospy.ServiceException("update needs a non-empty key")
+        with self.lock:
+            actions = self.kb.local_update(req.key, req.value, time.time())
+            clock = self.kb.store.clock
+            self._execute(actions)
+        return UpdateResponse(clock=clock)
+
+    def _attach(self, req: Attach) -> AttachResponse:
+        with self.lock:
+            return AttachResponse(facts=[fact_to_ros(f) for f in self.kb.attach(req.entry)])
+
+    # ------------------------------------------------------------ actions
+    def _execute(self, actions: Sequence[object]) -> None:
+        for action in actions:
+            if isinstance(action, Send):
+                self.channel.send(action.msg)
+            elif isinstance(action, Deliver):
+                self.deliveries_pub.publish(Delivery(entries=list(action.entries),
+                                                     fact=fact_to_ros(action.fact)))
+            elif isinstance(action, ToEngine):
+                self.changes_pub.publish(FactList(facts=[fact_to_ros(action.fact)]))
+        self.wake.set()
+
+    def run(self) -> int:
+        """Tick the core at its deadlines until the robot halted (plus a linger)."""
+        next_counters = 0.0
+        while not rospy.is_shutdown():
+            now = time.time()
+            with self.lock:
+                self._execute(self.kb.on_tick(now))
+                deadline = self.kb.next_deadline()
+            if now >= next_counters:
+                next_counters = now + 1.0
+                self.counters_pub.publish(counters_to_ros(self.settings.robot,
+                                                          "knowledge_base", self.kb.counters))
+            if self.halted_at is not None and now - self.halted_at > LINGER:
+                break
+            self.wake.clear()
+            self.wake.wait(timeout=max(0.005, min(deadline, next_counters) - time.time()))
+        return 0

@@ -1,0 +1,39 @@
+"""Start-up of the node entry scripts: settings, plan validation, one clear error."""
+from __future__ import annotations
+
+import sys
+from typing import Callable, List
+
+import rospy
+
+from bite.plan import PlanError, load_plan, package_plan_paths
+from bite.ros.settings import RobotSettings, SettingsError, read_settings
+
+
+def _fail(message: str, code: int) -> int:
+    """One clear message (stderr and rosout), and the exit code: never a traceback."""
+    print(message, file=sys.stderr, flush=True)
+    if rospy.core.is_initialized():
+        rospy.logfatal(message.splitlines()[0] if message else "failed")
+    return code
+
+
+def run_robot_node(argv: List[str], script: str, default_name: str, need_team: bool,
+                   build: Callable[[RobotSettings, object], object]) -> int:
+    rospy.init_node(default_name)
+    try:
+        settings = read_settings(rospy.myargv(argv)[1:], script, need_team)
+        plan_file, deps_file = package_plan_paths(settings.package_dir)
+        plan = load_plan(plan_file, deps_file)
+        node = build(settings, plan)
+    except SettingsError as error:
+        return _fail(str(error), 2)
+    except PlanError as error:
+        return _fail(f"{script}: the plan of package '{rospy.get_param('~package', '')}' "
+                     f"has errors; nothing was started:\n{error}", 1)
+    except Exception as error:  # noqa: BLE001 - the launcher check raises its own kind
+        from bite.ros.bite_node import LauncherError
+        if isinstance(error, LauncherError):
+            return _fail(f"{script}: {error}", 1)
+        raise
+    return int(node.run())

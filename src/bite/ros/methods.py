@@ -1,0 +1,60 @@
+"""ALLOCATE and VOTE as ROS services named in plan.xml, called without blocking the engine.
+
+Each call runs in its own thread and posts its answer back to the node's queue. A service
+that is not there is reported once, by its resolved name, while the call keeps waiting up
+to a deadline; then the engine gets an error instead of a silent hang.
+"""
+from __future__ import annotations
+
+import threading
+from typing import Callable, Dict, Tuple
+
+import rospy
+from bite.srv import Allocate, Vote
+
+from bite.messages import CallAllocate, CallVote
+
+
+class MethodCaller:
+    def __init__(self, post: Callable[[Tuple], None], timeout: float) -> None:
+        self._post = post
+        self._timeout = timeout
+        self._proxies: Dict[str, rospy.ServiceProxy] = {}
+        self._lock = threading.Lock()
+
+    def call(self, action: object) -> None:
+        threading.Thread(target=self._run, args=(action,), daemon=True).start()
+
+    def _proxy(self, name: str, srv_type: type) -> rospy.ServiceProxy:
+        with self._lock:
+            proxy = self._proxies.get(name)
+            if proxy is None:
+                proxy = rospy.ServiceProxy(name, srv_type)
+                self._proxies[name] = proxy
+            return proxy
+
+    def _run(self, action: object) -> None:
+        kind = "allocate" if isinstance(action, CallAllocate) else "vote"
+        srv_type = Allocate if isinstance(action, CallAllocate) else Vote
+        assert isinstance(action, (CallAllocate, CallVote))
+        name = rospy.resolve_name(action.method)
+        try:
+            try:
+                rospy.wait_for_service(name, timeout=1.0)
+            except rospy.ROSException:
+                rospy.logwarn("bite: waiting for the %s service %s (up to %.0f s); start "
+                              "Allocate.py/Vote.py or your own service node in this robot's "
+                              "namespace", kind, name, self._timeout)
+                rospy.wait_for_service(name, timeout=max(0.1, self._timeout - 1.0))
+            answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
+        except rospy.ROSInterruptException:
+            return
+        except (rospy.ROSException, rospy.ServiceException) as error:
+            self._post(("method_error", action.request,
+                        f"{kind} service {name} failed: {error}"))
+            return
+        if isinstance(action, CallAllocate):
+            self._post(("allocate", action.request, answer.node, tuple(answer.newTeam),
+                        answer.params))
+        else:
+            self._post(("vote", action.request, answer.node, answer.params))

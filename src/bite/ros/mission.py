@@ -1,0 +1,134 @@
+"""`bite_mission`: watches a team run, prints its decisions, records it, ends with it.
+
+The sample launch makes this node `required`, so the whole launch returns by itself once
+every robot halted (or the survivors halted after a failure). It prints a readable log of
+the team's decisions, owns the optional `rosbag record` (stopped with SIGINT so the bag is
+closed before the launch ends), and writes the verdict to `--result` when asked, because
+roslaunch's own exit code cannot carry it.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from typing import Dict, List, Optional, Set
+
+import rospy
+from bite.msg import Event, Status
+
+from bite.story import check_sample
+
+FAILED_MARK = "declared failed"
+STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
+
+
+class Mission:
+    def __init__(self, robots: List[str], quiet: bool) -> None:
+        self.robots = robots
+        self.quiet = quiet
+        self.events: List[Event] = []
+        self.halted: Dict[str, bool] = {}
+        self.failed: Set[str] = set()
+        self.gone: Set[str] = set()
+        self.seen: Set[str] = set()
+        self.lock = threading.Lock()
+        self.done = threading.Event()
+        self.start = time.time()
+
+    def on_event(self, msg: Event) -> None:
+        with self.lock:
+            self.events.append(msg)
+            if msg.kind == "HALT":
+                self.halted[msg.robot] = msg.detail == "plan finished"
+            elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
+                self.failed.add(msg.team[0])
+            if not self.quiet:
+                self._print(msg)
+            self._check_done()
+
+    def _check_done(self) -> None:
+        live = [r for r in self.robots if r not in self.failed and r not in self.gone]
+        if all(r in self.halted for r in live):
+            self.done.set()
+
+    def watch_nodes(self, status_subs: Dict[str, rospy.Subscriber]) -> None:
+        """A robot whose main node went away (or never came) without halting is gone."""
+        with self.lock:
+            for robot, sub in status_subs.items():
+                if robot in self.halted or robot in self.gone:
+                    continue
+                if sub.get_num_connections() > 0:
+                    self.seen.add(robot)
+                elif robot in self.seen or time.time() - self.start > STARTUP:
+                    self.gone.add(robot)
+                    print(f"{time.time() - self.start:7.2f}s {robot:>10}  gone     its BITE "
+                          "node ended without halting", flush=True)
+            self._check_done()
+
+    def _print(self, msg: Event) -> None:
+        at = time.time() - self.start
+        if msg.kind == "DECISION":
+            what = f"{msg.node} [{','.join(msg.team)}]" + (f" ({msg.params})" if msg.params
+                                                           else "")
+            if "no follower" in msg.detail or "no child" in msg.detail:
+                what = msg.detail.split(": ", 1)[-1]
+            print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
+        elif msg.kind in ("FAILURE", "HALT"):
+            print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="bite_mission")
+    parser.add_argument("--robots", type=int, default=0, help="robots robot1..robotN")
+    parser.add_argument("--team", default="", help="or the team, comma-separated")
+    parser.add_argument("--record", default="", help="record the run into this bag")
+    parser.add_argument("--result", default="", help="write OK/FAILED and problems here")
+    parser.add_argument("--sample", action="store_true",
+                        help="check the sample mission's story at the end")
+    parser.add_argument("--quiet", action="store_true")
+    args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
+    robots = [t for t in args.team.split(",") if t] or \
+        [f"robot{i}" for i in range(1, args.robots + 1)]
+    if not robots:
+        parser.error("give --robots N or --team a,b,c")
+    rospy.init_node("mission")
+    mission = Mission(robots, args.quiet)
+    subs = [rospy.Subscriber(f"/{r}/bite/events", Event, mission.on_event, queue_size=1000)
+            for r in robots]
+    recorder = None
+    if args.record:
+        topics = ["/bite/team"] + [f"/{r}/bite/{t}" for r in robots
+                                   for t in ("events", "status", "counters")]
+        os.makedirs(os.path.dirname(os.path.abspath(args.record)), exist_ok=True)
+        recorder = subprocess.Popen(["rosbag", "record", "-q", "-O", args.record] + topics,
+                                    stdout=subprocess.DEVNULL)
+    status_subs = {r: rospy.Subscriber(f"/{r}/bite/status", Status, lambda _m: None,
+                                       queue_size=1) for r in robots}
+    while not rospy.is_shutdown() and not mission.done.wait(0.2):
+        mission.watch_nodes(status_subs)
+    time.sleep(0.3)   # the last events and counters of the robots
+    if recorder is not None:
+        recorder.send_signal(signal.SIGINT)
+        recorder.wait(timeout=30)
+    del subs
+    with mission.lock:
+        ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots
+                                           if r not in mission.failed | mission.gone)
+        ok = ok and len(mission.gone) < len(robots)
+        problems = check_sample(mission.events, robots) if args.sample and ok and \
+            not mission.failed and not mission.gone else []
+    verdict = "OK" if ok and not problems else "FAILED"
+    print(f"mission {verdict}: {len(robots)} robots, {len(mission.failed)} failed, "
+          f"{len(mission.gone)} gone, "
+          f"{time.time() - mission.start:.1f} s" +
+          (f", bag {args.record}" if args.record else ""), flush=True)
+    for problem in problems:
+        print("  problem:", problem, flush=True)
+    if args.result:
+        with open(args.result, "w", encoding="utf-8") as handle:
+            handle.write("\n".join([verdict] + problems) + "\n")
+    return 0 if verdict == "OK" else 1

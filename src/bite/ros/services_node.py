@@ -1,0 +1,79 @@
+"""The standard allocation and vote services of one robot, from `bite.protocols`.
+
+Each robot serves them in its own namespace (`/robot1/allocate_half`), so BITE.py finds
+the method named in plan.xml next to it and the answer is for that robot. The node ends
+by itself a little after its robot halted, so a whole launch can end on its own.
+"""
+from __future__ import annotations
+
+import threading
+from typing import Callable, Dict, List
+
+import rospy
+from bite.msg import Status
+from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
+
+from bite import protocols
+
+LINGER = 3.0
+
+
+def _robot_name(argv: List[str]) -> str:
+    if argv:
+        return argv[0]
+    robot = rospy.get_param("~robot", "")
+    return str(robot) or rospy.get_namespace().strip("/").split("/")[-1]
+
+
+def _serve_until_halt() -> int:
+    halted = threading.Event()
+
+    def on_status(msg: Status) -> None:
+        if msg.phase == "HALTED":
+            halted.set()
+
+    rospy.Subscriber("bite/status", Status, on_status)
+    while not rospy.is_shutdown() and not halted.wait(0.5):
+        pass
+    if not rospy.is_shutdown():
+        rospy.sleep(LINGER)
+    return 0
+
+
+def serve_allocations(argv: List[str]) -> int:
+    rospy.init_node("allocate")
+    robot = _robot_name(rospy.myargv(argv)[1:])
+
+    def handler(fn: Callable) -> Callable[[Allocate], AllocateResponse]:
+        def handle(req: Allocate) -> AllocateResponse:
+            try:
+                got = fn(req.nodes, req.currentTeam, robot)
+            except protocols.ProtocolError as error:
+                raise rospy.ServiceException(str(error)) from None
+            return AllocateResponse(node=got.node, newTeam=list(got.team), params=got.params)
+        return handle
+
+    services: Dict[str, rospy.Service] = {
+        name: rospy.Service(name, Allocate, handler(fn))
+        for name, fn in protocols.ALLOCATE_METHODS.items()}
+    rospy.loginfo("bite: %s serves %s", robot, sorted(services))
+    return _serve_until_halt()
+
+
+def serve_votes(argv: List[str]) -> int:
+    rospy.init_node("vote")
+    robot = _robot_name(rospy.myargv(argv)[1:])
+
+    def handler(fn: Callable) -> Callable[[Vote], VoteResponse]:
+        def handle(req: Vote) -> VoteResponse:
+            try:
+                got = fn(req.nodes, req.currentTeam, robot)
+            except protocols.ProtocolError as error:
+                raise rospy.ServiceException(str(error)) from None
+            return VoteResponse(node=got.node, params=got.params)
+        return handle
+
+    services = {name: rospy.Service(name, Vote, handler(fn))
+                for name, fn in protocols.VOTE_METHODS.items()}
+    rospy.loginfo("bite: %s serves %s", robot, sorted(services))
+    return _serve_until_halt()

@@ -1,0 +1,103 @@
+"""Node settings: the original command-line arguments, else private parameters.
+
+`BITE.py <package> <robot> <m1,...,mN>` and `KnowledgeBase.py <package> <robot>` keep
+working as in the original; launch files may instead set `~package`, `~robot`, `~team`.
+Team-wide knobs are read from the private parameter, then `/bite/<name>`, then a default.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
+
+import rospkg
+import rospy
+
+from bite.auth import KeyFileError, load_key_file
+
+
+class SettingsError(Exception):
+    """A setting is missing or wrong; the message says what to do."""
+
+
+@dataclass(frozen=True)
+class RobotSettings:
+    package: str
+    package_dir: str
+    robot: str
+    team: Tuple[str, ...]
+    team_topic: str
+    heartbeat_period: float
+    retry_period: float
+    failure_timeout: float
+    grace: float
+    max_restarts: int
+    method_timeout: float
+    fuse: str
+    ranking: Tuple[str, ...]
+    key: Optional[bytes]
+    behavior_output: str
+
+
+def param(name: str, default: object) -> object:
+    """~name, else /bite/name, else the default."""
+    if rospy.has_param("~" + name):
+        return rospy.get_param("~" + name)
+    return rospy.get_param("/bite/" + name, default)
+
+
+def _team(text: object) -> Tuple[str, ...]:
+    if isinstance(text, (list, tuple)):
+        items = [str(t) for t in text]
+    else:
+        items = str(text).replace(" ", ",").split(",")
+    return tuple(sorted({t.strip() for t in items if t.strip()}))
+
+
+def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSettings:
+    args: List[str] = list(argv)
+    usage = (f"usage: {node} <package> <robot>" + (" <member1,...,memberN>" if need_team
+                                                   else " [<member1,...,memberN>]") +
+             " (or set the private parameters ~package, ~robot" +
+             (", ~team" if need_team else "") + ")")
+    package = args[0] if len(args) > 0 else str(param("package", ""))
+    robot = args[1] if len(args) > 1 else str(param("robot", ""))
+    team = _team(args[2]) if len(args) > 2 else _team(param("team", ""))
+    if not package or not robot:
+        raise SettingsError(usage)
+    if need_team and not team:
+        raise SettingsError(usage)
+    if need_team and robot not in team:
+        raise SettingsError(f"{node}: robot '{robot}' is not in the team {list(team)}; "
+                            "list every member, this robot included")
+    if not team:
+        team = (robot,)
+    try:
+        package_dir = rospkg.RosPack().get_path(package)
+    except rospkg.ResourceNotFound:
+        raise SettingsError(f"{node}: package '{package}' not found; source the workspace "
+                            "that contains it (source devel/setup.bash)") from None
+    key: Optional[bytes] = None
+    key_text = str(param("team_key", ""))
+    key_file = str(param("team_key_file", ""))
+    try:
+        if key_file:
+            key = load_key_file(os.path.expanduser(key_file))
+        elif key_text:
+            key = key_text.encode("utf-8")
+    except KeyFileError as error:
+        raise SettingsError(f"{node}: {error}") from None
+    return RobotSettings(
+        package=package, package_dir=package_dir, robot=robot, team=team,
+        team_topic=str(param("team_topic", "/bite/team")),
+        heartbeat_period=float(param("heartbeat_period", 0.2)),
+        retry_period=float(param("retry_period", 0.2)),
+        failure_timeout=float(param("failure_timeout", 2.0)),
+        grace=float(param("stop_grace", 2.0)),
+        max_restarts=int(param("max_restarts", 2)),
+        method_timeout=float(param("method_timeout", 30.0)),
+        fuse=str(param("fuse", "latest")),
+        ranking=tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",")
+                      if r),
+        key=key,
+        behavior_output=str(param("behavior_output", "log")))

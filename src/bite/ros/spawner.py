@@ -1,0 +1,133 @@
+"""Behaviour processes of one robot, each a ROS node started through ROSLaunch.
+
+Start = `roslaunch.scriptapi.ROSLaunch().launch(Node(...BehaviorLauncher.py...))` in the
+robot's namespace, named after node, params and entry so names never collide. Stop = the
+entry's id on the latched `bite/terminate` topic (the behaviour runs `onTerminate` and
+ends itself), then a bounded grace period, then SIGKILL: roslaunch's own stop() would wait
+15 s for a process that ignores SIGINT. A process that ends on its own is reported.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import signal
+import time
+from collections import deque
+from dataclasses import dataclass
+from typing import Deque, Dict, List, Tuple
+
+import roslaunch
+import rospy
+from std_msgs.msg import String
+
+from bite.messages import Entry
+
+
+@dataclass
+class _Running:
+    entry: Entry
+    process: object
+    stop_deadline: float = 0.0
+
+
+def node_name(entry: Entry) -> str:
+    """A valid, unique ROS node name for an entry: node, params, then the entry id."""
+    base = "_".join(p for p in (entry.node, entry.params.replace(",", "_")) if p)
+    base = re.sub(r"[^A-Za-z0-9_]", "_", base)
+    if not base or not base[0].isalpha():
+        base = "b_" + base
+    return f"{base}_{entry.ident[:8]}"
+
+
+class Spawner:
+    """Starts, stops and watches the behaviour processes of `robot`."""
+
+    def __init__(self, robot: str, package: str, grace: float, output: str = "log") -> None:
+        self.robot = robot
+        self.package = package
+        self.grace = grace
+        self.output = output
+        self._running: Dict[str, _Running] = {}
+        self._terminated: Deque[str] = deque(maxlen=64)
+        self._terminate_pub = rospy.Publisher("bite/terminate", String, queue_size=10,
+                                              latch=True)
+        self._launch = roslaunch.scriptapi.ROSLaunch()
+        self._launch.start()
+
+    def start(self, entry: Entry, behavior: str) -> None:
+        """Spawn BehaviorLauncher.py for the entry (a restart replaces an ended one)."""
+        old = self._running.pop(entry.ident, None)
+        if old is not None:
+            self._kill(old)
+        args = " ".join(shlex.quote(a) for a in (
+            self.robot, behavior, entry.params, "--entry", entry.ident,
+            "--team", ",".join(entry.team), "--node", entry.node))
+        node = roslaunch.core.Node(self.package, "BehaviorLauncher.py",
+                                   name=node_name(entry), namespace=f"/{self.robot}/",
+                                   args=args, output=self.output)
+        process = self._launch.launch(node)
+        self._running[entry.ident] = _Running(entry, process)
+
+    def stop(self, entry: Entry) -> None:
+        """Ask the entry's process to end; it is killed if still alive after the grace."""
+        running = self._running.get(entry.ident)
+        if running is None or running.stop_deadline:
+            return
+        running.stop_deadline = time.monotonic() + self.grace
+        self._terminated.append(entry.ident)
+        self._terminate_pub.publish(String(data=" ".join(self._terminated)))
+
+    def poll(self) -> List[Tuple[str, int]]:
+        """Processes that ended by themselves since the last poll: (entry id, exit code).
+        Also kills stopped processes whose grace period is over."""
+        ended = []
+        now = time.monotonic()
+        for ident, running in list(self._running.items()):
+            alive = running.process.is_alive()
+            if running.stop_deadline:
+                if not alive:
+                    del self._running[ident]
+                elif now >= running.stop_deadline:
+                    rospy.logwarn("bite: behaviour %s ignored the stop message for %.1f s; "
+                                  "killing it", running.entry.node, self.grace)
+                    self._kill(running)
+                    del self._running[ident]
+            elif not alive:
+                code = running.process.exit_code
+                ended.append((ident, -1 if code is None else int(code)))
+                del self._running[ident]
+        return ended
+
+    def pending(self) -> int:
+        """Processes still alive (running, or stopping within their grace period)."""
+        return len(self._running)
+
+    def shutdown(self) -> None:
+        """Stop every process: terminate message, grace period, then SIGKILL."""
+        for running in list(self._running.values()):
+            self.stop(running.entry)
+        deadline = time.monotonic() + self.grace
+        while self._running and time.monotonic() < deadline:
+            self.poll()
+            time.sleep(0.02)
+        for running in list(self._running.values()):
+            self._kill(running)
+        self._running.clear()
+        try:
+            self._launch.stop()
+        except Exception:  # noqa: BLE001 - shutting down; nothing left to save
+            pass
+
+    @staticmethod
+    def _kill(running: _Running) -> None:
+        pid = getattr(running.process, "pid", -1)
+        if isinstance(pid, int) and pid > 0 and running.process.is_alive():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        try:
+            running.process.stop()
+        except Exception:  # noqa: BLE001 - already dead
+            pass

@@ -1,0 +1,46 @@
+"""Which team-channel messages a node accepts: everything else is counted and ignored.
+
+The channel is a global topic, so anything can arrive on it: other teams, old versions,
+fuzzers. A message is taken only when its kind is known, its sender is a teammate and its
+fields are shaped as that kind needs and of bounded size; the cause of each refusal is
+counted, and the node never crashes on input.
+"""
+from __future__ import annotations
+
+from typing import Iterable, Optional
+
+from bite.messages import (ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
+                           TeamMsg)
+
+MAX_TEXT = 256
+MAX_ITEMS = 1024
+MAX_VALUE = 65536
+
+
+def refusal(msg: TeamMsg, team: Iterable[str]) -> Optional[str]:
+    """Why `msg` is refused (a short cause), or None when it is acceptable."""
+    if msg.kind not in ALL_KINDS:
+        return "unknown_kind"
+    if msg.sender not in set(team):
+        return "foreign_sender"
+    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients, *msg.stack]
+    if any(len(t) > MAX_TEXT for t in texts):
+        return "oversized"
+    if any(len(seq) > MAX_ITEMS for seq in (msg.team, msg.nodes, msg.recipients, msg.seqs,
+                                           msg.stack, msg.facts)):
+        return "oversized"
+    for fact in msg.facts:
+        if not fact.key or not fact.origin or len(fact.key) > MAX_TEXT or \
+                len(fact.origin) > MAX_TEXT or len(fact.value) > MAX_VALUE:
+            return "bad_fact"
+    if msg.kind in (READY, COMMIT) and (not msg.barrier or ":" not in msg.barrier):
+        return "missing_barrier"
+    if msg.kind == READY and msg.sender not in msg.team:
+        return "bad_fields"
+    if msg.kind in (FACT, NACK, DIGEST) and len(msg.recipients) != len(msg.seqs):
+        return "bad_fields"
+    if msg.kind == FACT and not msg.facts:
+        return "bad_fields"
+    if msg.kind == HEARTBEAT and msg.facts:
+        return "bad_fields"
+    return None

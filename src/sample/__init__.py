@@ -1,0 +1,19 @@
+"""The sample mission's behaviours (BITE-SPEC §5), race-free at any time scale.
+
+Each resets what a later condition test depends on before the update that leads to that
+test: MoveToDestination clears EnemyDestroyed before reporting; the AttackFromSide that
+destroys the enemy clears Attack and AllRobotsReachedDestination before EnemyDestroyed, and
+toggles OddNumberOfEnemiesDestroyed only if nobody toggled it this round. Random timings
+come from `/bite/seed`, so a seeded run repeats. `bite.simbehaviors` tells the same story
+on the simulator's clock.
+"""
+import random
+
+import rospy
+
+
+def rng(behavior) -> random.Random:
+    """A random source per robot, behaviour and entry, from the global /bite/seed."""
+    seed = rospy.get_param("/bite/seed", 0)
+    return random.Random(f"{seed}:{behavior.robotName}:{behavior.behaviorName}:"
+                         f"{behavior.entry}")
