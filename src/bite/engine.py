@@ -39,7 +39,8 @@ MONITORING = "MONITORING"
 HALTED = "HALTED"
 IDLE = "IDLE"
 
-Outcome = Tuple[Tuple[str, ...], Tuple[str, ...]]   # (members whose READY counted, C)
+# (members whose READY counted, C, the merged condition facts C was computed from)
+Outcome = Tuple[Tuple[str, ...], Tuple[str, ...], Tuple[Fact, ...]]
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,7 @@ class Engine:
         self.counters = Counters()
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
         self.halted_peers: Set[str] = set()
+        self.departed: Set[str] = set()     # halted, then went quiet: not a failure
         self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
         self._early: "OrderedDict[str, Dict[str, Tuple[Fact, ...]]]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
@@ -143,9 +145,8 @@ class Engine:
         if msg.kind == HEARTBEAT:
             self.peer_stacks[msg.sender] = tuple(msg.stack)
             if msg.nodes[:1] == (HALTED,):
+                # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
-                if self.barrier is not None:
-                    self._try_complete(self.barrier)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -187,7 +188,7 @@ class Engine:
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "next":
             return self._flush()
-        team, candidates = barrier.outcome or ((), ())
+        team, candidates, _facts = barrier.outcome or ((), (), ())
         if node not in candidates:
             return self._method_failed(
                 f"vote '{self.plan.node(barrier.subject.node).vote_method}' answered "
@@ -253,7 +254,7 @@ class Engine:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
         watch = [self._last_heard[m] + self.config.failure_timeout
                  for m in self.team if m != self.robot and m not in self.failed
-                 and m not in self.halted_peers]
+                 and m not in self.departed]
         return min([deadline] + watch)
 
     # ---------------------------------------------------------- the algorithm
@@ -348,7 +349,7 @@ class Engine:
     def _try_complete(self, barrier: _Barrier) -> None:
         if barrier.outcome is not None:
             return
-        if all(m in barrier.readies or m in self.failed or m in self.halted_peers
+        if all(m in barrier.readies or m in self.failed or m in self.departed
                for m in barrier.members):
             self._decide(barrier, self._outcome(barrier))
 
@@ -370,14 +371,20 @@ class Engine:
             options = self.plan.children.get(barrier.subject.node, ())
         else:
             options = self.plan.followers.get(barrier.subject.node, ())
-        return team, self._qualifying(
+        candidates = self._qualifying(
             options, lambda key: key in merged and merged[key].value == TRUE)
+        return team, candidates, tuple(merged[k] for k in sorted(merged))
 
     def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
         """The barrier completed: call the method on C, or handle an empty C."""
         barrier.outcome = outcome
         self._remember(self._completed, barrier.ident, outcome)
-        team, candidates = outcome
+        team, candidates, facts = outcome
+        # Hold what the decision was computed from: a member that decided by COMMIT
+        # must not act on an older belief than its teammates (INFORM of the barrier).
+        new = self.facts.fuse_all(facts)
+        if new:
+            self._out.append(Inform(tuple(new)))
         subject = self.plan.node(barrier.subject.node)
         if not candidates:
             self._no_candidates(barrier)
@@ -460,13 +467,14 @@ class Engine:
             return
         self._commit_sent[key] = self._now
         self._send(TeamMsg(sender=self.robot, kind=COMMIT, barrier=msg.barrier,
-                           team=outcome[0], nodes=outcome[1]))
+                           team=outcome[0], nodes=outcome[1], facts=outcome[2]))
 
     def _on_commit(self, msg: TeamMsg) -> None:
         if not msg.team or self.robot not in msg.team:
             self._drop("bad_commit")
             return
-        outcome: Outcome = (tuple(msg.team), tuple(msg.nodes))
+        facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
+        outcome: Outcome = (tuple(msg.team), tuple(msg.nodes), facts)
         barrier = self.barrier
         if barrier is not None and barrier.ident == msg.barrier:
             if barrier.outcome is None:
@@ -484,10 +492,13 @@ class Engine:
 
     def _detect_failures(self) -> None:
         for member in self.team:
-            if member == self.robot or member in self.failed or member in self.halted_peers:
+            if member == self.robot or member in self.failed or member in self.departed:
                 continue
             if self._now - self._last_heard.get(member, self._now) > \
                     self.config.failure_timeout:
+                if member in self.halted_peers:
+                    self.departed.add(member)
+                    continue
                 self.failed.add(member)
                 self._event("FAILURE", Entry("", "", (member,)),
                             f"robot '{member}' silent for more than "

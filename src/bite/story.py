@@ -62,15 +62,31 @@ def attack_rounds(events: Iterable[object], robot: str) -> int:
 
 
 def check_agreement(events: Iterable[object]) -> List[str]:
-    """At every barrier, the members of each chosen sub-team chose the same entry."""
-    decided: Dict[str, Dict[str, Triple]] = defaultdict(dict)
+    """At every barrier all deciders agree: a vote's outcome (a follower, or none) is the
+    same for every member; an allocation gives each chosen sub-team one entry, and "no
+    child qualifies" is unanimous."""
+    decided: Dict[str, Dict[str, object]] = defaultdict(dict)
     for e in events:
-        if e.kind == "DECISION" and e.detail and ":" in e.detail and e.node:
-            barrier = e.detail.split(" ", 1)[0]
-            decided[barrier][e.robot] = (e.node, tuple(e.team), e.params)
+        if e.kind != "DECISION" or not e.detail:
+            continue
+        parts = e.detail.split(":")
+        if len(parts) < 2:
+            continue
+        barrier = f"{parts[0]}:{parts[1].split(' ')[0]}"
+        none = "no follower" in e.detail or "no child" in e.detail
+        decided[barrier][e.robot] = "none" if none else (e.node, tuple(e.team), e.params)
     problems = []
     for barrier, by_robot in decided.items():
+        outcomes = set(by_robot.values())
+        if barrier.startswith("next:") and len(outcomes) > 1:
+            problems.append(f"vote {barrier}: members decided differently: {by_robot}")
+            continue
+        if "none" in outcomes and len(outcomes) > 1:
+            problems.append(f"allocation {barrier}: some found no child: {by_robot}")
+            continue
         for robot, triple in by_robot.items():
+            if triple == "none":
+                continue
             for member in triple[1]:
                 other = by_robot.get(member)
                 if other is not None and other != triple:

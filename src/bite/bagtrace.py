@@ -1,0 +1,88 @@
+"""A recorded run, read back with `rosbags` (pure Python; no ROS needed to read).
+
+Registers the message definitions stored in the bag itself, so bags of older or newer
+versions of our messages still read. Gives the events per robot (what `bite.story`
+checks), the status snapshots, the team-channel traffic and the per-node counters.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Tuple
+
+from rosbags.rosbag1 import Reader
+from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+
+
+@dataclass(frozen=True)
+class BagEvent:
+    stamp: float
+    robot: str
+    kind: str
+    node: str
+    behavior: str
+    team: Tuple[str, ...]
+    params: str
+    entry: str
+    detail: str
+
+
+@dataclass(frozen=True)
+class BagTeamMessage:
+    stamp: float
+    sender: str
+    kind: str
+    barrier: str
+    facts: Tuple[Tuple[str, str, str, int], ...]
+
+
+@dataclass
+class BagRun:
+    events: List[BagEvent] = field(default_factory=list)
+    team: List[BagTeamMessage] = field(default_factory=list)
+    counters: Dict[Tuple[str, str], Dict[str, Dict[str, int]]] = field(default_factory=dict)
+    statuses: List[Tuple[float, str, str, Tuple[str, ...]]] = field(default_factory=list)
+    start: float = 0.0
+    end: float = 0.0
+
+    def robots(self) -> List[str]:
+        return sorted({e.robot for e in self.events})
+
+
+def _stamp(value: object) -> float:
+    return float(getattr(value, "sec", 0)) + float(getattr(value, "nanosec", 0)) * 1e-9
+
+
+def read_bag(path: str) -> BagRun:
+    """Everything bite recorded in the bag at `path`, in time order."""
+    store = get_typestore(Stores.ROS1_NOETIC)
+    run = BagRun()
+    with Reader(path) as reader:
+        types: Dict[str, object] = {}
+        for conn in reader.connections:
+            types.update(get_types_from_msg(conn.msgdef.data, conn.msgtype))
+        store.register(types)
+        run.start = reader.start_time * 1e-9
+        run.end = reader.end_time * 1e-9
+        for conn, _time, raw in reader.messages():
+            msg = store.deserialize_ros1(raw, conn.msgtype)
+            kind = conn.msgtype.rsplit("/", 1)[-1]
+            if kind == "Event":
+                run.events.append(BagEvent(_stamp(msg.stamp), msg.robot, msg.kind, msg.node,
+                                           msg.behavior, tuple(msg.team), msg.params,
+                                           msg.entry, msg.detail))
+            elif kind == "TeamMessage":
+                run.team.append(BagTeamMessage(
+                    _stamp(msg.stamp), msg.sender, msg.kind, msg.barrier,
+                    tuple((f.key, f.value, f.origin, int(f.clock)) for f in msg.facts)))
+            elif kind == "Counters":
+                run.counters[(msg.robot, msg.node)] = {
+                    "sent": dict(zip(msg.sent_kinds, map(int, msg.sent))),
+                    "received": dict(zip(msg.received_kinds, map(int, msg.received))),
+                    "dropped": dict(zip(msg.dropped_causes, map(int, msg.dropped)))}
+            elif kind == "Status":
+                run.statuses.append((_stamp(msg.stamp), msg.robot, msg.phase,
+                                     tuple(f"{e.node}({e.params})" if e.params else e.node
+                                           for e in msg.stack)))
+    run.events.sort(key=lambda e: e.stamp)
+    run.team.sort(key=lambda m: m.stamp)
+    return run

@@ -1,0 +1,18 @@
+"""Small helpers shared by the unit tests."""
+import os
+import textwrap
+
+ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SAMPLE_PLAN = os.path.join(ROOT, "plan.xml")
+SAMPLE_DEPS = os.path.join(ROOT, "dependencies.xml")
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text).lstrip())
+    return str(path)
+
+
+def sample_plan():
+    from bite.plan import load_plan
+    return load_plan(SAMPLE_PLAN, SAMPLE_DEPS)

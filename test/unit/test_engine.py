@@ -1,0 +1,137 @@
+"""The engine stepped by hand: barriers, stops, halts and method errors."""
+from bite.engine import Engine, EngineConfig
+from bite.knowledge import Fact
+from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Send,
+                           StartEntry, StopEntry, TeamMsg)
+from helpers import sample_plan
+
+PLAN = sample_plan()
+TEAM = ("r1", "r2")
+
+
+def of(actions, kind):
+    return [a for a in actions if isinstance(a, kind)]
+
+
+def ready_of(actions):
+    return [a.msg for a in of(actions, Send) if a.msg.kind == READY]
+
+
+def started(engine, robot="r1"):
+    """r1's engine after the root expansion with r2 answering."""
+    out = engine.start(0.0)
+    mine = ready_of(out)[0]
+    peer = TeamMsg(sender="r2", kind=READY, barrier=mine.barrier, team=TEAM)
+    out = engine.on_message(peer, 0.01)
+    call = of(out, CallAllocate)[0]
+    assert call.method == "allocate_all" and call.nodes == ("move_to_destination",)
+    out = engine.on_allocate_answer(call.request, "move_to_destination", TEAM, "", 0.02)
+    return out
+
+
+def test_root_expansion_waits_for_the_team_then_starts_both_entries():
+    engine = Engine("r1", PLAN, TEAM)
+    out = engine.start(0.0)
+    assert not of(out, CallAllocate), "no allocation before r2 is at the barrier"
+    assert ready_of(out)[0].barrier.startswith("expand:")
+    out = started(Engine("r1", PLAN, TEAM))
+    assert [a.entry.node for a in of(out, StartEntry)] == ["initialize",
+                                                           "move_to_destination"]
+
+
+def test_a_ready_of_another_barrier_does_not_count():
+    engine = Engine("r1", PLAN, TEAM)
+    engine.start(0.0)
+    stray = TeamMsg(sender="r2", kind=READY, barrier="expand:0123456789ab", team=TEAM)
+    assert not of(engine.on_message(stray, 0.01), CallAllocate)
+    assert engine.waiting_for() == ("r2",)
+
+
+def test_termination_stops_popped_entries_at_once_then_votes():
+    engine = Engine("r1", PLAN, TEAM)
+    started(engine)
+    out = engine.on_fact(Fact(10, "r2", "AllRobotsReachedDestination", "True"), 1.0)
+    stops = [a.entry.node for a in of(out, StopEntry)]
+    assert stops == ["move_to_destination"], "only the terminated entry is stopped"
+    mine = ready_of(out)[0]
+    assert mine.barrier.startswith("next:")
+    assert any(f.key == "AllRobotsReachedDestination" for f in mine.facts), "INFORM"
+    out = engine.on_message(TeamMsg(sender="r2", kind=READY, barrier=mine.barrier,
+                                    team=TEAM), 1.1)
+    vote = of(out, CallVote)[0]
+    assert vote.nodes == ("patrol",) and vote.team == TEAM
+
+
+def test_a_late_member_gets_a_commit_and_adopts_it():
+    engine = Engine("r1", PLAN, TEAM)
+    started(engine)
+    first_barrier = "expand:" + engine.stack[0].ident
+    late = TeamMsg(sender="r2", kind=READY, barrier=first_barrier, team=TEAM)
+    commits = [a.msg for a in of(engine.on_message(late, 0.5), Send)
+               if a.msg.kind == COMMIT]
+    assert commits and commits[0].nodes == ("move_to_destination",)
+    other = Engine("r2", PLAN, TEAM)
+    other.start(0.0)
+    out = other.on_message(commits[0], 0.6)
+    assert of(out, CallAllocate), "r2 decides from r1's COMMIT"
+
+
+def test_no_follower_and_empty_stack_halts_and_stops_everything():
+    engine = Engine("r1", PLAN, ("r1",))
+    out = engine.start(0.0)
+    call = of(out, CallAllocate)[0]
+    engine.on_allocate_answer(call.request, "move_to_destination", ("r1",), "", 0.1)
+    engine.on_fact(Fact(3, "r1", "AllRobotsReachedDestination", "True"), 0.2)
+    out = engine.on_fact(Fact(4, "r1", "Attack", "True"), 0.3)
+    vote = of(out, CallVote)[0]
+    out = engine.on_vote_answer(vote.request, "attack", "", 0.4)
+    call = of(out, CallAllocate)[0]
+    out = engine.on_allocate_answer(call.request, "attack_from_side", ("r1",), "left", 0.5)
+    assert {a.entry.node for a in of(out, StartEntry)} == {"attack", "attack_from_side"}
+    out = engine.on_fact(Fact(9, "r1", "EnemyDestroyed", "True"), 0.6)
+    assert of(out, Halt) == [Halt(True, "plan finished")]
+    assert {a.entry.node for a in of(out, StopEntry)} == {"attack", "attack_from_side"}
+    assert engine.running == {}
+
+
+def test_a_bad_allocation_answer_halts_with_an_error():
+    engine = Engine("r1", PLAN, ("r1",))
+    call = of(engine.start(0.0), CallAllocate)[0]
+    out = engine.on_allocate_answer(call.request, "patrol", ("r1",), "", 0.1)
+    halts = of(out, Halt)
+    assert halts and not halts[0].ok and "not one of" in halts[0].reason
+
+
+def test_a_missing_service_is_an_error_not_a_hang():
+    engine = Engine("r1", PLAN, ("r1",))
+    call = of(engine.start(0.0), CallAllocate)[0]
+    out = engine.on_method_error(call.request, "allocate service /r1/allocate_all failed", 1)
+    assert not of(out, Halt)[0].ok
+
+
+def test_a_crashing_behaviour_is_restarted_then_given_up():
+    engine = Engine("r1", PLAN, ("r1",), EngineConfig(max_restarts=1))
+    call = of(engine.start(0.0), CallAllocate)[0]
+    engine.on_allocate_answer(call.request, "move_to_destination", ("r1",), "", 0.1)
+    ident = engine.stack[-1].ident
+    first = engine.on_behavior_exit(ident, 1, 1.0)
+    assert of(first, StartEntry) and "restart 1 of 1" in of(first, EngineEvent)[0].detail
+    second = engine.on_behavior_exit(ident, 1, 2.0)
+    assert not of(second, StartEntry) and "gave up" in of(second, EngineEvent)[0].detail
+
+
+def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
+    config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
+    engine = Engine("r1", PLAN, TEAM, config)
+    engine.start(0.0)
+    out = engine.on_tick(2.5)
+    failures = [a for a in of(out, EngineEvent) if a.kind == "FAILURE"]
+    assert failures and "r2" in failures[0].detail
+    assert of(out, CallAllocate), "the barrier completes with the survivor"
+
+
+def test_foreign_senders_are_counted_and_ignored():
+    engine = Engine("r1", PLAN, TEAM)
+    engine.start(0.0)
+    assert engine.on_message(TeamMsg(sender="mallory", kind=READY, barrier="x:y"), 0.1) == []
+    assert engine.counters.dropped == {"foreign_sender": 1}

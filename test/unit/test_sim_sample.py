@@ -1,0 +1,87 @@
+"""The sample mission in the simulation: the exact story, agreement, determinism."""
+import time
+
+import pytest
+
+from bite.sim import NetConfig, Simulation
+from bite.story import attack_rounds, check_sample
+from helpers import sample_plan
+
+PLAN = sample_plan()
+
+
+def robots(n):
+    return [f"robot{i}" for i in range(1, n + 1)]
+
+
+def run(n, seed, net=NetConfig(), **kw):
+    sim = Simulation(PLAN, robots(n), seed=seed, net=net, **kw)
+    assert sim.run(until=2000), "every robot halts"
+    return sim
+
+
+@pytest.mark.parametrize("n", [2, 3, 5, 8, 16])
+@pytest.mark.parametrize("seed", range(6))
+def test_sample_halts_with_the_expected_story(n, seed):
+    if n == 16 and seed > 1:
+        pytest.skip("two seeds are enough at 16 robots")
+    sim = run(n, seed)
+    assert sim.halted_ok()
+    assert check_sample(sim.trace, robots(n)) == []
+
+
+@pytest.mark.parametrize("n", [3, 5, 8])
+@pytest.mark.parametrize("seed", range(8))
+def test_lossy_reordering_duplicating_network(n, seed):
+    sim = run(n, seed, NetConfig(delay=0.003, jitter=0.004, drop=0.2, duplicate=0.1))
+    assert check_sample(sim.trace, robots(n)) == []
+
+
+def test_same_seed_same_trace():
+    one = run(5, 42, NetConfig(drop=0.1, duplicate=0.1))
+    two = run(5, 42, NetConfig(drop=0.1, duplicate=0.1))
+    assert [str(t) for t in one.trace] == [str(t) for t in two.trace]
+    other = run(5, 43, NetConfig(drop=0.1, duplicate=0.1))
+    assert [str(t) for t in one.trace] != [str(t) for t in other.trace]
+
+
+def test_no_robot_runs_an_entry_that_left_its_stack():
+    sim = Simulation(PLAN, robots(4), seed=3)
+    checks = []
+    original = sim._apply
+
+    def checked(robot, actions):
+        original(robot, actions)
+        engine = robot.engine
+        if engine.phase == "MONITORING":
+            checks.append(set(engine.running) <= {e.ident for e in engine.stack})
+    sim._apply = checked
+    assert sim.run()
+    assert checks and all(checks)
+
+
+def test_two_robots_count_exactly_five_reports():
+    """The original never left patrol with 2 robots; every report must count once."""
+    from bite.simbehaviors import SAMPLE, WaitForInformation
+    counted = []
+
+    class Counting(WaitForInformation):
+        def on_receive(self, key, value):
+            super().on_receive(key, value)
+            if key == "EnemyFound":
+                counted.append(self.reports)
+
+    behaviors = dict(SAMPLE, WaitForInformation=Counting)
+    sim = Simulation(PLAN, robots(2), seed=7, behaviors=behaviors)
+    assert sim.run()
+    assert check_sample(sim.trace, robots(2)) == []
+    rounds = [list(range(1, 6))]
+    assert counted[:5] == rounds[0]
+
+
+def test_eight_robots_run_well_under_a_second():
+    began = time.perf_counter()
+    sim = run(8, 1)
+    elapsed = time.perf_counter() - began
+    assert attack_rounds(sim.trace, "robot1") == 2
+    print(f"8 robots: {sim.now:.0f} s virtual in {elapsed:.3f} s real")

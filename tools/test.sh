@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# `make test`: the unit tests (pytest, pure core and simulation) and every rostest file,
+# then one closing line `N passed, N failed` covering both; non-zero exit on any failure.
+set -uo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck disable=SC1091
+source "$ROOT/tools/env.sh"
+OUT="$ROOT/.build/test-results"
+rm -rf "$OUT" && mkdir -p "$OUT"
+passed=0
+failed=0
+
+# 1. Unit tests.
+python3 -m pytest -q -p no:cacheprovider "$ROOT/test/unit" --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
+counts="$(python3 - "$OUT/unit.xml" <<'PY'
+import sys, xml.etree.ElementTree as ET
+try:
+    root = ET.parse(sys.argv[1]).getroot()
+except Exception:
+    print("0 1"); sys.exit()
+suites = [root] if root.tag == "testsuite" else root.findall("testsuite")
+tests = sum(int(s.get("tests", 0)) for s in suites)
+bad = sum(int(s.get("failures", 0)) + int(s.get("errors", 0)) for s in suites)
+skipped = sum(int(s.get("skipped", 0)) for s in suites)
+print(tests - bad - skipped, bad if tests else 1)
+PY
+)"
+passed=$((passed + ${counts% *}))
+failed=$((failed + ${counts#* }))
+
+# 2. rostest files, each with its own master (rostest starts one on a free port).
+for test in "$ROOT"/test/rostest/*.test; do
+  [ -n "${ROSTEST_ONLY:-}" ] && [[ "$(basename "$test")" != ${ROSTEST_ONLY} ]] && continue
+  name="$(basename "$test" .test)"
+  log="$OUT/rostest-$name.log"
+  echo "rostest $name ..."
+  rostest --text bite "$(basename "$test")" >"$log" 2>&1
+  code=$?
+  tests="$(grep -m1 -oP '^ \* TESTS: \K[0-9]+' "$log" || echo 0)"
+  errors="$(grep -m1 -oP '^ \* ERRORS: \K[0-9]+' "$log" || echo 0)"
+  failures="$(grep -m1 -oP '^ \* FAILURES: \K[0-9]+' "$log" || echo 0)"
+  bad=$((errors + failures))
+  if [ "$code" != 0 ] && [ "$bad" = 0 ]; then bad=1; fi
+  if [ "$tests" = 0 ] && [ "$bad" = 0 ]; then bad=1; fi
+  good=$((tests - errors - failures)); [ "$good" -lt 0 ] && good=0
+  passed=$((passed + good))
+  failed=$((failed + bad))
+  if [ "$bad" != 0 ]; then
+    echo "rostest $name FAILED (log: $log)"
+    grep -E "FAIL|Error|error:|AssertionError|problem" "$log" | head -20
+  else
+    echo "rostest $name: $tests passed"
+  fi
+done
+
+echo "$passed passed, $failed failed"
+[ "$failed" = 0 ]
