@@ -6,39 +6,49 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 catkin_python_setup()
 
 add_message_files(FILES
-  Fact.msg
-  TeamMessage.msg
-  Event.msg
-  StackEntry.msg
-  Status.msg
   Counters.msg
   Delivery.msg
+  Event.msg
+  Fact.msg
   FactList.msg
+  StackEntry.msg
+  Status.msg
+  TeamMessage.msg
 )
 add_service_files(FILES
   Allocate.srv
-  Vote.srv
-  GetKnowledge.srv
   Attach.srv
+  GetKnowledge.srv
   Update.srv
+  Vote.srv
 )
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
+# The tool names contain the project name (rosrun bite bite_check), which is not a
+# literal project name.
+#catkin_lint: ignore_once literal_project_name
 catkin_install_python(PROGRAMS
-  src/BITE.py
-  src/KnowledgeBase.py
-  src/BehaviorLauncher.py
-  src/Allocate.py
-  src/Vote.py
   scripts/bite_check
-  scripts/bite_sim
   scripts/bite_mission
+  scripts/bite_sim
+  src/Allocate.py
+  src/BITE.py
+  src/BehaviorLauncher.py
+  src/KnowledgeBase.py
+  src/Vote.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(FILES plan.xml dependencies.xml
+# The behaviours' own modules, next to the installed launcher, which imports them.
+install(FILES src/BehaviorBase.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY src/sample
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(FILES dependencies.xml plan.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 install(DIRECTORY launch
@@ -47,4 +57,5 @@ install(DIRECTORY launch
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  add_rostest(test/rostest/sample_3.test)
 endif()

@@ -4,16 +4,16 @@ SHELL := /bin/bash
 .PHONY: build demo test bench lint
 
 build:
-	@tools/setup.sh
+	@bash tools/setup.sh
 
 demo: build
-	@tools/demo.sh
+	@bash tools/demo.sh
 
 test: build
-	@tools/test.sh
+	@bash tools/test.sh
 
 bench: build
-	@tools/bench.sh
+	@bash tools/bench.sh
 
 lint: build
-	@source tools/env.sh && catkin_lint --strict -W2 .
+	@source tools/env.sh && catkin_lint --strict -W2 .build/ws/src/bite
