@@ -6,9 +6,9 @@ from bite.ros.main import run_robot_node
 
 
 def build(settings, plan):
-    from bite.plan import package_plan_paths
     from bite.ros.bite_node import BiteNode, check_registry
-    check_registry(plan, settings.package, package_plan_paths(settings.package_dir)[0])
+    from bite.ros.settings import plan_paths
+    check_registry(plan, settings.package, plan_paths(settings)[0])
     return BiteNode(settings, plan)
 
 

@@ -25,6 +25,7 @@ BEHAVIORS = {
     # Used by the failure tests: a behaviour that crashes, one that ignores stop messages.
     "Crash": "sample.faulty:Crash",
     "Stubborn": "sample.faulty:Stubborn",
+    "Finish": "sample.faulty:Finish",
 }
 
 if __name__ == "__main__":

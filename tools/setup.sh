@@ -55,9 +55,20 @@ if ! "$VENV/bin/python3" -c "import rosbags" 2>/dev/null; then
   "$VENV/bin/pip" install -q --disable-pip-version-check 'rosbags>=0.9'
 fi
 
-# 3. The catkin workspace; rebuilt when the build inputs changed.
-mkdir -p "$WS/src"
-[ -L "$WS/src/bite" ] || ln -sfn "$ROOT" "$WS/src/bite"
+# 3. The catkin workspace; rebuilt when the build inputs changed. The package folder holds
+#    one link per top-level entry of the repository, never one link to the repository
+#    itself: that would put .build inside the package and send `rosrun` (find -L) in a loop.
+PKG="$WS/src/bite"
+[ -L "$PKG" ] && rm -f "$PKG"
+mkdir -p "$PKG"
+for entry in "$ROOT"/* "$ROOT"/.ci; do
+  [ -e "$entry" ] || continue
+  name="$(basename "$entry")"
+  [ -L "$PKG/$name" ] || ln -sfn "$entry" "$PKG/$name"
+done
+for link in "$PKG"/*; do
+  [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
+done
 STAMP="$WS/.built"
 newest="$(find "$ROOT/CMakeLists.txt" "$ROOT/package.xml" "$ROOT/setup.py" "$ROOT/msg" \
   "$ROOT/srv" "$ROOT/src" "$ROOT/scripts" -newer "$STAMP" -print -quit 2>/dev/null || true)"

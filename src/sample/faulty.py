@@ -21,3 +21,11 @@ class Stubborn(BehaviorBase):
     def onTerminate(self):
         while True:
             time.sleep(0.05)
+
+
+class Finish(BehaviorBase):
+    """Sets Done after a few plan seconds: ends the failure-test plans."""
+
+    def run(self):
+        if self.sleep(float(self.params[0]) if self.params else 3.0):
+            self.update("Done", "True")

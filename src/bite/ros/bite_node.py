@@ -124,14 +124,21 @@ class BiteNode:
                 next_poll = now + POLL
                 for ident, code in self.spawner.poll():
                     self._execute(self.engine.on_behavior_exit(ident, code, now))
+                while self.spawner.killed:
+                    entry = self.spawner.killed.pop(0)
+                    self._publish_event(EngineEvent(
+                        "FAILURE", entry.node, self.behaviors.get(entry.node, ""), entry.team,
+                        entry.params, entry.ident,
+                        f"behaviour ignored the stop message for {self.settings.grace:g} s; "
+                        "its process was killed"))
             if now >= (self.engine.next_deadline() or now + 1.0):
                 self._execute(self.engine.on_tick(now))
             if now >= self._next_counters:
                 self._next_counters = now + 1.0
                 self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
                                                           self.engine.counters))
-            if self.halt is not None and (self.engine.peers_done() or
-                                          now - self._halt_time > LINGER):
+            if self.halt is not None and self.spawner.pending() == 0 and \
+                    (self.engine.peers_done() or now - self._halt_time > LINGER):
                 break
         self.spawner.shutdown()
         self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",

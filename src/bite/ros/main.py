@@ -6,8 +6,8 @@ from typing import Callable, List
 
 import rospy
 
-from bite.plan import PlanError, load_plan, package_plan_paths
-from bite.ros.settings import RobotSettings, SettingsError, read_settings
+from bite.plan import PlanError, load_plan
+from bite.ros.settings import RobotSettings, SettingsError, plan_paths, read_settings
 
 
 def _fail(message: str, code: int) -> int:
@@ -23,14 +23,13 @@ def run_robot_node(argv: List[str], script: str, default_name: str, need_team: b
     rospy.init_node(default_name)
     try:
         settings = read_settings(rospy.myargv(argv)[1:], script, need_team)
-        plan_file, deps_file = package_plan_paths(settings.package_dir)
+        plan_file, deps_file = plan_paths(settings)
         plan = load_plan(plan_file, deps_file)
         node = build(settings, plan)
     except SettingsError as error:
         return _fail(str(error), 2)
     except PlanError as error:
-        return _fail(f"{script}: the plan of package '{rospy.get_param('~package', '')}' "
-                     f"has errors; nothing was started:\n{error}", 1)
+        return _fail(f"{script}: the plan has errors; nothing was started:\n{error}", 1)
     except Exception as error:  # noqa: BLE001 - the launcher check raises its own kind
         from bite.ros.bite_node import LauncherError
         if isinstance(error, LauncherError):

@@ -14,6 +14,7 @@ import rospkg
 import rospy
 
 from bite.auth import KeyFileError, load_key_file
+from bite.plan import package_plan_paths
 
 
 class SettingsError(Exception):
@@ -37,6 +38,8 @@ class RobotSettings:
     ranking: Tuple[str, ...]
     key: Optional[bytes]
     behavior_output: str
+    plan_file: str
+    dependencies_file: str
 
 
 def param(name: str, default: object) -> object:
@@ -100,4 +103,14 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         ranking=tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",")
                       if r),
         key=key,
-        behavior_output=str(param("behavior_output", "log")))
+        behavior_output=str(param("behavior_output", "log")),
+        plan_file=str(param("plan_file", "")),
+        dependencies_file=str(param("dependencies_file", "")))
+
+
+def plan_paths(settings: RobotSettings) -> Tuple[str, Optional[str]]:
+    """plan.xml and dependencies.xml: the package's, unless ~plan_file names others."""
+    if settings.plan_file:
+        return settings.plan_file, settings.dependencies_file or None
+    plan, deps = package_plan_paths(settings.package_dir)
+    return plan, settings.dependencies_file or deps

@@ -49,6 +49,7 @@ class Spawner:
         self.grace = grace
         self.output = output
         self._running: Dict[str, _Running] = {}
+        self.killed: List[Entry] = []     # stopped entries killed after the grace period
         self._terminated: Deque[str] = deque(maxlen=64)
         self._terminate_pub = rospy.Publisher("bite/terminate", String, queue_size=10,
                                               latch=True)
@@ -80,7 +81,7 @@ class Spawner:
 
     def poll(self) -> List[Tuple[str, int]]:
         """Processes that ended by themselves since the last poll: (entry id, exit code).
-        Also kills stopped processes whose grace period is over."""
+        Also kills stopped processes whose grace period is over (see `killed`)."""
         ended = []
         now = time.monotonic()
         for ident, running in list(self._running.items()):
@@ -93,6 +94,7 @@ class Spawner:
                                   "killing it", running.entry.node, self.grace)
                     self._kill(running)
                     del self._running[ident]
+                    self.killed.append(running.entry)
             elif not alive:
                 code = running.process.exit_code
                 ended.append((ident, -1 if code is None else int(code)))

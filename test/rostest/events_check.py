@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""rostest node for the failure scenarios: watches the robots' events until they halt.
+
+--expect crash     each robot reports the crashing behaviour restarted, then given up
+--expect stubborn  each robot reports the stubborn process killed after the grace period
+Both: every robot halts normally and no behaviour process of the run is left.
+"""
+import argparse
+import subprocess
+import sys
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from bite.msg import Event
+
+ARGS = argparse.Namespace()
+
+
+def leftovers(run_id):
+    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
+    return [l for l in out.splitlines() if run_id in l and "BehaviorLauncher.py" in l]
+
+
+class EventsCheck(unittest.TestCase):
+    def test_events(self):
+        robots = ARGS.robots.split(",")
+        events, lock, halted = [], threading.Lock(), threading.Event()
+
+        def finished(robot):
+            mine = [e for e in events if e.robot == robot]
+            if ARGS.expect == "stubborn" and not any("killed" in e.detail for e in mine):
+                return False
+            return any(e.kind == "HALT" for e in mine)
+
+        def on_event(msg):
+            with lock:
+                events.append(msg)
+                if all(finished(r) for r in robots):
+                    halted.set()
+        subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event) for r in robots]
+        self.assertTrue(halted.wait(ARGS.timeout), "every robot halts (and reports its kill)")
+        time.sleep(0.5)
+        for robot in robots:
+            mine = [e for e in events if e.robot == robot]
+            halt = [e for e in mine if e.kind == "HALT"]
+            self.assertEqual(halt[0].detail, "plan finished", f"{robot} halted normally")
+            failures = [e.detail for e in mine if e.kind == "FAILURE"]
+            if ARGS.expect == "crash":
+                self.assertEqual(len([f for f in failures if "crashed" in f]), 3, failures)
+                self.assertTrue(any("restart 1 of 2" in f for f in failures), failures)
+                self.assertTrue(any("restart 2 of 2" in f for f in failures), failures)
+                self.assertTrue(any("gave up after 2 restarts" in f for f in failures),
+                                failures)
+            elif ARGS.expect == "stubborn":
+                killed = [e for e in mine if e.kind == "FAILURE" and "killed" in e.detail]
+                self.assertEqual([e.node for e in killed], ["stubborn"], failures)
+                stop = [e for e in mine if e.kind == "STOP" and e.node == "stubborn"][0]
+                waited = killed[0].stamp.to_sec() - stop.stamp.to_sec()
+                self.assertGreaterEqual(waited, ARGS.grace - 0.05,
+                                        "killed only after the grace period")
+        run_id = rospy.get_param("/run_id")
+        deadline = time.time() + 10
+        while leftovers(run_id) and time.time() < deadline:
+            time.sleep(0.2)
+        self.assertEqual(leftovers(run_id), [], "no behaviour process is left")
+        del subs
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--robots", required=True)
+    parser.add_argument("--expect", choices=["crash", "stubborn"], required=True)
+    parser.add_argument("--grace", type=float, default=1.0)
+    parser.add_argument("--timeout", type=float, default=120)
+    ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
+    rospy.init_node("events_check")
+    rostest.rosrun("bite", "events_check", EventsCheck, sys.argv[:1])

@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""rostest node: BITE.py refuses bad input with one clear message and a non-zero exit.
+
+Runs BITE.py as a user would (with the test's master): a plan naming an unregistered
+behaviour, a plan with three mistakes, and a missing team argument.
+"""
+import os
+import subprocess
+import sys
+import unittest
+
+import rospkg
+import rostest
+
+PLANS = os.path.join(rospkg.RosPack().get_path("bite"), "test", "plans")
+
+
+def bite(*args):
+    return subprocess.run(["rosrun", "bite", "BITE.py", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+class StartupCheck(unittest.TestCase):
+    def test_unregistered_behaviour(self):
+        done = bite("bite", "robot1", "robot1,robot2",
+                    f"_plan_file:={PLANS}/unknown_behavior.xml", "__name:=bite_unknown")
+        self.assertNotEqual(done.returncode, 0)
+        self.assertNotIn("Traceback", done.stderr)
+        self.assertIn("'Teleport'", done.stderr)
+        self.assertIn("not registered", done.stderr)
+        self.assertIn("unknown_behavior.xml:", done.stderr)
+
+    def test_plan_with_three_mistakes(self):
+        done = bite("bite", "robot1", "robot1", f"_plan_file:={PLANS}/three_mistakes.xml",
+                    "__name:=bite_bad_plan")
+        self.assertEqual(done.returncode, 1)
+        self.assertNotIn("Traceback", done.stderr)
+        lines = [l for l in done.stderr.splitlines() if "three_mistakes.xml:" in l]
+        self.assertEqual(len(lines), 3, done.stderr)
+
+    def test_missing_team(self):
+        done = bite("bite", "robot1", "__name:=bite_no_team")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("usage: BITE.py <package> <robot> <member1,...,memberN>", done.stderr)
+        self.assertNotIn("Traceback", done.stderr)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("bite", "startup_check", StartupCheck, sys.argv[:1])
