@@ -31,7 +31,7 @@ from bite.messages import (COMMIT, ENGINE_KINDS, HEARTBEAT, READY, CallAllocate,
                            Counters, EngineEvent, Entry, Halt, Inform, Send, StartEntry,
                            StopEntry, TeamMsg)
 from bite.plan import Plan
-from bite.stackinfo import StackItem
+from bite.stackinfo import StackItem, parse_stack
 
 EXPANDING = "EXPANDING"
 VOTING = "VOTING"
@@ -99,6 +99,8 @@ class Engine:
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
+        self._pending_repairs: Set[str] = set()
+        self._repaired: Set[Tuple[str, str]] = set()
         self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
         self._early: "OrderedDict[str, Dict[str, Tuple[Fact, ...]]]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
@@ -284,7 +286,10 @@ class Engine:
         self.barrier = None
         self.phase = MONITORING
         self._heartbeat()
-        self._check_termination()
+        if self._check_termination():
+            return
+        while self._pending_repairs and self.phase == MONITORING:
+            self._judge_repair(self._pending_repairs.pop())
 
     def _react(self) -> None:
         """A condition fact changed: termination first, then a pending barrier."""
@@ -453,6 +458,8 @@ class Engine:
                 early = {}
                 self._remember(self._early, msg.barrier, early)
             early.setdefault(msg.sender, facts)
+            if self._repair_from_ready(msg.barrier):
+                return
         if new:
             self._react()
         if self.barrier is not None:
@@ -507,8 +514,71 @@ class Engine:
         if self.barrier is not None:
             self._try_complete(self.barrier)
 
+    # ------------------------------------------------------ team maintenance
     def _repair(self, member: str) -> None:
-        """Team maintenance hook: see `bite.maintenance` (kept apart from the algorithm)."""
+        """`member` failed: re-allocate the level where it ran a child alone.
+
+        A repair READY already received for this failure pulls this robot in whatever it
+        judged; otherwise it judges from the member's last heartbeat, once monitoring."""
+        for index, entry in enumerate(self.stack):
+            if member in entry.team and \
+                    self._repair_ident(entry, member) in self._early:
+                self._start_repair(index, member)
+                return
+        if self.phase != MONITORING:
+            self._pending_repairs.add(member)
+            return
+        self._judge_repair(member)
+
+    def _judge_repair(self, member: str) -> None:
+        items = parse_stack(self.peer_stacks.get(member, ())) or []
+        idents = [item.ident for item in items]
+        for index, entry in enumerate(self.stack):
+            if member not in entry.team or not self.plan.children.get(entry.node) or \
+                    (entry.ident, member) in self._repaired:
+                continue
+            mine = self.stack[index + 1] if index + 1 < len(self.stack) else None
+            if mine is not None and member in mine.team:
+                continue            # we share the child: its other members go on
+            if entry.ident in idents and idents.index(entry.ident) + 1 < len(items):
+                child = items[idents.index(entry.ident) + 1]
+                if child.team != (member,):
+                    continue        # its sub-team still has members
+            self._start_repair(index, member)
+            return
+
+    @staticmethod
+    def _repair_ident(entry: Entry, member: str) -> str:
+        return "expand:" + entry_ident(entry.ident, "repair", member)
+
+    def _start_repair(self, index: int, member: str) -> None:
+        entry = self.stack[index]
+        survivors = tuple(m for m in entry.team if m not in self.failed and m != member)
+        if self.robot not in survivors:
+            return
+        self._repaired.add((entry.ident, member))
+        for above in reversed(self.stack[index + 1:]):
+            if above.ident in self.running:
+                self._stop(above, f"re-allocating '{entry.node}' without '{member}'")
+        del self.stack[index + 1:]
+        kept = Entry(entry.ident, entry.node, survivors, entry.params)
+        self.stack[index] = kept
+        if entry.ident in self.running:
+            self.running[entry.ident] = kept
+        self.phase = EXPANDING
+        subject = Entry(self._repair_ident(entry, member).split(":", 1)[1], entry.node,
+                        survivors, entry.params)
+        self._enter_barrier("expand", subject, self.plan.children[entry.node], survivors)
+
+    def _repair_from_ready(self, barrier: str) -> bool:
+        """A READY for a repair barrier we have not entered: join if we can tell which."""
+        for index, entry in enumerate(self.stack):
+            for member in entry.team:
+                if member in self.failed and self._repair_ident(entry, member) == barrier \
+                        and (entry.ident, member) not in self._repaired:
+                    self._start_repair(index, member)
+                    return True
+        return False
 
     # ------------------------------------------------------------- helpers
     def _stop(self, entry: Entry, reason: str) -> None:

@@ -195,6 +195,10 @@ class Simulation:
             elif isinstance(action, EngineEvent):
                 self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
                                             action.team, action.params, action.detail))
+                if action.kind == "FAILURE" and "declared failed" in action.detail:
+                    for behavior, ctx in list(robot.behaviors.values()):
+                        if not ctx.stopped and getattr(behavior, "attached", False):
+                            behavior.on_teammate_failed(action.team[0])
             elif isinstance(action, Halt):
                 robot.halted = action
         self._schedule_tick(robot)
@@ -209,7 +213,8 @@ class Simulation:
         ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
                          read=robot.kb.value,
                          write=lambda k, v, r=robot: self._write(r, k, v),
-                         schedule=self.at, rng=self.rng, time_scale=self.time_scale)
+                         schedule=self.at, rng=self.rng, time_scale=self.time_scale,
+                         failed=lambda r=robot: set(r.engine.failed))
         instance = cls(ctx)
         old = robot.behaviors.get(entry.ident)
         if old is not None:

@@ -22,8 +22,10 @@ class SimContext:
     def __init__(self, robot: str, team: Tuple[str, ...], params: Tuple[str, ...],
                  read: Callable[[str], str], write: Callable[[str, str], None],
                  schedule: Callable[[float, Callable[[], None]], None],
-                 rng: random.Random, time_scale: float) -> None:
+                 rng: random.Random, time_scale: float,
+                 failed: Callable[[], Set[str]] = set) -> None:
         self.robot = robot
+        self.failed = failed
         self.team = team
         self.params = params
         self.read = read
@@ -53,6 +55,9 @@ class SimBehavior:
     def on_receive(self, key: str, value: str) -> None:
         pass
 
+    def on_teammate_failed(self, robot: str) -> None:
+        pass
+
 
 class Initialize(SimBehavior):
     """Counts the robots that reached the destination; sets AllRobotsReachedDestination."""
@@ -64,8 +69,14 @@ class Initialize(SimBehavior):
     def on_receive(self, key: str, value: str) -> None:
         if key == "ReachedDestination" and not self.ctx.stopped:
             self.reached.add(value)
-            if set(self.ctx.team) <= self.reached:
-                self.ctx.write("AllRobotsReachedDestination", TRUE)
+            self._check()
+
+    def on_teammate_failed(self, robot: str) -> None:
+        self._check()
+
+    def _check(self) -> None:
+        if self.reached and set(self.ctx.team) - self.ctx.failed() <= self.reached:
+            self.ctx.write("AllRobotsReachedDestination", TRUE)
 
 
 class MoveToDestination(SimBehavior):

@@ -1,0 +1,83 @@
+"""Random valid plans on random faulty networks: every robot halts, all members agree."""
+from hypothesis import given, settings, strategies as st
+
+from bite.plan import Plan, PlanNode
+from bite.sim import NetConfig, Simulation
+from bite.simbehaviors import SimBehavior
+from bite.story import check_agreement
+
+ALLOCATE = ["allocate_all", "allocate_separate", "allocate_half"]
+
+
+@st.composite
+def plans(draw):
+    """A random plan: node i>0 is a child or a follower of an earlier node (no cycles).
+    Root-level nodes always have a termination condition so the team can halt."""
+    size = draw(st.integers(2, 7))
+    parent = {0: None}
+    after = {}
+    for i in range(1, size):
+        j = draw(st.integers(0, i - 1))
+        if draw(st.booleans()):
+            parent[i] = j
+        else:
+            parent[i] = parent[j]
+            after[i] = j
+    children = {i: [c for c in range(size) if parent.get(c) == i and c not in after]
+                for i in range(size)}
+    followers = {i: [f for f, j in after.items() if j == i] for i in range(size)}
+    nodes = {}
+    for i in range(size):
+        root_level = parent[i] is None
+        term = (f"done{i}",) if root_level or draw(st.booleans()) else ()
+        pre = draw(st.sampled_from([(), ("go",), ("never",)])) if i in after else ()
+        nodes[f"n{i}"] = PlanNode(
+            name=f"n{i}", behavior="Timer",
+            allocate_method=draw(st.sampled_from(ALLOCATE)) if children[i] else "",
+            vote_method="vote" if followers[i] else "", preconds=pre, termconds=term)
+    return Plan(nodes=nodes, root="n0",
+                children={f"n{i}": tuple(f"n{c}" for c in children[i]) for i in range(size)},
+                followers={f"n{i}": tuple(f"n{f}" for f in followers[i])
+                           for i in range(size)})
+
+
+class Timer(SimBehavior):
+    """Sets 'go' at once and its node's termination condition after a random delay."""
+
+    key = ""   # done<i> of the node it runs, set when started
+
+    def run(self):
+        self.ctx.write("go", "True")
+        delay = self.ctx.rng.uniform(0.5, 20.0)
+        self.ctx.after(delay, lambda: self.ctx.write(self.key, "True"))
+
+
+@given(plans(), st.integers(2, 6), st.integers(0, 10_000),
+       st.floats(0.0, 0.25), st.floats(0.0, 0.2), st.floats(0.0005, 0.01))
+@settings(max_examples=80)
+def test_random_plans_halt_with_agreement(plan, n, seed, drop, duplicate, jitter):
+    robots = [f"r{i}" for i in range(n)]
+    net = NetConfig(delay=0.003, jitter=jitter, drop=drop, duplicate=duplicate)
+
+    sim = Simulation(plan, robots, seed=seed, net=net, behaviors={"Timer": Timer})
+    original = sim._start
+
+    def start(robot, entry, behavior):
+        original(robot, entry, behavior)
+        instance = robot.behaviors[entry.ident][0]
+        instance.key = f"done{entry.node[1:]}"
+    sim._start = start
+    assert sim.run(until=5000), "every robot halts"
+    assert sim.halted_ok()
+    assert check_agreement(sim.trace) == []
+    for name in robots:
+        assert sim.robots[name].engine.running == {}
+    DECISIONS.append(len(sim.lines(kind="DECISION")))
+
+
+DECISIONS = []
+
+
+def test_the_random_plans_exercised_decisions():
+    """Guards the property test itself: its plans must make the team decide things."""
+    assert DECISIONS and max(DECISIONS) >= 10 and sum(DECISIONS) / len(DECISIONS) > 2

@@ -1,0 +1,68 @@
+"""A team that survives, in the simulation: loss, duplication, reordering, dead robots."""
+import random
+
+import pytest
+
+from bite.engine import EngineConfig
+from bite.sim import NetConfig, Simulation
+from bite.story import attack_rounds, check_agreement, check_sample
+from helpers import sample_plan
+
+PLAN = sample_plan()
+SEEDS = 200
+LOSSY = NetConfig(delay=0.003, jitter=0.004, drop=0.2, duplicate=0.1)
+
+
+def robots(n):
+    return [f"robot{i}" for i in range(1, n + 1)]
+
+
+@pytest.mark.parametrize("n", [3, 5, 8])
+def test_lossy_network_200_seeds(n):
+    bad = []
+    for seed in range(SEEDS):
+        sim = Simulation(PLAN, robots(n), seed=seed, net=LOSSY)
+        finished = sim.run(until=3000)
+        problems = check_sample(sim.trace, robots(n)) if finished else ["no halt"]
+        if problems:
+            bad.append((seed, problems[:2]))
+    assert bad == []
+
+
+@pytest.mark.parametrize("n", [3, 5, 8])
+def test_any_robot_killed_at_any_time_200_seeds(n):
+    timeout = EngineConfig().failure_timeout
+    bad = []
+    for seed in range(SEEDS):
+        pick = random.Random(seed)
+        victim, when = pick.choice(robots(n)), pick.uniform(0.0, 80.0)
+        sim = Simulation(PLAN, robots(n), seed=seed, net=LOSSY)
+        sim.kill(victim, when)
+        finished = sim.run(until=3000)
+        problems = [] if finished and sim.halted_ok() else ["survivors did not halt"]
+        killed = any(t.kind == "KILLED" for t in sim.trace)
+        for robot in sim.survivors():
+            if attack_rounds(sim.trace, robot) != 2:
+                problems.append(f"{robot}: {attack_rounds(sim.trace, robot)} attack rounds")
+            noticed = [t.time for t in sim.lines(robot, "FAILURE") if victim in t.team]
+            halted = sim.lines(robot, "HALT")
+            if killed and halted and halted[0].time > when + timeout + 0.5:
+                if not noticed or noticed[0] - when > timeout + 0.5:
+                    problems.append(f"{robot} noticed the failure late: {noticed}")
+        # the dead robot may have decided alone just before dying; survivors must agree
+        problems += check_agreement([t for t in sim.trace if t.robot != victim])
+        if problems:
+            bad.append((seed, victim, round(when, 1), problems[:2]))
+    assert bad == []
+
+
+def test_the_lonely_waiter_dies_and_a_searcher_takes_over():
+    sim = Simulation(PLAN, robots(3), seed=1)
+    sim.kill("robot1", 20.0)
+    assert sim.run() and sim.halted_ok()
+    takeover = [t for t in sim.lines("robot2", "DECISION")
+                if t.node == "wait_for_information" and t.time > 20.0]
+    assert takeover and takeover[0].team == ("robot2",)
+    assert "expand:" in takeover[0].detail
+    for robot in ("robot2", "robot3"):
+        assert attack_rounds(sim.trace, robot) == 2
