@@ -39,6 +39,7 @@ import queue
 import signal
 import sys
 import threading
+import time
 import traceback
 from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
 
@@ -112,11 +113,11 @@ class BehaviorBase:
         rospy.Subscriber("knowledge/deliveries", Delivery, deliveries.live, queue_size=10000,
                          tcp_nodelay=True)
         terminator = _Terminator(self)
+        _PARENT_GONE.append(lambda: terminator.terminate("the robot's BITE node is gone"))
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_a: threading.Thread(
                 target=terminator.terminate, args=("signal",), daemon=True).start())
         rospy.Subscriber("bite/terminate", String, terminator.on_message, queue_size=10)
-        threading.Thread(target=terminator.watch_parent, daemon=True).start()
         attach = rospy.ServiceProxy("knowledge/attach", Attach)
         rospy.wait_for_service("knowledge/attach", timeout=30.0)
         deliveries.start(attach(entry).facts)
@@ -197,17 +198,10 @@ class _Terminator:
         self.run_returned = threading.Event()
         self.done = threading.Event()
         self.lock = threading.Lock()
-        self.parent = os.getppid()
 
     def on_message(self, msg: String) -> None:
         if self.behavior.entry in msg.data.split():
             self.terminate("stopped by BITE")
-
-    def watch_parent(self) -> None:
-        while not self.done.wait(0.5):
-            if os.getppid() != self.parent:
-                self.terminate("the robot's BITE node is gone")
-                return
 
     def terminate(self, why: str) -> None:
         with self.lock:
@@ -224,6 +218,22 @@ class _Terminator:
             rospy.signal_shutdown(why)
             sys.stdout.flush()
             os._exit(0)
+
+
+_PARENT_GONE: List = []   # what to do when the BITE node that started us is gone
+
+
+def _watch_parent() -> None:
+    """A behaviour never outlives its robot's BITE node, even one killed with SIGKILL:
+    when the parent process changes, terminate (or, before that is possible, just end)."""
+    # The spawner names itself: a parent that died before we got here is noticed too.
+    parent = int(os.environ.get("BITE_PARENT_PID", "0") or 0) or os.getppid()
+    while True:
+        if os.getppid() != parent:
+            if _PARENT_GONE:
+                _PARENT_GONE[-1]()
+            os._exit(0)
+        time.sleep(0.25)
 
 
 def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
@@ -254,6 +264,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
               f"{sorted(registry)}. Add it to BEHAVIORS in BehaviorLauncher.py.",
               file=sys.stderr)
         return 2
+    threading.Thread(target=_watch_parent, daemon=True).start()
     module_name, _, class_name = target.partition(":")
     cls = getattr(importlib.import_module(module_name), class_name)
     rospy.init_node("behavior", disable_signals=True)

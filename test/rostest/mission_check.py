@@ -7,13 +7,18 @@ every robot, agreement at every barrier, and that no behaviour process of the ru
 """
 import argparse
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rospy
 import rostest
+from bite.msg import Event
 
 from bite.bagtrace import read_bag
 from bite.story import attack_rounds, check_agreement, check_balanced, check_sample
@@ -33,6 +38,34 @@ def run_processes(run_id: str, pattern: str):
     """Processes of this ROS run (their --log path carries the run id) matching pattern."""
     out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
     return [line for line in out.splitlines() if run_id in line and pattern in line]
+
+
+def kill_robot(robot: str) -> list:
+    """SIGKILL the robot's own nodes (no goodbye); its behaviour processes are left alone
+    and must notice by themselves that their BITE node is gone."""
+    killed = []
+    master = rosgraph.Master("/mission_check")
+    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base", "allocate", "vote")]:
+        uri = master.lookupNode(node)
+        _code, _msg, pid = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
+        os.kill(pid, signal.SIGKILL)
+        killed.append(node)
+    rospy.loginfo("mission_check: killed %s", killed)
+    return killed
+
+
+class Killer:
+    """Kills ARGS.killed's nodes when it starts ARGS.kill_on."""
+
+    def __init__(self) -> None:
+        self.done = threading.Event()
+        self.nodes = []
+        self.sub = rospy.Subscriber(f"/{ARGS.killed}/bite/events", Event, self.on_event)
+
+    def on_event(self, msg: Event) -> None:
+        if msg.kind == "START" and msg.node == ARGS.kill_on and not self.done.is_set():
+            self.done.set()
+            self.nodes = kill_robot(ARGS.killed)
 
 
 class MissionCheck(unittest.TestCase):
@@ -60,6 +93,12 @@ class MissionCheck(unittest.TestCase):
             self.assertTrue(verdict.startswith("OK"), verdict)
         self.assertEqual(check_balanced([e for e in run.events
                                          if e.robot != ARGS.killed]), [])
+        if ARGS.killed:
+            self.assertTrue(KILLER.done.is_set(), f"{ARGS.killed} was killed")
+            self.assertIn(f"/{ARGS.killed}/bite", KILLER.nodes)
+        for cause in ARGS.dropped:
+            total = sum(c["dropped"].get(cause, 0) for c in run.counters.values())
+            self.assertGreater(total, 0, f"counters show drops for {cause}: {run.counters}")
         run_id = rospy.get_param("/run_id")
         leftover = run_processes(run_id, "BehaviorLauncher.py")
         end = time.time() + 10
@@ -75,7 +114,12 @@ if __name__ == "__main__":
     parser.add_argument("--bag", required=True)
     parser.add_argument("--result", required=True)
     parser.add_argument("--timeout", type=float, default=240)
-    parser.add_argument("--killed", default="")
+    parser.add_argument("--killed", default="", help="robot to SIGKILL mid-mission")
+    parser.add_argument("--kill-on", default="wait_for_information",
+                        help="kill when that robot starts this node")
+    parser.add_argument("--dropped", action="append", default=[],
+                        help="a drop cause the robots' counters must show")
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     rospy.init_node("mission_check")
+    KILLER = Killer() if ARGS.killed else None
     rostest.rosrun("bite", "mission_check", MissionCheck, sys.argv[:1])

@@ -66,7 +66,8 @@ class Spawner:
             "--team", ",".join(entry.team), "--node", entry.node))
         node = roslaunch.core.Node(self.package, "BehaviorLauncher.py",
                                    name=node_name(entry), namespace=f"/{self.robot}/",
-                                   args=args, output=self.output)
+                                   args=args, output=self.output,
+                                   env_args=[("BITE_PARENT_PID", str(os.getpid()))])
         process = self._launch.launch(node)
         self._running[entry.ident] = _Running(entry, process)
 
