@@ -31,8 +31,12 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 #catkin_lint: ignore_once literal_project_name
 catkin_install_python(PROGRAMS
   scripts/bite_check
+  scripts/bite_create_pkg
   scripts/bite_mission
+  scripts/bite_monitor
+  scripts/bite_report
   scripts/bite_sim
+  scripts/mission_result.py
   src/Allocate.py
   src/BITE.py
   src/BehaviorLauncher.py

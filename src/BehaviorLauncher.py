@@ -26,6 +26,7 @@ BEHAVIORS = {
     "Crash": "sample.faulty:Crash",
     "Stubborn": "sample.faulty:Stubborn",
     "Finish": "sample.faulty:Finish",
+    "Toggler": "sample.bench_behaviors:Toggler",
 }
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ checks), the status snapshots, the team-channel traffic and the per-node counter
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Tuple
+from typing import Dict, List, Sequence, Tuple
 
 from rosbags.rosbag1 import Reader
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
@@ -40,12 +40,19 @@ class BagRun:
     events: List[BagEvent] = field(default_factory=list)
     team: List[BagTeamMessage] = field(default_factory=list)
     counters: Dict[Tuple[str, str], Dict[str, Dict[str, int]]] = field(default_factory=dict)
-    statuses: List[Tuple[float, str, str, Tuple[str, ...]]] = field(default_factory=list)
+    # (stamp, robot, phase, stack as "node[team](params)", barrier, waiting for, failed)
+    statuses: List[Tuple[float, str, str, Tuple[str, ...], str, Tuple[str, ...],
+                         Tuple[str, ...]]] = field(default_factory=list)
     start: float = 0.0
     end: float = 0.0
 
     def robots(self) -> List[str]:
         return sorted({e.robot for e in self.events})
+
+
+def entry_text(node: str, team: Sequence[str], params: str) -> str:
+    """How tools show a stack entry: node[team](params)."""
+    return f"{node}[{','.join(team)}]" + (f"({params})" if params else "")
 
 
 def _stamp(value: object) -> float:
@@ -81,8 +88,9 @@ def read_bag(path: str) -> BagRun:
                     "dropped": dict(zip(msg.dropped_causes, map(int, msg.dropped)))}
             elif kind == "Status":
                 run.statuses.append((_stamp(msg.stamp), msg.robot, msg.phase,
-                                     tuple(f"{e.node}({e.params})" if e.params else e.node
-                                           for e in msg.stack)))
+                                     tuple(entry_text(e.node, e.team, e.params)
+                                           for e in msg.stack),
+                                     msg.barrier, tuple(msg.waiting_for), tuple(msg.failed)))
     run.events.sort(key=lambda e: e.stamp)
     run.team.sort(key=lambda m: m.stamp)
     return run

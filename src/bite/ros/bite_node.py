@@ -74,6 +74,7 @@ class BiteNode:
         config = EngineConfig(heartbeat_period=settings.heartbeat_period,
                               retry_period=settings.retry_period,
                               failure_timeout=settings.failure_timeout,
+                              startup_grace=settings.startup_grace,
                               max_restarts=settings.max_restarts)
         self.engine = Engine(settings.robot, plan, settings.team, config)
         self.queue: "queue.Queue[Tuple]" = queue.Queue()

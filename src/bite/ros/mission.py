@@ -114,6 +114,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     if recorder is not None:
         recorder.send_signal(signal.SIGINT)
         recorder.wait(timeout=30)
+        # `rosbag record` is a wrapper: its recorder renames X.bag.active to X.bag a
+        # moment after the wrapper returns. The verdict comes only after the bag is closed.
+        deadline = time.time() + 30
+        while (os.path.exists(args.record + ".active") or not os.path.exists(args.record)) \
+                and time.time() < deadline:
+            time.sleep(0.05)
     del subs
     with mission.lock:
         ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots

@@ -31,6 +31,7 @@ class RobotSettings:
     heartbeat_period: float
     retry_period: float
     failure_timeout: float
+    startup_grace: float
     grace: float
     max_restarts: int
     method_timeout: float
@@ -96,6 +97,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         heartbeat_period=float(param("heartbeat_period", 0.2)),
         retry_period=float(param("retry_period", 0.2)),
         failure_timeout=float(param("failure_timeout", 2.0)),
+        startup_grace=float(param("startup_grace", 30.0)),
         grace=float(param("stop_grace", 2.0)),
         max_restarts=int(param("max_restarts", 2)),
         method_timeout=float(param("method_timeout", 30.0)),

@@ -1,0 +1,461 @@
+#!/usr/bin/env python3
+"""`make bench`: BITE on real ROS against the floor of this machine.
+
+Every scenario runs on its own private master (roslaunch -p PORT, launch XML fed on stdin)
+and is measured by a probe process inside that master, which prints one JSON object.
+Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.md.
+
+  floor      one-hop latency of a small message between two processes (ping-pong / 2)
+  team N     the toggle plan (bench/plans/toggle.xml) on N robots: decision latency from
+             the fact that ends an entry (stamped where made) to every robot's DECISION;
+             start latency from the last DECISION to every new process in run(); team
+             messages per transition and per knowledge update
+  idle       CPU of one robot's processes while it monitors a plan that does not change
+  scale N    the sample mission at a high time scale: completed, wall time, peak memory
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from typing import Dict, List, Optional
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+# ----------------------------------------------------------------- helpers
+def pct(values: List[float], q: float) -> Optional[float]:
+    if not values:
+        return None
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(round(q * (len(ordered) - 1))))]
+
+
+def summary(values: List[float], scale: float = 1000.0) -> Dict[str, object]:
+    """p50/p95/max in ms (by default) and the number of samples."""
+    return {"p50": _r(pct(values, 0.5), scale), "p95": _r(pct(values, 0.95), scale),
+            "max": _r(max(values) if values else None, scale), "n": len(values)}
+
+
+def _r(value: Optional[float], scale: float) -> Optional[float]:
+    return None if value is None else round(value * scale, 3)
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def robot_includes(n: int, extra: str = "") -> str:
+    team = ",".join(f"robot{i}" for i in range(1, n + 1))
+    return "".join(f'''
+  <include file="$(find bite)/launch/robot.launch">
+    <arg name="robot" value="robot{i}"/><arg name="team" value="{team}"/>
+    <arg name="output" value="log"/>{extra}
+  </include>''' for i in range(1, n + 1))
+
+
+def common_params(n: int) -> str:
+    """Large teams on 2 cores start slowly and are loaded: give failure detection room."""
+    timeout = 2.0 if n <= 8 else 15.0
+    return f'''
+  <param name="/bite/failure_timeout" value="{timeout}"/>
+  <param name="/bite/startup_grace" value="300"/>
+  <param name="/bite/method_timeout" value="300"/>'''
+
+
+class Scenario:
+    """roslaunch on a private master, torn down on exit."""
+
+    def __init__(self, launch_xml: str, port: int) -> None:
+        self.port = port
+        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+        self.proc = subprocess.Popen(["roslaunch", "-p", str(port), "--no-summary", "-"],
+                                     stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL, env=self.env,
+                                     start_new_session=True, text=True)
+        self.proc.stdin.write(launch_xml)
+        self.proc.stdin.close()
+
+    def probe(self, *args: str, timeout: float = 900) -> dict:
+        done = subprocess.run([sys.executable, __file__, *args], env=self.env,
+                              capture_output=True, text=True, timeout=timeout)
+        lines = [l for l in done.stdout.splitlines() if l.startswith("{")]
+        if done.returncode != 0 or not lines:
+            return {"error": (done.stderr or done.stdout)[-800:]}
+        return json.loads(lines[-1])
+
+    def close(self) -> None:
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGINT)
+            try:
+                self.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait()
+
+
+# ------------------------------------------------------------------ probes
+def probe_floor(samples: int) -> dict:
+    """Ping-pong through an echo process on the same master: one hop = RTT / 2."""
+    import rospy
+    from std_msgs.msg import Float64
+    echo = subprocess.Popen([sys.executable, __file__, "echo"])
+    rospy.init_node("bench_floor")
+    got: List[float] = []
+    event = threading.Event()
+
+    def on_pong(msg: Float64) -> None:
+        got.append((time.time() - msg.data) / 2)
+        event.set()
+    pub = rospy.Publisher("/bench/ping", Float64, queue_size=10, tcp_nodelay=True)
+    rospy.Subscriber("/bench/pong", Float64, on_pong, tcp_nodelay=True)
+    deadline = time.time() + 30
+    while (pub.get_num_connections() == 0 or len(got) == 0) and time.time() < deadline:
+        event.clear()
+        pub.publish(Float64(time.time()))
+        event.wait(0.2)
+    got.clear()
+    for _ in range(samples):
+        event.clear()
+        pub.publish(Float64(time.time()))
+        event.wait(1.0)
+        time.sleep(0.005)
+    echo.terminate()
+    return {"one_hop_ms": summary(got)}
+
+
+def run_echo() -> int:
+    import rospy
+    from std_msgs.msg import Float64
+    rospy.init_node("bench_echo")
+    pub = rospy.Publisher("/bench/pong", Float64, queue_size=10, tcp_nodelay=True)
+    rospy.Subscriber("/bench/ping", Float64, pub.publish, tcp_nodelay=True)
+    rospy.spin()
+    return 0
+
+
+def probe_team(n: int, transitions: int) -> dict:
+    import rospy
+    from bite.msg import Event, TeamMessage
+    from bite.srv import Update
+    from std_msgs.msg import String
+    rospy.init_node("bench_team")
+    robots = [f"robot{i}" for i in range(1, n + 1)]
+    lock = threading.Lock()
+    decisions: Dict[str, List[float]] = {r: [] for r in robots}
+    runs: Dict[str, List[float]] = {r: [] for r in robots}
+    made: List[float] = []
+    halted = set()
+    traffic: Dict[str, int] = {}
+    recipients: List[int] = []
+
+    def on_event(msg: Event) -> None:
+        with lock:
+            if msg.kind == "DECISION" and msg.detail.startswith("next:"):
+                decisions[msg.robot].append(msg.stamp.to_sec())
+            elif msg.kind == "HALT":
+                halted.add(msg.robot)
+
+    def on_mark(msg: String) -> None:
+        robot, _node, kind, stamp = msg.data.split()
+        with lock:
+            (made.append if kind == "made" else runs[robot].append)(float(stamp))
+
+    def on_team(msg: TeamMessage) -> None:
+        with lock:
+            traffic[msg.kind] = traffic.get(msg.kind, 0) + 1
+            if msg.kind == "FACT" and "catchup" not in msg.nodes:
+                recipients.append(len(msg.recipients))
+
+    subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
+            for r in robots]
+    subs.append(rospy.Subscriber("/bench/marks", String, on_mark, queue_size=1000))
+    subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
+    began = time.time()
+    deadline = began + 120 + 20 * n + 5 * transitions
+    while time.time() < deadline:
+        with lock:
+            if len(made) >= transitions + 2:
+                break
+        time.sleep(0.1)
+    with lock:
+        window = dict(traffic)
+        n_made = len(made)
+    rospy.wait_for_service("/robot1/knowledge/update", timeout=30)
+    rospy.ServiceProxy("/robot1/knowledge/update", Update)("Finished", "True")
+    while time.time() < deadline + 60 and len(halted) < n:
+        time.sleep(0.1)
+    with lock:
+        decision_lat, start_lat, total_lat = [], [], []
+        for t in made[1:transitions + 1]:      # the first one includes start-up
+            firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
+            if None in firsts:
+                continue
+            last_decision = max(firsts)
+            decision_lat.append(last_decision - t)
+            starts = [next((s for s in runs[r] if s > last_decision), None) for r in robots]
+            if None not in starts:
+                start_lat.append(max(starts) - last_decision)
+                total_lat.append(max(starts) - t)
+    barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
+    updates = n_made + n_made * n        # per transition: one fact made, one clear per robot
+    return {"robots": n, "transitions": len(decision_lat),
+            "decision_latency_ms": summary(decision_lat),
+            "start_latency_ms": summary(start_lat),
+            "fact_to_all_running_ms": summary(total_lat),
+            "team_messages": window,
+            "barrier_messages_per_transition": round(barrier_msgs / max(1, n_made), 2),
+            "fact_messages_per_update": round(window.get("FACT", 0) / max(1, updates), 3),
+            "recipients_per_fact": round(statistics.mean(recipients), 2) if recipients else 0,
+            "interested_per_condition_update": n - 1,
+            "halted": len(halted)}
+
+
+def proc_cpu(pid: int) -> float:
+    with open(f"/proc/{pid}/stat") as handle:
+        fields = handle.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def robot_pids(robot: str) -> Dict[str, int]:
+    import rosgraph
+    import rosnode
+    import xmlrpc.client
+    master = rosgraph.Master("/bench_idle")
+    pids = {}
+    for node in rosnode.get_node_names(f"/{robot}"):
+        try:
+            uri = master.lookupNode(node)
+            pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/bench_idle")[2]
+        except Exception:  # noqa: BLE001 - a node that just ended
+            pass
+    return pids
+
+
+def probe_idle(seconds: float) -> dict:
+    import rospy
+    from bite.msg import Status
+    rospy.init_node("bench_idle")
+    ready = threading.Event()
+
+    def on_status(msg: Status) -> None:
+        if msg.phase == "MONITORING":
+            ready.set()
+    sub = rospy.Subscriber("/robot1/bite/status", Status, on_status)
+    ready.wait(120)
+    time.sleep(3.0)
+    pids = robot_pids("robot1")
+    before = {n: proc_cpu(p) for n, p in pids.items()}
+    time.sleep(seconds)
+    after = {n: proc_cpu(p) for n, p in pids.items()}
+    per_node = {n: round(100 * (after[n] - before[n]) / seconds, 3) for n in before}
+    del sub
+    return {"seconds": seconds, "cpu_percent_of_a_core": per_node,
+            "total_percent": round(sum(per_node.values()), 3)}
+
+
+# ---------------------------------------------------------------- scenarios
+def tree_rss(root_pid: int) -> int:
+    """Resident memory of a process and all its descendants, in bytes."""
+    children: Dict[int, List[int]] = {}
+    rss: Dict[int, int] = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/status") as handle:
+                text = handle.read()
+        except OSError:
+            continue
+        fields = dict(line.split(":", 1) for line in text.splitlines() if ":" in line)
+        pid, ppid = int(entry), int(fields.get("PPid", "0").strip())
+        children.setdefault(ppid, []).append(pid)
+        rss[pid] = int(fields.get("VmRSS", "0 kB").split()[0]) * 1024
+    total, stack = 0, [root_pid]
+    while stack:
+        pid = stack.pop()
+        total += rss.get(pid, 0)
+        stack.extend(children.get(pid, []))
+    return total
+
+
+def run_scale(n: int, scale: float, timeout: float) -> dict:
+    port = free_port()
+    result = f"/tmp/bite-bench-scale-{n}-{port}.txt"
+    xml = f'''<launch>{common_params(n)}
+  <include file="$(find bite)/launch/sample.launch">
+    <arg name="robots" value="{n}"/><arg name="time_scale" value="{scale}"/>
+    <arg name="result" value="{result}"/>
+  </include>
+</launch>'''
+    began = time.time()
+    scenario = Scenario(xml, port)
+    peak = 0
+    while scenario.proc.poll() is None and time.time() - began < timeout:
+        peak = max(peak, tree_rss(scenario.proc.pid))
+        time.sleep(0.5)
+    wall = time.time() - began
+    scenario.close()
+    verdict = open(result).read().split("\n", 1)[0] if os.path.exists(result) else "none"
+    return {"robots": n, "time_scale": scale, "completed": verdict == "OK",
+            "verdict": verdict, "wall_s": round(wall, 1),
+            "peak_memory_mib": round(peak / 2**20, 1)}
+
+
+def original_reference(with_expansion: bool) -> float:
+    """The original's fixed waits for one vote transition (BITE-SPEC §6): half a 1 Hz
+    monitoring poll on average, per barrier one sleep(1) in its loop plus one sleep(1)
+    after it, and one sleep(1) before starting behaviours."""
+    barriers = 2 if with_expansion else 1
+    return 0.5 + barriers * (1.0 + 1.0) + 1.0
+
+
+def main_all(args: argparse.Namespace) -> int:
+    results: dict = {"machine": {"host": platform.node(), "cpus": os.cpu_count(),
+                                 "python": platform.python_version(),
+                                 "kernel": platform.release()},
+                     "date": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
+    port = free_port()
+    floor = Scenario("<launch/>", port)
+    time.sleep(2.0)
+    results["floor"] = floor.probe("probe-floor", str(args.samples))
+    floor.close()
+    print("floor", json.dumps(results["floor"]), flush=True)
+    results["team"] = []
+    for n in args.team:
+        port = free_port()
+        xml = f'''<launch>{common_params(n)}
+  <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
+  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
+  <param name="/bite/wait_for_listeners" value="1"/>
+  <param name="/bench/pause" value="{args.pause}"/>{robot_includes(n)}
+</launch>'''
+        scenario = Scenario(xml, port)
+        figures = scenario.probe("probe-team", str(n), str(args.transitions))
+        scenario.close()
+        one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
+        p50 = (figures.get("decision_latency_ms") or {}).get("p50")
+        if one_hop and p50:
+            figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
+        results["team"].append(figures)
+        print("team", n, json.dumps(figures), flush=True)
+    port = free_port()
+    idle = Scenario(f'''<launch>
+  <param name="/bite/plan_file" value="{ROOT}/test/plans/hold.xml"/>
+  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>{robot_includes(2)}
+</launch>''', port)
+    results["idle"] = idle.probe("probe-idle", str(args.idle_seconds))
+    idle.close()
+    print("idle", json.dumps(results["idle"]), flush=True)
+    results["scale"] = []
+    for n in args.scale:
+        figures = run_scale(n, args.scale_time_scale, args.scale_timeout)
+        results["scale"].append(figures)
+        print("scale", json.dumps(figures), flush=True)
+    results["original_reference_s"] = {
+        "vote_then_leaf": original_reference(False),
+        "vote_then_expansion": original_reference(True),
+        "measured_by_ROS-ON-DEBIAN_median": 5.59}
+    with open(os.path.join(HERE, "results.json"), "w") as handle:
+        json.dump(results, handle, indent=2)
+    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+        handle.write(render(results))
+    print("wrote bench/results.json and bench/RESULTS.md")
+    return 0
+
+
+def render(results: dict) -> str:
+    """RESULTS.md from results.json."""
+    def fmt(s: dict) -> str:
+        if not s or s.get("p50") is None:
+            return "n/a"
+        return f"p50 {s['p50']} ms, p95 {s['p95']} ms (n={s['n']})"
+    m = results["machine"]
+    lines = ["# Benchmark results", "",
+             f"Written by `make bench` on {results['date']}; machine `{m['host']}`, "
+             f"{m['cpus']} CPUs, Python {m['python']}, kernel {m['kernel']}. "
+             "Every figure comes from bench/results.json of the same run.", "",
+             "## Floor", "",
+             f"One hop of a small message between two processes on one master: "
+             f"{fmt(results['floor'].get('one_hop_ms', {}))}.", "",
+             "## Team transitions (bench/plans/toggle.xml)", "",
+             "| robots | transitions | decision latency | in floors (p50) | start latency "
+             "(decision to every process in run()) | barrier msgs / transition | FACT msgs "
+             "/ update | recipients / FACT (interested) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for t in results["team"]:
+        if "error" in t:
+            lines.append(f"| ? | error: {t['error'][:80]} | | | | | | |")
+            continue
+        lines.append(f"| {t['robots']} | {t['transitions']} | {fmt(t['decision_latency_ms'])}"
+                     f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
+                     f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
+                     f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} "
+                     f"({t['interested_per_condition_update']}) |")
+    idle = results["idle"]
+    lines += ["", "## Idle CPU", "",
+              f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
+              f"{idle.get('total_percent')} % of one core in total; per node "
+              f"{idle.get('cpu_percent_of_a_core')}.", "",
+              "## Scale: the sample mission", "",
+              "| robots | time scale | completed | wall time | peak memory (all processes) |",
+              "|---|---|---|---|---|"]
+    for s in results["scale"]:
+        lines.append(f"| {s['robots']} | {s['time_scale']} | {s['completed']} "
+                     f"({s['verdict']}) | {s['wall_s']} s | {s['peak_memory_mib']} MiB |")
+    ref = results["original_reference_s"]
+    lines += ["", "## The original's design, for reference", "",
+              f"Fixed waits of the original per vote transition (BITE-SPEC §6): "
+              f"{ref['vote_then_leaf']} s when the new node is a leaf, "
+              f"{ref['vote_then_expansion']} s when it expands; its measured median was "
+              f"{ref['measured_by_ROS-ON-DEBIAN_median']} s.", ""]
+    return "\n".join(lines)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    every = sub.add_parser("all")
+    every.add_argument("--samples", type=int, default=300)
+    every.add_argument("--team", type=int, nargs="*", default=[2, 4, 8])
+    every.add_argument("--transitions", type=int, default=30)
+    every.add_argument("--pause", type=float, default=0.3)
+    every.add_argument("--idle-seconds", type=float, default=30.0)
+    every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])
+    every.add_argument("--scale-time-scale", type=float, default=20.0)
+    every.add_argument("--scale-timeout", type=float, default=1500.0)
+    floor = sub.add_parser("probe-floor")
+    floor.add_argument("samples", type=int)
+    team = sub.add_parser("probe-team")
+    team.add_argument("robots", type=int)
+    team.add_argument("transitions", type=int)
+    idle = sub.add_parser("probe-idle")
+    idle.add_argument("seconds", type=float)
+    sub.add_parser("echo")
+    args = parser.parse_args()
+    if args.command == "all":
+        return main_all(args)
+    if args.command == "probe-floor":
+        print(json.dumps(probe_floor(args.samples)))
+    elif args.command == "probe-team":
+        print(json.dumps(probe_team(args.robots, args.transitions)))
+    elif args.command == "probe-idle":
+        print(json.dumps(probe_idle(args.seconds)))
+    elif args.command == "echo":
+        return run_echo()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
