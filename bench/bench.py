@@ -333,9 +333,10 @@ def main_all(args: argparse.Namespace) -> int:
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
     results["team"] = []
-    for n in args.team:
+    for n, prestart in [(n, p) for n in args.team for p in args.prestart]:
         port = free_port()
         xml = f'''<launch>{common_params(n)}
+  <param name="/bite/prestart" value="{prestart}"/>
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
@@ -348,6 +349,7 @@ def main_all(args: argparse.Namespace) -> int:
         p50 = (figures.get("decision_latency_ms") or {}).get("p50")
         if one_hop and p50:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
+        figures["prestart"] = prestart
         results["team"].append(figures)
         print("team", n, json.dumps(figures), flush=True)
     port = free_port()
@@ -390,15 +392,16 @@ def render(results: dict) -> str:
              f"One hop of a small message between two processes on one master: "
              f"{fmt(results['floor'].get('one_hop_ms', {}))}.", "",
              "## Team transitions (bench/plans/toggle.xml)", "",
-             "| robots | transitions | decision latency | in floors (p50) | start latency "
-             "(decision to every process in run()) | barrier msgs / transition | FACT msgs "
-             "/ update | recipients / FACT (interested) |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| robots | pre-started launchers | transitions | decision latency | in floors "
+             "(p50) | start latency (decision to every process in run()) | barrier msgs / "
+             "transition | FACT msgs / update | recipients / FACT (interested) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         if "error" in t:
-            lines.append(f"| ? | error: {t['error'][:80]} | | | | | | |")
+            lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | |")
             continue
-        lines.append(f"| {t['robots']} | {t['transitions']} | {fmt(t['decision_latency_ms'])}"
+        lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t['transitions']} | "
+                     f"{fmt(t['decision_latency_ms'])}"
                      f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
                      f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
                      f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} "
@@ -430,6 +433,8 @@ def main() -> int:
     every.add_argument("--samples", type=int, default=300)
     every.add_argument("--team", type=int, nargs="*", default=[2, 4, 8])
     every.add_argument("--transitions", type=int, default=30)
+    every.add_argument("--prestart", type=int, nargs="*", default=[0, 2],
+                       help="pre-started launchers per robot to measure (0 = spawn)")
     every.add_argument("--pause", type=float, default=0.3)
     every.add_argument("--idle-seconds", type=float, default=30.0)
     every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])

@@ -104,31 +104,48 @@ class BehaviorBase:
     # ------------------------------------------------- process machinery
     def _bite_main(self, entry: str, team: Sequence[str], node: str) -> int:
         """Run this behaviour as BITE's process for `entry`; returns the exit code."""
-        self.entry, self.team, self.node = entry, list(team) or [self.robotName], node
-        self._time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
+        return _Process().run(self, entry, team, node)
+
+
+class _Process:
+    """Everything of one behaviour process that does not depend on its assignment, so a
+    pre-started launcher can have it ready before it knows what it will run."""
+
+    def __init__(self) -> None:
+        self.behavior: Optional[BehaviorBase] = None
+        self.time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
         rospy.wait_for_service("knowledge/update", timeout=30.0)
-        self._get = rospy.ServiceProxy("knowledge/get", GetKnowledge, persistent=True)
-        self._update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
-        deliveries = _Deliveries(self)
-        rospy.Subscriber("knowledge/deliveries", Delivery, deliveries.live, queue_size=10000,
-                         tcp_nodelay=True)
-        terminator = _Terminator(self)
-        _PARENT_GONE.append(lambda: terminator.terminate("the robot's BITE node is gone"))
+        self.get = rospy.ServiceProxy("knowledge/get", GetKnowledge, persistent=True)
+        self.update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
+        rospy.wait_for_service("knowledge/attach", timeout=30.0)
+        self.attach = rospy.ServiceProxy("knowledge/attach", Attach, persistent=True)
+        self.deliveries = _Deliveries(self)
+        self.terminator = _Terminator(self)
+        rospy.Subscriber("knowledge/deliveries", Delivery, self.deliveries.live,
+                         queue_size=10000, tcp_nodelay=True)
+        rospy.Subscriber("bite/terminate", String, self.terminator.on_message, queue_size=10)
+        _PARENT_GONE.append(lambda: self.terminator.terminate("the BITE node is gone"))
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_a: threading.Thread(
-                target=terminator.terminate, args=("signal",), daemon=True).start())
-        rospy.Subscriber("bite/terminate", String, terminator.on_message, queue_size=10)
-        attach = rospy.ServiceProxy("knowledge/attach", Attach)
-        rospy.wait_for_service("knowledge/attach", timeout=30.0)
-        deliveries.start(attach(entry).facts)
+                target=self.terminator.terminate, args=("signal",), daemon=True).start())
+
+    def run(self, behavior: BehaviorBase, entry: str, team: Sequence[str],
+            node: str) -> int:
+        behavior.entry, behavior.node = entry, node
+        behavior.team = list(team) or [behavior.robotName]
+        behavior._time_scale = self.time_scale
+        behavior._get, behavior._update = self.get, self.update
+        self.behavior = behavior
+        self.terminator.check_pending()
+        self.deliveries.start(self.attach(entry).facts)
         try:
-            if not self._stopped.is_set():
-                self.run()
+            if not behavior.isStopped():
+                behavior.run()
         except Exception:  # noqa: BLE001 - a crash is reported by exit code
-            if not self._stopped.is_set():
-                _crash(self, "run")
-        terminator.run_returned.set()
-        terminator.done.wait()
+            if not behavior.isStopped():
+                _crash(behavior, "run")
+        self.terminator.run_returned.set()
+        self.terminator.done.wait()
         rospy.signal_shutdown("stopped by BITE")
         return 0
 
@@ -145,8 +162,8 @@ def _crash(behavior: BehaviorBase, where: str) -> None:
 class _Deliveries:
     """Feeds onReceive in order, each fact version once: backlog first, then live ones."""
 
-    def __init__(self, behavior: BehaviorBase) -> None:
-        self.behavior = behavior
+    def __init__(self, process: _Process) -> None:
+        self.process = process
         self.queue: "queue.Queue[Tuple[str, str, str, int]]" = queue.Queue()
         self.early: List[Tuple[str, str, str, int]] = []
         self.attached = False
@@ -154,7 +171,8 @@ class _Deliveries:
         self.seen: Set[Tuple[str, int]] = set()
 
     def live(self, msg: Delivery) -> None:
-        if self.behavior.entry not in msg.entries:
+        behavior = self.process.behavior
+        if behavior is None or behavior.entry not in msg.entries:
             return
         item = (msg.fact.key, msg.fact.value, msg.fact.origin, int(msg.fact.clock))
         with self.lock:
@@ -174,7 +192,8 @@ class _Deliveries:
         threading.Thread(target=self._loop, daemon=True).start()
 
     def _loop(self) -> None:
-        behavior = self.behavior
+        behavior = self.process.behavior
+        assert behavior is not None
         while not behavior.isStopped():
             try:
                 key, value, origin, clock = self.queue.get(timeout=0.5)
@@ -191,28 +210,48 @@ class _Deliveries:
 
 
 class _Terminator:
-    """Ends the process once: on the terminate message, or when the BITE node is gone."""
+    """Ends the process once: on the terminate message, a signal, or the BITE node gone."""
 
-    def __init__(self, behavior: BehaviorBase) -> None:
-        self.behavior = behavior
+    def __init__(self, process: _Process) -> None:
+        self.process = process
         self.run_returned = threading.Event()
         self.done = threading.Event()
         self.lock = threading.Lock()
+        self.stopped_entries: Set[str] = set()
+        self.unassigned_stop = False
 
     def on_message(self, msg: String) -> None:
-        if self.behavior.entry in msg.data.split():
+        with self.lock:
+            self.stopped_entries = set(msg.data.split())
+        behavior = self.process.behavior
+        if behavior is not None and behavior.entry in self.stopped_entries:
+            self.terminate("stopped by BITE")
+
+    def check_pending(self) -> None:
+        """A stop that came while the process was being assigned still counts."""
+        behavior = self.process.behavior
+        if self.unassigned_stop or (behavior is not None and
+                                    behavior.entry in self.stopped_entries):
             self.terminate("stopped by BITE")
 
     def terminate(self, why: str) -> None:
+        behavior = self.process.behavior
+        if behavior is None:
+            # not assigned yet (a pre-started launcher): nothing to stop but ourselves
+            self.unassigned_stop = True
+            if why != "stopped by BITE":
+                rospy.signal_shutdown(why)
+                os._exit(0)
+            return
         with self.lock:
-            if self.behavior._stopped.is_set():
+            if behavior._stopped.is_set():
                 return
-            self.behavior._stopped.set()
+            behavior._stopped.set()
         try:
-            self.behavior.onTerminate()
+            behavior.onTerminate()
         except Exception:  # noqa: BLE001 - still end the process
-            rospy.logerr("[%s %s] onTerminate() failed:\n%s", self.behavior.robotName,
-                         self.behavior.behaviorName, traceback.format_exc())
+            rospy.logerr("[%s %s] onTerminate() failed:\n%s", behavior.robotName,
+                         behavior.behaviorName, traceback.format_exc())
         self.done.set()
         if not self.run_returned.wait(EXIT_GRACE):
             rospy.signal_shutdown(why)
@@ -236,6 +275,42 @@ def _watch_parent() -> None:
         time.sleep(0.25)
 
 
+def _load(registry: Dict[str, str], name: str) -> type:
+    module_name, _, class_name = registry[name].partition(":")
+    return getattr(importlib.import_module(module_name), class_name)
+
+
+def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
+    """A pre-started launcher: connect everything, announce readiness on bite/standby,
+    then run whatever assignment bite/assign names for us."""
+    for behavior_name in registry:
+        _load(registry, behavior_name)          # import every behaviour's module now
+    rospy.init_node("behavior", disable_signals=True)
+    process = _Process()
+    assigned: Dict[str, List[str]] = {}
+    ready = threading.Event()
+
+    def on_assign(msg: String) -> None:
+        for line in msg.data.splitlines():
+            fields = line.split("\t")
+            if len(fields) == 6 and fields[0] == name and not ready.is_set():
+                assigned["fields"] = fields
+                ready.set()
+    rospy.Subscriber("bite/assign", String, on_assign, queue_size=10)
+    announce = rospy.Publisher("bite/standby", String, queue_size=10, latch=True)
+    announce.publish(String(data=name))
+    while not ready.wait(0.5):
+        if rospy.is_shutdown() or process.terminator.unassigned_stop:
+            return 0
+    _name, entry, behavior_name, params, team, node = assigned["fields"]
+    if behavior_name not in registry:
+        print(f"BehaviorLauncher.py: behaviour '{behavior_name}' is not registered",
+              file=sys.stderr)
+        return 2
+    behavior = _load(registry, behavior_name)(robot, behavior_name, params)
+    return process.run(behavior, entry, [t for t in team.split(",") if t], node)
+
+
 def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     """BehaviorLauncher.py's work: pick the class from `registry` and run it.
 
@@ -250,23 +325,26 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     parser.add_argument("--entry", default="")
     parser.add_argument("--team", default="")
     parser.add_argument("--node", default="")
+    parser.add_argument("--standby", metavar="NAME",
+                        help="start ready and wait for an assignment on bite/assign")
     parser.add_argument("--list", action="store_true", help="print registered behaviours")
     args = parser.parse_args(rospy.myargv(list(argv))[1:])
     if args.list:
         print("\n".join(sorted(registry)))
         return 0
+    if args.robot and args.standby:
+        threading.Thread(target=_watch_parent, daemon=True).start()
+        return _standby(registry, args.robot, args.standby)
     if not args.robot or not args.behavior:
         parser.print_usage(sys.stderr)
         return 2
-    target = registry.get(args.behavior)
-    if target is None:
+    if args.behavior not in registry:
         print(f"BehaviorLauncher.py: behaviour '{args.behavior}' is not registered; known: "
               f"{sorted(registry)}. Add it to BEHAVIORS in BehaviorLauncher.py.",
               file=sys.stderr)
         return 2
     threading.Thread(target=_watch_parent, daemon=True).start()
-    module_name, _, class_name = target.partition(":")
-    cls = getattr(importlib.import_module(module_name), class_name)
+    cls = _load(registry, args.behavior)
     rospy.init_node("behavior", disable_signals=True)
     behavior = cls(args.robot, args.behavior, args.params)
     return behavior._bite_main(args.entry, [t for t in args.team.split(",") if t],

@@ -10,8 +10,9 @@ rm -rf "$OUT" && mkdir -p "$OUT"
 passed=0
 failed=0
 
-# 1. Unit tests.
-python3 -m pytest -q -p no:cacheprovider "$ROOT/test/unit" --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
+# 1. Unit tests (pure core and simulation), then the tools that need the workspace.
+python3 -m pytest -q -p no:cacheprovider "$ROOT/test/unit" "$ROOT/test/ros" \
+  --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
 counts="$(python3 - "$OUT/unit.xml" <<'PY'
 import sys, xml.etree.ElementTree as ET
 try:

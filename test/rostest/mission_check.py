@@ -21,6 +21,7 @@ import rostest
 from bite.msg import Event
 
 from bite.bagtrace import read_bag
+from bite.report import barrier_of, render
 from bite.story import attack_rounds, check_agreement, check_balanced, check_sample
 
 ARGS = argparse.Namespace()
@@ -91,6 +92,14 @@ class MissionCheck(unittest.TestCase):
         else:
             self.assertEqual(check_sample(run.events, robots), [])
             self.assertTrue(verdict.startswith("OK"), verdict)
+            page = render(run, "check")
+            for robot in robots:
+                self.assertIn(f">{robot}<", page, "the report names every robot")
+            for event in run.events:
+                if event.kind == "START":
+                    self.assertIn(event.entry, page, "the report names every entry")
+                if event.kind == "DECISION":
+                    self.assertIn(barrier_of(event), page, "and every decision")
         self.assertEqual(check_balanced([e for e in run.events
                                          if e.robot != ARGS.killed]), [])
         if ARGS.killed:

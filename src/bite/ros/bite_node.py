@@ -29,7 +29,7 @@ from bite.ros.methods import MethodCaller
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
-POLL = 0.1          # how often behaviour processes are checked for exits
+POLL = 0.25         # how often behaviour processes are checked for exits
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
 
 
@@ -95,7 +95,7 @@ class BiteNode:
                                    lambda m: self.queue.put(("msg", m)),
                                    self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, settings.grace,
-                               settings.behavior_output)
+                               settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(self.queue.put, settings.method_timeout)
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0

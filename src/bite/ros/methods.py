@@ -24,14 +24,22 @@ class MethodCaller:
 
     def call(self, action: object) -> None:
         threading.Thread(target=self._run, args=(action,), daemon=True).start()
+        # (a thread per call: calls are rare, and a slow service must not block the engine)
 
     def _proxy(self, name: str, srv_type: type) -> rospy.ServiceProxy:
         with self._lock:
             proxy = self._proxies.get(name)
             if proxy is None:
-                proxy = rospy.ServiceProxy(name, srv_type)
+                # persistent: a decision must not pay a TCP connection set-up per call
+                proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
                 self._proxies[name] = proxy
             return proxy
+
+    def _forget(self, name: str) -> None:
+        with self._lock:
+            proxy = self._proxies.pop(name, None)
+        if proxy is not None:
+            proxy.close()
 
     def _run(self, action: object) -> None:
         kind = "allocate" if isinstance(action, CallAllocate) else "vote"
@@ -46,7 +54,12 @@ class MethodCaller:
                               "Allocate.py/Vote.py or your own service node in this robot's "
                               "namespace", kind, name, self._timeout)
                 rospy.wait_for_service(name, timeout=max(0.1, self._timeout - 1.0))
-            answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
+            try:
+                answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
+            except rospy.ServiceException:
+                # a persistent connection to a restarted service: connect once more
+                self._forget(name)
+                answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
         except rospy.ROSInterruptException:
             return
         except (rospy.ROSException, rospy.ServiceException) as error:

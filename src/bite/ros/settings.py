@@ -39,6 +39,7 @@ class RobotSettings:
     ranking: Tuple[str, ...]
     key: Optional[bytes]
     behavior_output: str
+    prestart: int
     plan_file: str
     dependencies_file: str
 
@@ -106,6 +107,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
                       if r),
         key=key,
         behavior_output=str(param("behavior_output", "log")),
+        prestart=int(param("prestart", 0)),
         plan_file=str(param("plan_file", "")),
         dependencies_file=str(param("dependencies_file", "")))
 

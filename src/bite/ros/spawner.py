@@ -5,6 +5,11 @@ robot's namespace, named after node, params and entry so names never collide. St
 entry's id on the latched `bite/terminate` topic (the behaviour runs `onTerminate` and
 ends itself), then a bounded grace period, then SIGKILL: roslaunch's own stop() would wait
 15 s for a process that ignores SIGINT. A process that ends on its own is reported.
+
+With `prestart` > 0, that many launchers per robot are started ahead (still ROSLaunch
+processes of BehaviorLauncher.py, with `--standby NAME`), fully connected and waiting; a
+start then only publishes the assignment on the latched `bite/assign`, which takes
+milliseconds instead of a Python process start-up. Their node names are `standby_<n>`.
 """
 from __future__ import annotations
 
@@ -12,10 +17,11 @@ import os
 import re
 import shlex
 import signal
+import threading
 import time
 from collections import deque
 from dataclasses import dataclass
-from typing import Deque, Dict, List, Tuple
+from typing import Deque, Dict, List, Optional, Tuple
 
 import roslaunch
 import rospy
@@ -43,32 +49,79 @@ def node_name(entry: Entry) -> str:
 class Spawner:
     """Starts, stops and watches the behaviour processes of `robot`."""
 
-    def __init__(self, robot: str, package: str, grace: float, output: str = "log") -> None:
+    def __init__(self, robot: str, package: str, grace: float, output: str = "log",
+                 prestart: int = 0) -> None:
         self.robot = robot
         self.package = package
         self.grace = grace
         self.output = output
+        self.prestart = max(0, prestart)
+        self._standbys: Dict[str, object] = {}
+        self._ready: List[str] = []
+        self._standby_failures = 0
+        self._counter = 0
+        self._lock = threading.Lock()
+        self._assignments: Deque[str] = deque(maxlen=32)
         self._running: Dict[str, _Running] = {}
         self.killed: List[Entry] = []     # stopped entries killed after the grace period
         self._terminated: Deque[str] = deque(maxlen=64)
         self._terminate_pub = rospy.Publisher("bite/terminate", String, queue_size=10,
                                               latch=True)
+        self._assign_pub = rospy.Publisher("bite/assign", String, queue_size=10, latch=True)
         self._launch = roslaunch.scriptapi.ROSLaunch()
         self._launch.start()
+        if self.prestart:
+            self._ready_sub = rospy.Subscriber("bite/standby", String, self._on_ready,
+                                               queue_size=100)
+            for _ in range(self.prestart):
+                self._launch_standby()
+
+    def _node(self, name: str, args: str) -> roslaunch.core.Node:
+        return roslaunch.core.Node(self.package, "BehaviorLauncher.py", name=name,
+                                   namespace=f"/{self.robot}/", args=args,
+                                   output=self.output,
+                                   env_args=[("BITE_PARENT_PID", str(os.getpid()))])
+
+    def _launch_standby(self) -> None:
+        self._counter += 1
+        name = f"standby_{self._counter}"
+        process = self._launch.launch(self._node(name, f"{shlex.quote(self.robot)} "
+                                                       f"--standby {name}"))
+        with self._lock:
+            self._standbys[name] = process
+
+    def _on_ready(self, msg: String) -> None:
+        with self._lock:
+            if msg.data in self._standbys and msg.data not in self._ready:
+                self._ready.append(msg.data)
+
+    def _take_standby(self) -> Optional[Tuple[str, object]]:
+        with self._lock:
+            while self._ready:
+                name = self._ready.pop(0)
+                process = self._standbys.pop(name, None)
+                if process is not None and process.is_alive():
+                    return name, process
+        return None
 
     def start(self, entry: Entry, behavior: str) -> None:
         """Spawn BehaviorLauncher.py for the entry (a restart replaces an ended one)."""
         old = self._running.pop(entry.ident, None)
         if old is not None:
             self._kill(old)
+        standby = self._take_standby()
+        if standby is not None:
+            name, process = standby
+            self._assignments.append("\t".join((name, entry.ident, behavior, entry.params,
+                                                ",".join(entry.team), entry.node)))
+            self._assign_pub.publish(String(data="\n".join(self._assignments)))
+            self._running[entry.ident] = _Running(entry, process)
+            self._launch_standby()
+            return
         args = " ".join(shlex.quote(a) for a in (
             self.robot, behavior, entry.params, "--entry", entry.ident,
             "--team", ",".join(entry.team), "--node", entry.node))
-        node = roslaunch.core.Node(self.package, "BehaviorLauncher.py",
-                                   name=node_name(entry), namespace=f"/{self.robot}/",
-                                   args=args, output=self.output,
-                                   env_args=[("BITE_PARENT_PID", str(os.getpid()))])
-        process = self._launch.launch(node)
+        process = self._launch.launch(self._node(node_name(entry), args))
         self._running[entry.ident] = _Running(entry, process)
 
     def stop(self, entry: Entry) -> None:
@@ -85,6 +138,18 @@ class Spawner:
         Also kills stopped processes whose grace period is over (see `killed`)."""
         ended = []
         now = time.monotonic()
+        with self._lock:
+            dead = [n for n, p in self._standbys.items() if not p.is_alive()]
+            for name in dead:
+                del self._standbys[name]
+        for name in dead:
+            self._standby_failures += 1
+            if self._standby_failures <= 3:
+                rospy.logwarn("bite: pre-started launcher %s ended; starting another", name)
+                self._launch_standby()
+            elif self._standby_failures == 4:
+                rospy.logerr("bite: pre-started launchers keep ending; starting behaviours "
+                             "the ordinary way from now on")
         for ident, running in list(self._running.items()):
             alive = running.process.is_alive()
             if running.stop_deadline:
@@ -117,6 +182,11 @@ class Spawner:
         for running in list(self._running.values()):
             self._kill(running)
         self._running.clear()
+        with self._lock:
+            standbys = list(self._standbys.values())
+            self._standbys.clear()
+        for process in standbys:
+            self._kill(_Running(Entry("", "", ()), process))
         try:
             self._launch.stop()
         except Exception:  # noqa: BLE001 - shutting down; nothing left to save

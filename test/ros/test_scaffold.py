@@ -1,0 +1,36 @@
+"""bite_create_pkg: the new package builds with catkin_make and its mission halts."""
+import os
+import subprocess
+
+ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def sh(command, cwd, timeout=600):
+    return subprocess.run(["bash", "-c", command], cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_scaffolded_package_builds_and_its_two_robot_mission_halts(tmp_path):
+    ws = tmp_path / "ws"
+    (ws / "src").mkdir(parents=True)
+    made = sh(f"python3 {ROOT}/scripts/bite_create_pkg patrol_demo {ws}/src --robots 2",
+              ROOT)
+    assert made.returncode == 0, made.stderr
+    package = ws / "src" / "patrol_demo"
+    for path in ("package.xml", "CMakeLists.txt", "plan.xml", "dependencies.xml",
+                 "src/BehaviorBase.py", "src/BehaviorLauncher.py", "src/scan.py",
+                 "launch/team.launch", "test/mission.test"):
+        assert (package / path).exists(), path
+    assert '"Scan": "scan:Scan"' in (package / "src/BehaviorLauncher.py").read_text()
+    assert os.access(package / "src/BehaviorLauncher.py", os.X_OK)
+    check = sh(f"python3 {ROOT}/scripts/bite_check {package}/plan.xml", ROOT)
+    assert check.returncode == 0, check.stdout
+    build = sh(f"catkin_make -DPYTHON_EXECUTABLE=$(command -v python3) > build.log 2>&1 "
+               f"|| (tail -30 build.log; exit 1)", ws)
+    assert build.returncode == 0, build.stdout + build.stderr
+    run = sh(f"source {ws}/devel/setup.bash && rostest --text patrol_demo mission.test",
+             ws, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:]
+    assert "* TESTS: 1" in run.stdout and "* FAILURES: 0" in run.stdout
+    again = sh(f"python3 {ROOT}/scripts/bite_create_pkg patrol_demo {ws}/src", ROOT)
+    assert again.returncode == 2 and "already exists" in again.stderr
