@@ -1,6 +1,8 @@
 """Behaviours for the failure tests: one crashes, one ignores the stop message."""
 import time
 
+import rospy
+
 from BehaviorBase import BehaviorBase
 
 
@@ -24,8 +26,8 @@ class Stubborn(BehaviorBase):
 
 
 class Finish(BehaviorBase):
-    """Sets Done after a few plan seconds: ends the failure-test plans."""
+    """Sets Done after /bite/finish_after plan seconds (default 3): ends the test plans."""
 
     def run(self):
-        if self.sleep(float(self.params[0]) if self.params else 3.0):
+        if self.sleep(float(rospy.get_param("/bite/finish_after", 3.0))):
             self.update("Done", "True")
