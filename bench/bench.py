@@ -183,7 +183,7 @@ def probe_team(n: int, transitions: int) -> dict:
     subs.append(rospy.Subscriber("/bench/marks", String, on_mark, queue_size=1000))
     subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
     began = time.time()
-    deadline = began + 120 + 20 * n + 5 * transitions
+    deadline = began + 120 + 20 * n + (5 + n) * transitions
     while time.time() < deadline:
         with lock:
             if len(made) >= transitions + 2:
@@ -340,7 +340,7 @@ def main_all(args: argparse.Namespace) -> int:
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
-  <param name="/bench/pause" value="{args.pause}"/>{robot_includes(n)}
+  <param name="/bench/pause" value="{args.pause * n}"/>{robot_includes(n)}
 </launch>'''
         scenario = Scenario(xml, port)
         figures = scenario.probe("probe-team", str(n), str(args.transitions))
@@ -435,7 +435,9 @@ def main() -> int:
     every.add_argument("--transitions", type=int, default=30)
     every.add_argument("--prestart", type=int, nargs="*", default=[0, 2],
                        help="pre-started launchers per robot to measure (0 = spawn)")
-    every.add_argument("--pause", type=float, default=0.3)
+    every.add_argument("--pause", type=float, default=0.5,
+                       help="seconds per robot between transitions, so that each decision "
+                       "is measured on a settled team, not under the previous start-up")
     every.add_argument("--idle-seconds", type=float, default=30.0)
     every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])
     every.add_argument("--scale-time-scale", type=float, default=20.0)

@@ -29,7 +29,8 @@ from bite.ros.methods import MethodCaller
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
-POLL = 0.25         # how often behaviour processes are checked for exits
+POLL = 0.5          # how often behaviour processes are checked for exits
+COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
 
 
@@ -135,7 +136,7 @@ class BiteNode:
             if now >= (self.engine.next_deadline() or now + 1.0):
                 self._execute(self.engine.on_tick(now))
             if now >= self._next_counters:
-                self._next_counters = now + 1.0
+                self._next_counters = now + COUNTERS_PERIOD
                 self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
                                                           self.engine.counters))
             if self.halt is not None and self.spawner.pending() == 0 and \

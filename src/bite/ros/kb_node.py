@@ -115,7 +115,7 @@ class KnowledgeBaseNode:
                 self._execute(self.kb.on_tick(now))
                 deadline = self.kb.next_deadline()
             if now >= next_counters:
-                next_counters = now + 1.0
+                next_counters = now + 2.0
                 self.counters_pub.publish(counters_to_ros(self.settings.robot,
                                                           "knowledge_base", self.kb.counters))
             if self.halted_at is not None and now - self.halted_at > LINGER:
