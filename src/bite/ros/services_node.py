@@ -40,40 +40,33 @@ def _serve_until_halt() -> int:
     return 0
 
 
-def serve_allocations(argv: List[str]) -> int:
-    rospy.init_node("allocate")
+def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callable],
+           answer: Callable[[object], object]) -> int:
+    """Serve each method of `methods` as a service of type `srv_type` named after it;
+    `answer` turns a method's result into the service response."""
+    rospy.init_node(node)
     robot = _robot_name(rospy.myargv(argv)[1:])
 
-    def handler(fn: Callable) -> Callable[[Allocate], AllocateResponse]:
-        def handle(req: Allocate) -> AllocateResponse:
+    def handler(fn: Callable) -> Callable:
+        def handle(req: object) -> object:
             try:
-                got = fn(req.nodes, req.currentTeam, robot)
+                return answer(fn(req.nodes, req.currentTeam, robot))
             except protocols.ProtocolError as error:
                 raise rospy.ServiceException(str(error)) from None
-            return AllocateResponse(node=got.node, newTeam=list(got.team), params=got.params)
         return handle
 
-    services: Dict[str, rospy.Service] = {
-        name: rospy.Service(name, Allocate, handler(fn))
-        for name, fn in protocols.ALLOCATE_METHODS.items()}
+    services = {name: rospy.Service(name, srv_type, handler(fn))
+                for name, fn in methods.items()}
     rospy.loginfo("bite: %s serves %s", robot, sorted(services))
     return _serve_until_halt()
+
+
+def serve_allocations(argv: List[str]) -> int:
+    return _serve(argv, "allocate", Allocate, protocols.ALLOCATE_METHODS,
+                  lambda got: AllocateResponse(node=got.node, newTeam=list(got.team),
+                                               params=got.params))
 
 
 def serve_votes(argv: List[str]) -> int:
-    rospy.init_node("vote")
-    robot = _robot_name(rospy.myargv(argv)[1:])
-
-    def handler(fn: Callable) -> Callable[[Vote], VoteResponse]:
-        def handle(req: Vote) -> VoteResponse:
-            try:
-                got = fn(req.nodes, req.currentTeam, robot)
-            except protocols.ProtocolError as error:
-                raise rospy.ServiceException(str(error)) from None
-            return VoteResponse(node=got.node, params=got.params)
-        return handle
-
-    services = {name: rospy.Service(name, Vote, handler(fn))
-                for name, fn in protocols.VOTE_METHODS.items()}
-    rospy.loginfo("bite: %s serves %s", robot, sorted(services))
-    return _serve_until_halt()
+    return _serve(argv, "vote", Vote, protocols.VOTE_METHODS,
+                  lambda got: VoteResponse(node=got.node, params=got.params))
