@@ -55,8 +55,10 @@ install(DIRECTORY src/sample
 install(FILES dependencies.xml plan.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
-install(DIRECTORY launch
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+# "launch/" (the folder's contents): the workspace that make build creates links the
+# package's entries, and the install space must get the launch files, not a link.
+install(DIRECTORY launch/
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch
 )
 
 if(CATKIN_ENABLE_TESTING)
