@@ -219,7 +219,6 @@ class Engine:
         if code == 0:
             self._event("FAILURE", entry, "behaviour returned by itself; the entry stays "
                         "on the stack until its termination conditions hold")
-            self.running[entry_id] = entry
             return self._flush()
         tries = self._restarts.get(entry_id, 0)
         if tries < self.config.max_restarts:
@@ -247,7 +246,7 @@ class Engine:
         return self._flush()
 
     def next_deadline(self) -> Optional[float]:
-        """When on_tick next has something to do (None once halted)."""
+        """When on_tick next has something to do (heartbeats go on while halted)."""
         deadline = self._next_heartbeat
         if self.phase == HALTED:
             return deadline
@@ -292,7 +291,7 @@ class Engine:
             self._judge_repair(self._pending_repairs.pop())
 
     def _react(self) -> None:
-        """A condition fact changed: termination first, then a pending barrier."""
+        """A condition fact changed: it may end an entry (barriers re-check on READYs)."""
         if self.phase in (HALTED, IDLE):
             return
         self._check_termination()

@@ -25,8 +25,8 @@ def test_scaffolded_package_builds_and_its_two_robot_mission_halts(tmp_path):
     assert os.access(package / "src/BehaviorLauncher.py", os.X_OK)
     check = sh(f"python3 {ROOT}/scripts/bite_check {package}/plan.xml", ROOT)
     assert check.returncode == 0, check.stdout
-    build = sh(f"catkin_make -DPYTHON_EXECUTABLE=$(command -v python3) > build.log 2>&1 "
-               f"|| (tail -30 build.log; exit 1)", ws)
+    build = sh("catkin_make -DPYTHON_EXECUTABLE=$(command -v python3) > build.log 2>&1 "
+               "|| (tail -30 build.log; exit 1)", ws)
     assert build.returncode == 0, build.stdout + build.stderr
     run = sh(f"source {ws}/devel/setup.bash && rostest --text patrol_demo mission.test",
              ws, timeout=300)

@@ -8,7 +8,7 @@ from bite.kb import Deliver, KnowledgeBase
 from bite.knowledge import Latest, Priority, TrustAll
 from bite.messages import FACT, HEARTBEAT, Send, TeamMsg
 from bite.sim import NetConfig, Simulation
-from bite.simbehaviors import SAMPLE, SimBehavior
+from bite.simbehaviors import SAMPLE
 from bite.stackinfo import StackItem
 from helpers import sample_plan
 
