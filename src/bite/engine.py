@@ -245,7 +245,7 @@ class Engine:
             self._send_ready(barrier)
         return self._flush()
 
-    def next_deadline(self) -> Optional[float]:
+    def next_deadline(self) -> float:
         """When on_tick next has something to do (heartbeats go on while halted)."""
         deadline = self._next_heartbeat
         if self.phase == HALTED:

@@ -131,10 +131,8 @@ class Simulation:
     def _schedule_tick(self, robot: SimRobot) -> None:
         if not robot.alive or robot.halted is not None:
             return
-        deadline = robot.engine.next_deadline()
-        kb_deadline = robot.kb.next_deadline()
-        when = kb_deadline if deadline is None else min(deadline, kb_deadline)
-        when = max(when, self.now + 1e-4)
+        when = max(min(robot.engine.next_deadline(), robot.kb.next_deadline()),
+                   self.now + 1e-4)
         if self._ticks.get(robot.name) == when:
             return
         self._ticks[robot.name] = when

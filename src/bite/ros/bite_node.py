@@ -112,7 +112,7 @@ class BiteNode:
         next_poll = 0.0
         while not rospy.is_shutdown():
             now = time.time()
-            deadline = self.engine.next_deadline() or now + POLL
+            deadline = self.engine.next_deadline()
             wait = max(0.0, min(deadline, next_poll if self.spawner.pending() else
                                 now + 1.0) - now)
             try:
@@ -133,7 +133,7 @@ class BiteNode:
                         entry.params, entry.ident,
                         f"behaviour ignored the stop message for {self.settings.grace:g} s; "
                         "its process was killed"))
-            if now >= (self.engine.next_deadline() or now + 1.0):
+            if now >= deadline:
                 self._execute(self.engine.on_tick(now))
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
