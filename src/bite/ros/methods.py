@@ -35,11 +35,39 @@ class MethodCaller:
                 self._proxies[name] = proxy
             return proxy
 
+    def _connected(self, name: str) -> bool:
+        with self._lock:
+            return name in self._proxies
+
     def _forget(self, name: str) -> None:
         with self._lock:
             proxy = self._proxies.pop(name, None)
         if proxy is not None:
             proxy.close()
+
+    def _wait(self, name: str, kind: str) -> None:
+        """Look the service up on the master, saying once what is missing."""
+        try:
+            rospy.wait_for_service(name, timeout=1.0)
+        except rospy.ROSException:
+            rospy.logwarn("bite: waiting for the %s service %s (up to %.0f s); start "
+                          "Allocate.py/Vote.py or your own service node in this robot's "
+                          "namespace", kind, name, self._timeout)
+            rospy.wait_for_service(name, timeout=max(0.1, self._timeout - 1.0))
+
+    def _ask(self, name: str, kind: str, srv_type: type, action: object) -> object:
+        """One answer. An open connection is used straight away: asking the master first
+        costs two round trips through one busy process at the moment of every decision.
+        A connection that broke (the service restarted) is looked up and opened again."""
+        assert isinstance(action, (CallAllocate, CallVote))
+        args = (list(action.nodes), list(action.team))
+        if self._connected(name):
+            try:
+                return self._proxy(name, srv_type)(*args)
+            except rospy.ServiceException:
+                self._forget(name)
+        self._wait(name, kind)
+        return self._proxy(name, srv_type)(*args)
 
     def _run(self, action: object) -> None:
         kind = "allocate" if isinstance(action, CallAllocate) else "vote"
@@ -47,19 +75,7 @@ class MethodCaller:
         assert isinstance(action, (CallAllocate, CallVote))
         name = rospy.resolve_name(action.method)
         try:
-            try:
-                rospy.wait_for_service(name, timeout=1.0)
-            except rospy.ROSException:
-                rospy.logwarn("bite: waiting for the %s service %s (up to %.0f s); start "
-                              "Allocate.py/Vote.py or your own service node in this robot's "
-                              "namespace", kind, name, self._timeout)
-                rospy.wait_for_service(name, timeout=max(0.1, self._timeout - 1.0))
-            try:
-                answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
-            except rospy.ServiceException:
-                # a persistent connection to a restarted service: connect once more
-                self._forget(name)
-                answer = self._proxy(name, srv_type)(list(action.nodes), list(action.team))
+            answer = self._ask(name, kind, srv_type, action)
         except rospy.ROSInterruptException:
             return
         except (rospy.ROSException, rospy.ServiceException) as error:
