@@ -7,6 +7,7 @@ from typing import Callable, List
 import rospy
 
 from bite.plan import PlanError, load_plan
+from bite.ros.rosout import cache_rosout_setting
 from bite.ros.settings import RobotSettings, SettingsError, plan_paths, read_settings
 
 
@@ -21,6 +22,7 @@ def _fail(message: str, code: int) -> int:
 def run_robot_node(argv: List[str], script: str, default_name: str, need_team: bool,
                    build: Callable[[RobotSettings, object], object]) -> int:
     rospy.init_node(default_name)
+    cache_rosout_setting()
     try:
         settings = read_settings(rospy.myargv(argv)[1:], script, need_team)
         plan_file, deps_file = plan_paths(settings)

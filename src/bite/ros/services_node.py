@@ -14,6 +14,7 @@ from bite.msg import Status
 from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
+from bite.ros.rosout import cache_rosout_setting
 
 LINGER = 3.0
 
@@ -45,6 +46,7 @@ def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callab
     """Serve each method of `methods` as a service of type `srv_type` named after it;
     `answer` turns a method's result into the service response."""
     rospy.init_node(node)
+    cache_rosout_setting()
     robot = _robot_name(rospy.myargv(argv)[1:])
 
     def handler(fn: Callable) -> Callable:
