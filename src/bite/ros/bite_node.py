@@ -113,8 +113,8 @@ class BiteNode:
         while not rospy.is_shutdown():
             now = time.time()
             deadline = self.engine.next_deadline()
-            wait = max(0.0, min(deadline, next_poll if self.spawner.pending() else
-                                now + 1.0) - now)
+            busy = self.spawner.pending() or self.spawner.refilling()
+            wait = max(0.0, min(deadline, next_poll if busy else now + 1.0) - now)
             try:
                 item = self.queue.get(timeout=wait)
             except queue.Empty:
@@ -124,6 +124,7 @@ class BiteNode:
             now = time.time()
             if now >= next_poll:
                 next_poll = now + POLL
+                self.spawner.refill(quiet=self.engine.barrier is None)
                 for ident, code in self.spawner.poll():
                     self._execute(self.engine.on_behavior_exit(ident, code, now))
                 while self.spawner.killed:

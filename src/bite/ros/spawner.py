@@ -10,6 +10,9 @@ With `prestart` > 0, that many launchers per robot are started ahead (still ROSL
 processes of BehaviorLauncher.py, with `--standby NAME`), fully connected and waiting; a
 start then only publishes the assignment on the latched `bite/assign`, which takes
 milliseconds instead of a Python process start-up. Their node names are `standby_<n>`.
+A used launcher is replaced `refill_delay` seconds later, one at a time, and only while
+the robot is not deciding: a Python start-up costs about half a second of CPU, which at
+the moment of a decision would be taken from the teammates still deciding.
 """
 from __future__ import annotations
 
@@ -28,6 +31,9 @@ import rospy
 from std_msgs.msg import String
 
 from bite.messages import Entry
+
+
+REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
 
 @dataclass
@@ -50,12 +56,14 @@ class Spawner:
     """Starts, stops and watches the behaviour processes of `robot`."""
 
     def __init__(self, robot: str, package: str, grace: float, output: str = "log",
-                 prestart: int = 0) -> None:
+                 prestart: int = 0, refill_delay: float = 1.0) -> None:
         self.robot = robot
         self.package = package
         self.grace = grace
         self.output = output
         self.prestart = max(0, prestart)
+        self.refill_delay = refill_delay
+        self._refills: Deque[float] = deque()     # when each missing launcher is due
         self._standbys: Dict[str, object] = {}
         self._ready: List[str] = []
         self._standby_failures = 0
@@ -116,7 +124,7 @@ class Spawner:
                                                 ",".join(entry.team), entry.node)))
             self._assign_pub.publish(String(data="\n".join(self._assignments)))
             self._running[entry.ident] = _Running(entry, process)
-            self._launch_standby()
+            self._refills.append(time.monotonic() + self.refill_delay)
             return
         args = " ".join(shlex.quote(a) for a in (
             self.robot, behavior, entry.params, "--entry", entry.ident,
@@ -132,6 +140,18 @@ class Spawner:
         running.stop_deadline = time.monotonic() + self.grace
         self._terminated.append(entry.ident)
         self._terminate_pub.publish(String(data=" ".join(self._terminated)))
+
+    def refill(self, quiet: bool) -> None:
+        """Start one due replacement launcher, if the robot is `quiet` (not deciding)."""
+        now = time.monotonic()
+        if not (quiet and self._refills and self._refills[0] <= now):
+            return
+        self._refills.popleft()
+        self._refills = deque(max(t, now + REFILL_SPACING) for t in self._refills)
+        self._launch_standby()
+
+    def refilling(self) -> bool:
+        return bool(self._refills)
 
     def poll(self) -> List[Tuple[str, int]]:
         """Processes that ended by themselves since the last poll: (entry id, exit code).
