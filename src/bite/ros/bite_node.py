@@ -191,6 +191,9 @@ class BiteNode:
             self._execute(self.engine.on_method_error(item[1], item[2], now))
 
     def _execute(self, actions: Sequence[object]) -> None:
+        # Team messages first: a READY should not wait for a local process to be stopped
+        # or started (the order of local actions among themselves is kept).
+        actions = sorted(actions, key=lambda a: not isinstance(a, Send))
         for action in actions:
             if isinstance(action, Send):
                 self.channel.send(action.msg)
