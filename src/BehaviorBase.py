@@ -146,8 +146,18 @@ class _Process:
                 _crash(behavior, "run")
         self.terminator.run_returned.set()
         self.terminator.done.wait()
+        _yield_cpu()
         rospy.signal_shutdown("stopped by BITE")
         return 0
+
+
+def _yield_cpu() -> None:
+    """The entry is over: its teardown (unregistering from the master, interpreter exit)
+    runs at the lowest priority, so it never slows the team's decision it made room for."""
+    try:
+        os.nice(19)
+    except OSError:
+        pass
 
 
 def _crash(behavior: BehaviorBase, where: str) -> None:
