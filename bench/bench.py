@@ -149,7 +149,6 @@ def probe_team(n: int, transitions: int) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
     from bite.srv import Update
-    from std_msgs.msg import String
     rospy.init_node("bench_team")
     robots = [f"robot{i}" for i in range(1, n + 1)]
     lock = threading.Lock()
@@ -159,6 +158,8 @@ def probe_team(n: int, transitions: int) -> dict:
     halted = set()
     traffic: Dict[str, int] = {}
     recipients: List[int] = []
+    readies: Dict[str, List[float]] = {r: [] for r in robots}   # send stamps, next: only
+    fact_sent: List[float] = []        # a FACT carrying a termination fact (A/B True)
 
     def on_event(msg: Event) -> None:
         with lock:
@@ -167,24 +168,41 @@ def probe_team(n: int, transitions: int) -> dict:
             elif msg.kind == "HALT":
                 halted.add(msg.robot)
 
-    def on_mark(msg: String) -> None:
-        robot, _node, kind, stamp = msg.data.split()
-        with lock:
-            (made.append if kind == "made" else runs[robot].append)(float(stamp))
+    marks_file = str(rospy.get_param("/bench/marks_file"))
+    marks_read = [0]
+
+    def read_marks() -> None:
+        """Take in the lines the behaviours appended since the last call."""
+        if not os.path.exists(marks_file):
+            return
+        with open(marks_file) as handle:
+            handle.seek(marks_read[0])
+            text = handle.read()
+        complete = text[:text.rfind("\n") + 1]
+        marks_read[0] += len(complete.encode())
+        for line in complete.splitlines():
+            robot, _node, kind, stamp = line.split()
+            with lock:
+                (made.append if kind == "made" else runs[robot].append)(float(stamp))
 
     def on_team(msg: TeamMessage) -> None:
         with lock:
             traffic[msg.kind] = traffic.get(msg.kind, 0) + 1
             if msg.kind == "FACT" and "catchup" not in msg.nodes:
                 recipients.append(len(msg.recipients))
+                if any(f.key in ("A", "B") and f.value == "True" for f in msg.facts):
+                    fact_sent.append(msg.stamp.to_sec())
+            elif msg.kind == "READY" and msg.barrier.startswith("next:") and \
+                    msg.sender in readies:
+                readies[msg.sender].append(msg.stamp.to_sec())
 
     subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
             for r in robots]
-    subs.append(rospy.Subscriber("/bench/marks", String, on_mark, queue_size=1000))
     subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
     began = time.time()
     deadline = began + 120 + 20 * n + (5 + n) * transitions
     while time.time() < deadline:
+        read_marks()
         with lock:
             if len(made) >= transitions + 2:
                 break
@@ -196,24 +214,38 @@ def probe_team(n: int, transitions: int) -> dict:
     rospy.ServiceProxy("/robot1/knowledge/update", Update)("Finished", "True")
     while time.time() < deadline + 60 and len(halted) < n:
         time.sleep(0.1)
+    read_marks()
     with lock:
         decision_lat, start_lat, total_lat = [], [], []
+        to_channel, to_readies, to_decisions = [], [], []
         for t in made[1:transitions + 1]:      # the first one includes start-up
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
             if None in firsts:
                 continue
             last_decision = max(firsts)
             decision_lat.append(last_decision - t)
+            # where the time goes: made -> its FACT on the team topic -> every robot's
+            # READY sent -> every robot's DECISION (send stamps, one clock on one machine)
+            sent = next((f for f in fact_sent if f > t), None)
+            ready = [next((s for s in readies[r] if s > t), None) for r in robots]
+            if sent is not None and None not in ready and max(ready) <= last_decision:
+                to_channel.append(sent - t)
+                to_readies.append(max(ready) - sent)
+                to_decisions.append(last_decision - max(ready))
             starts = [next((s for s in runs[r] if s > last_decision), None) for r in robots]
             if None not in starts:
                 start_lat.append(max(starts) - last_decision)
                 total_lat.append(max(starts) - t)
     barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
-    updates = n_made + n_made * n        # per transition: one fact made, one clear per robot
+    updates = 2 * n_made                # per transition: one fact made, one fact cleared
     return {"robots": n, "transitions": len(decision_lat),
             "decision_latency_ms": summary(decision_lat),
             "start_latency_ms": summary(start_lat),
             "fact_to_all_running_ms": summary(total_lat),
+            "decision_breakdown_ms": {
+                "made_to_fact_on_team_topic": summary(to_channel),
+                "fact_to_last_ready_sent": summary(to_readies),
+                "last_ready_to_last_decision": summary(to_decisions)},
             "team_messages": window,
             "barrier_messages_per_transition": round(barrier_msgs / max(1, n_made), 2),
             "fact_messages_per_update": round(window.get("FACT", 0) / max(1, updates), 3),
@@ -321,6 +353,29 @@ def original_reference(with_expansion: bool) -> float:
     return 0.5 + barriers * (1.0 + 1.0) + 1.0
 
 
+def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
+    """The toggle plan on n robots on a private master, measured by probe-team."""
+    port = free_port()
+    marks = f"/tmp/bite-bench-marks-{port}.txt"
+    if os.path.exists(marks):
+        os.unlink(marks)
+    xml = f'''<launch>{common_params(n)}
+  <param name="/bite/prestart" value="{prestart}"/>
+  <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
+  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
+  <param name="/bite/wait_for_listeners" value="1"/>
+  <param name="/bench/pause" value="{pause * n}"/>
+  <param name="/bench/marks_file" value="{marks}"/>{robot_includes(n)}
+</launch>'''
+    scenario = Scenario(xml, port)
+    figures = scenario.probe("probe-team", str(n), str(transitions))
+    scenario.close()
+    if os.path.exists(marks):
+        os.unlink(marks)
+    figures["prestart"] = prestart
+    return figures
+
+
 def main_all(args: argparse.Namespace) -> int:
     results: dict = {"machine": {"host": platform.node(), "cpus": os.cpu_count(),
                                  "python": platform.python_version(),
@@ -333,23 +388,12 @@ def main_all(args: argparse.Namespace) -> int:
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
     results["team"] = []
+    one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n, prestart in [(n, p) for n in args.team for p in args.prestart]:
-        port = free_port()
-        xml = f'''<launch>{common_params(n)}
-  <param name="/bite/prestart" value="{prestart}"/>
-  <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
-  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
-  <param name="/bite/wait_for_listeners" value="1"/>
-  <param name="/bench/pause" value="{args.pause * n}"/>{robot_includes(n)}
-</launch>'''
-        scenario = Scenario(xml, port)
-        figures = scenario.probe("probe-team", str(n), str(args.transitions))
-        scenario.close()
-        one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
+        figures = run_team(n, prestart, args.transitions, args.pause)
         p50 = (figures.get("decision_latency_ms") or {}).get("p50")
         if one_hop and p50:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
-        figures["prestart"] = prestart
         results["team"].append(figures)
         print("team", n, json.dumps(figures), flush=True)
     port = free_port()
@@ -442,6 +486,11 @@ def main() -> int:
     every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])
     every.add_argument("--scale-time-scale", type=float, default=20.0)
     every.add_argument("--scale-timeout", type=float, default=1500.0)
+    one = sub.add_parser("team", help="one team scenario, printed, no files written")
+    one.add_argument("robots", type=int)
+    one.add_argument("--prestart", type=int, default=0)
+    one.add_argument("--transitions", type=int, default=30)
+    one.add_argument("--pause", type=float, default=0.5)
     floor = sub.add_parser("probe-floor")
     floor.add_argument("samples", type=int)
     team = sub.add_parser("probe-team")
@@ -453,7 +502,10 @@ def main() -> int:
     args = parser.parse_args()
     if args.command == "all":
         return main_all(args)
-    if args.command == "probe-floor":
+    if args.command == "team":
+        print(json.dumps(run_team(args.robots, args.prestart, args.transitions,
+                                  args.pause), indent=1))
+    elif args.command == "probe-floor":
         print(json.dumps(probe_floor(args.samples)))
     elif args.command == "probe-team":
         print(json.dumps(probe_team(args.robots, args.transitions)))

@@ -1,32 +1,43 @@
-"""Behaviours of the benchmark plan (bench/plans/toggle.xml)."""
+"""Behaviours of the benchmark plan (bench/plans/toggle.xml).
+
+They do as little as possible, so that what the benchmark measures is the engine: one
+robot writes the facts, and the marks the harness needs go to a file (one appended line
+each), not to a ROS topic whose set-up would load the master at the measured moment.
+"""
+import os
 import time
 
 import rospy
-from std_msgs.msg import String
 
 from BehaviorBase import BehaviorBase
 
-_marks = None
+
+_path = None
 
 
 def mark(text: str) -> None:
-    """Publish 'robot node kind wall-time' on /bench/marks for the harness."""
-    global _marks
-    if _marks is None:
-        _marks = rospy.Publisher("/bench/marks", String, queue_size=100, latch=False)
-        time.sleep(0.3)   # let the harness connect before the first mark
-    _marks.publish(String(data=text))
+    """Append 'robot node kind wall-time' to the file named by /bench/marks_file."""
+    global _path
+    if _path is None:
+        _path = str(rospy.get_param("/bench/marks_file", ""))
+    path = _path
+    if path:
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            os.write(fd, (text + "\n").encode())   # one write: lines never interleave
+        finally:
+            os.close(fd)
 
 
 class Toggler(BehaviorBase):
-    """At a: clear B, then (first robot only) set A after a pause. At b: the mirror."""
+    """At a: the first robot clears B, then sets A after a pause. At b: the mirror."""
 
     def run(self):
         mine, other = ("A", "B") if self.node == "a" else ("B", "A")
         mark(f"{self.robotName} {self.node} run {time.time():.6f}")
-        self.update(other, "False")
         if self.robotName != sorted(self.team)[0]:
             return
+        self.update(other, "False")
         if self.sleep(float(rospy.get_param("/bench/pause", 0.5))):
             made = time.time()
             self.update(mine, "True")
