@@ -20,12 +20,13 @@ from bite.msg import Counters as CountersMsg, Event, FactList, Status
 from bite.auth import Authenticator
 from bite.engine import Engine, EngineConfig
 from bite.messages import (CallAllocate, CallVote, EngineEvent, Halt, Inform, Send,
-                           StartEntry, StopEntry)
+                           StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
+from bite.ros.relay import KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
@@ -92,9 +93,9 @@ class BiteNode:
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
+        self.relay = KnowledgeRelay()
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   lambda m: self.queue.put(("msg", m)),
-                                   self.engine.counters, auth)
+                                   self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, settings.grace,
                                settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(self.queue.put, settings.method_timeout)
@@ -154,7 +155,7 @@ class BiteNode:
         deadline = time.time() + timeout
         while not rospy.is_shutdown() and time.time() < deadline:
             if self.inform_pub.get_num_connections() > 0 and \
-                    self.changes_sub.get_num_connections() > 0:
+                    self.changes_sub.get_num_connections() > 0 and self.relay.connected():
                 return
             time.sleep(0.01)
         rospy.logwarn("bite: no knowledge base connected after %.0f s; start "
@@ -172,6 +173,12 @@ class BiteNode:
             rospy.logwarn("bite: only %d of %d expected listeners on bite/events after "
                           "%.0f s; starting anyway", self.events_pub.get_num_connections(),
                           count, timeout)
+
+    def _on_team(self, msg: TeamMsg) -> None:
+        """An accepted team message (a receiving thread): the engine takes every one (any
+        message shows its sender alive), the knowledge base what it needs."""
+        self.relay.offer(msg)
+        self.queue.put(("msg", msg))
 
     def _dispatch(self, item: Tuple) -> None:
         now = time.time()

@@ -14,11 +14,14 @@ from bite.validate import refusal
 
 
 class TeamChannel:
-    """Both nodes of a robot open one; each hands the accepted messages to its core."""
+    """Both nodes of a robot open one to send; the main node's also receives, and hands
+    the accepted messages to its handler."""
 
     def __init__(self, robot: str, team: Iterable[str], topic: str,
-                 on_message: Callable[[TeamMsg], None], counters: Counters,
+                 on_message: Optional[Callable[[TeamMsg], None]], counters: Counters,
                  auth: Optional[Authenticator] = None) -> None:
+        """`on_message` None: this node only sends (the knowledge base, which gets what
+        it needs through its main node: see bite.ros.relay)."""
         self.robot = robot
         self.team = frozenset(team)
         self.counters = counters
@@ -27,8 +30,8 @@ class TeamChannel:
         self._logged: Set[str] = set()
         self._lock = threading.Lock()
         self._pub = rospy.Publisher(topic, TeamMessage, queue_size=1000)
-        self._sub = rospy.Subscriber(topic, TeamMessage, self._receive, queue_size=1000,
-                                     tcp_nodelay=True)
+        self._sub = None if on_message is None else rospy.Subscriber(
+            topic, TeamMessage, self._receive, queue_size=1000, tcp_nodelay=True)
 
     def connected(self) -> int:
         return self._pub.get_num_connections()
@@ -53,6 +56,7 @@ class TeamChannel:
         if cause is not None:
             self._refuse(cause, msg.sender)
             return
+        assert self._on_message is not None
         try:
             self._on_message(msg)
         except Exception as error:  # noqa: BLE001 - a bad message must never kill a robot

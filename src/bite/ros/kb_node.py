@@ -4,7 +4,8 @@ Serves the robot's behaviours (`knowledge/get`, `knowledge/update`, `knowledge/a
 and the `knowledge/deliveries` stream for their onReceive), feeds the main node the
 condition facts it tests (`knowledge/changes`), takes the facts the main node collected at
 barriers (`knowledge/inform`) and its running entries (`bite/status`), and exchanges fact
-versions with teammates on the team channel. One lock serialises the core.
+versions with teammates: it sends on the team channel and receives what its main node
+passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
 """
 from __future__ import annotations
 
@@ -13,17 +14,18 @@ import time
 from typing import Optional, Sequence
 
 import rospy
-from bite.msg import Counters as CountersMsg, Delivery, FactList, Status
+from bite.msg import Counters as CountersMsg, Delivery, FactList, Status, TeamMessage
 from bite.srv import (Attach, AttachResponse, GetKnowledge, GetKnowledgeResponse, Update,
                       UpdateResponse)
 
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.knowledge import make_policy
-from bite.messages import Send, TeamMsg
+from bite.messages import Send
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
-from bite.ros.convert import fact_to_ros, facts_from_ros
+from bite.ros import relay
+from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.counters import counters_to_ros
 from bite.ros.settings import RobotSettings
 from bite.stackinfo import StackItem
@@ -46,8 +48,11 @@ class KnowledgeBaseNode:
                                            tcp_nodelay=True)
         self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
         auth = Authenticator(settings.key) if settings.key else None
+        # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   self._on_team, self.kb.counters, auth)
+                                   None, self.kb.counters, auth)
+        rospy.Subscriber(relay.TOPIC, TeamMessage, self._on_team, queue_size=10000,
+                         tcp_nodelay=True)
         rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,
                          tcp_nodelay=True)
         rospy.Subscriber("bite/status", Status, self._on_status, queue_size=100)
@@ -56,7 +61,14 @@ class KnowledgeBaseNode:
         rospy.Service("knowledge/attach", Attach, self._attach)
 
     # ------------------------------------------------------------ callbacks
-    def _on_team(self, msg: TeamMsg) -> None:
+    def _on_team(self, ros_msg: TeamMessage) -> None:
+        """A team message the main node accepted and passed on."""
+        try:
+            msg = team_from_ros(ros_msg)
+        except Exception:  # noqa: BLE001 - counted, never fatal
+            with self.lock:
+                self.kb.counters.count(self.kb.counters.dropped, "malformed")
+            return
         with self.lock:
             self._execute(self.kb.on_message(msg, time.time()))
 
@@ -71,7 +83,6 @@ class KnowledgeBaseNode:
                 # the root entry is run by the whole starting team
                 self.team_known = True
                 self.kb.set_team(msg.stack[0].team)
-                self.channel.team = frozenset(msg.stack[0].team)
             self._execute(self.kb.on_local_stack(items, time.time()))
             if msg.phase == "HALTED" and self.halted_at is None:
                 self.halted_at = time.time()
