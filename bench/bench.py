@@ -8,7 +8,8 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
   floor      one-hop latency of a small message between two processes (ping-pong / 2)
   team N     the toggle plan (bench/plans/toggle.xml) on N robots: decision latency from
              the fact that ends an entry (stamped where made) to every robot's DECISION;
-             start latency from the last DECISION to every new process in run(); team
+             start latency from each robot's DECISION to its new process in run() (the
+             slowest robot of the transition); team
              messages per transition and per knowledge update
   idle       CPU of one robot's processes while it monitors a plan that does not change
   scale N    the sample mission at a high time scale: completed, wall time, peak memory
@@ -232,9 +233,10 @@ def probe_team(n: int, transitions: int) -> dict:
                 to_channel.append(sent - t)
                 to_readies.append(max(ready) - sent)
                 to_decisions.append(last_decision - max(ready))
-            starts = [next((s for s in runs[r] if s > last_decision), None) for r in robots]
+            # each robot's new process may enter run() before a slower teammate decided
+            starts = [next((s for s in runs[r] if s > t), None) for r in robots]
             if None not in starts:
-                start_lat.append(max(starts) - last_decision)
+                start_lat.append(max(s - d for s, d in zip(starts, firsts)))
                 total_lat.append(max(starts) - t)
     barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
     updates = 2 * n_made                # per transition: one fact made, one fact cleared
@@ -370,7 +372,7 @@ def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
     scenario = Scenario(xml, port)
     figures = scenario.probe("probe-team", str(n), str(transitions))
     scenario.close()
-    if os.path.exists(marks):
+    if os.path.exists(marks) and not os.environ.get("BENCH_KEEP"):
         os.unlink(marks)
     figures["prestart"] = prestart
     return figures
@@ -437,8 +439,9 @@ def render(results: dict) -> str:
              f"{fmt(results['floor'].get('one_hop_ms', {}))}.", "",
              "## Team transitions (bench/plans/toggle.xml)", "",
              "| robots | pre-started launchers | transitions | decision latency | in floors "
-             "(p50) | start latency (decision to every process in run()) | barrier msgs / "
-             "transition | FACT msgs / update | recipients / FACT (interested) |",
+             "(p50) | start latency (a robot's decision to its process in run(), slowest "
+             "robot) | barrier msgs / transition | FACT msgs / update | recipients / FACT "
+             "(interested) |",
              "|---|---|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         if "error" in t:
