@@ -169,6 +169,9 @@ def probe_team(n: int, transitions: int) -> dict:
             elif msg.kind == "HALT":
                 halted.add(msg.robot)
 
+    until = time.time() + 60
+    while not rospy.has_param("/bench/marks_file") and time.time() < until:
+        time.sleep(0.05)        # roslaunch sets the parameters a moment after it starts
     marks_file = str(rospy.get_param("/bench/marks_file"))
     marks_read = [0]
 

@@ -35,7 +35,9 @@ class KnowledgeCheck(unittest.TestCase):
         while len(running) < len(ROBOTS) and time.time() < deadline:
             time.sleep(0.05)
         self.assertEqual(sorted(running), ROBOTS, "every robot runs 'hold'")
-        time.sleep(1.0)   # heartbeats tell every knowledge base who depends on EnemyFound
+        # No wait for the heartbeats that tell each knowledge base who depends on
+        # EnemyFound: versions written before that arrive by catch-up, later ones live;
+        # either way every robot must end with the same value.
         for r in ROBOTS:
             rospy.wait_for_service(f"/{r}/knowledge/update", timeout=30)
         update = {r: rospy.ServiceProxy(f"/{r}/knowledge/update", Update, persistent=True)

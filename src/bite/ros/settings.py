@@ -95,7 +95,10 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
     return RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),
-        heartbeat_period=float(param("heartbeat_period", 0.2)),
+        # ROS topics are TCP: a heartbeat is late, never lost, so the period only sets
+        # how much later than failure_timeout a dead robot is noticed. (The simulation
+        # runs 0.2 s, the engine's default, because its network drops 20 %.)
+        heartbeat_period=float(param("heartbeat_period", 0.5)),
         retry_period=float(param("retry_period", 0.2)),
         failure_timeout=float(param("failure_timeout", 2.0)),
         startup_grace=float(param("startup_grace", 30.0)),
