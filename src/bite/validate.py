@@ -15,6 +15,8 @@ from bite.messages import (ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, REA
 MAX_TEXT = 256
 MAX_ITEMS = 1024
 MAX_VALUE = 65536
+# A heartbeat's stack item names its entry's whole team (32 robots: about 300 characters)
+MAX_STACK_ITEM = MAX_TEXT * 64
 
 
 def refusal(msg: TeamMsg, team: Iterable[str]) -> Optional[str]:
@@ -23,8 +25,9 @@ def refusal(msg: TeamMsg, team: Iterable[str]) -> Optional[str]:
         return "unknown_kind"
     if msg.sender not in set(team):
         return "foreign_sender"
-    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients, *msg.stack]
-    if any(len(t) > MAX_TEXT for t in texts):
+    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients]
+    if any(len(t) > MAX_TEXT for t in texts) or \
+            any(len(t) > MAX_STACK_ITEM for t in msg.stack):
         return "oversized"
     if any(len(seq) > MAX_ITEMS for seq in (msg.team, msg.nodes, msg.recipients, msg.seqs,
                                            msg.stack, msg.facts)):
