@@ -24,6 +24,7 @@ from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inf
 from bite.plan import Plan
 from bite.simbehaviors import SAMPLE, SimBehavior, SimContext
 from bite.stackinfo import StackItem
+from bite.validate import refusal
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,7 @@ class Simulation:
         self.now = 0.0
         self.trace: List[TraceLine] = []
         self.messages = 0
+        self.refused = 0          # messages the team channel's filter would have refused
         self._queue: List[Tuple[float, int, Callable[[], None]]] = []
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
@@ -160,6 +162,10 @@ class Simulation:
 
     def _receive(self, robot: SimRobot, msg: TeamMsg) -> None:
         if not robot.alive:
+            return
+        if refusal(msg, self.robots) is not None:
+            # what the ROS channel would not take in (bite.validate), the robot never sees
+            self.refused += 1
             return
         self._apply(robot, robot.kb.on_message(msg, self.now))
         self._apply(robot, robot.engine.on_message(msg, self.now))

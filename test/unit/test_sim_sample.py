@@ -85,3 +85,12 @@ def test_eight_robots_run_well_under_a_second():
     elapsed = time.perf_counter() - began
     assert attack_rounds(sim.trace, "robot1") == 2
     print(f"8 robots: {sim.now:.0f} s virtual in {elapsed:.3f} s real")
+
+
+def test_thirty_two_robots_and_every_message_passes_the_channel_filter():
+    """The largest team the benchmarks run: what robots send must be what the ROS team
+    channel takes in (bite.validate), however long a 32-robot team makes the fields."""
+    sim = run(32, 0)
+    assert sim.halted_ok()
+    assert check_sample(sim.trace, robots(32)) == []
+    assert sim.refused == 0
