@@ -1,0 +1,32 @@
+"""Which team messages a robot's knowledge base needs, picked by the node that reads them.
+
+Only the main node of a robot reads the team topic (bite.ros.relay passes the rest on).
+Its knowledge base needs the fact messages (FACT, NACK, DIGEST) and, from heartbeats,
+each teammate's running entries, by which it routes facts and catches a teammate up on a
+new entry. Those change only at transitions, so a heartbeat is passed on when its stack
+differs from the last one passed on for that teammate, and otherwise once every
+`refresh` seconds, so that a restarted knowledge base learns them again.
+"""
+from __future__ import annotations
+
+from typing import Dict, Tuple
+
+from bite.messages import HEARTBEAT, KNOWLEDGE_KINDS, TeamMsg
+
+
+class KnowledgeFeed:
+    def __init__(self, refresh: float = 5.0) -> None:
+        self.refresh = refresh
+        self._stacks: Dict[str, Tuple[Tuple[str, ...], float]] = {}
+
+    def wants(self, msg: TeamMsg, now: float) -> bool:
+        """Whether the knowledge base should get `msg` (remembers what it was given)."""
+        if msg.kind in KNOWLEDGE_KINDS:
+            return True
+        if msg.kind != HEARTBEAT:
+            return False
+        last = self._stacks.get(msg.sender)
+        if last is not None and last[0] == msg.stack and now - last[1] < self.refresh:
+            return False
+        self._stacks[msg.sender] = (msg.stack, now)
+        return True

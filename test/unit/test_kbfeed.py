@@ -1,0 +1,34 @@
+"""What the main node passes on to its knowledge base (bite.kbfeed)."""
+from bite.kbfeed import KnowledgeFeed
+from bite.messages import TeamMsg
+
+
+def beat(sender, *stack):
+    return TeamMsg(sender=sender, kind="HEARTBEAT", stack=tuple(stack))
+
+
+def test_fact_messages_always_barrier_messages_never():
+    feed = KnowledgeFeed()
+    for kind in ("FACT", "NACK", "DIGEST"):
+        assert feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
+        assert feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
+    for kind in ("READY", "COMMIT"):
+        assert not feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
+
+
+def test_heartbeats_only_when_the_teammate_stack_changed():
+    feed = KnowledgeFeed(refresh=5.0)
+    assert feed.wants(beat("robot2", "patrol@1"), 0.0)           # first one
+    assert not feed.wants(beat("robot2", "patrol@1"), 0.5)       # unchanged
+    assert feed.wants(beat("robot3", "patrol@1"), 0.5)           # another teammate
+    assert feed.wants(beat("robot2", "patrol@1", "search@2"), 1.0)
+    assert not feed.wants(beat("robot2", "patrol@1", "search@2"), 1.5)
+    assert feed.wants(beat("robot2", "patrol@1"), 2.0)           # back again
+
+
+def test_an_unchanged_stack_is_passed_on_again_after_the_refresh():
+    feed = KnowledgeFeed(refresh=5.0)
+    assert feed.wants(beat("robot2", "hold@1"), 0.0)
+    assert not feed.wants(beat("robot2", "hold@1"), 4.9)
+    assert feed.wants(beat("robot2", "hold@1"), 5.0)
+    assert not feed.wants(beat("robot2", "hold@1"), 9.9)
