@@ -456,6 +456,18 @@ def render(results: dict) -> str:
                      f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
                      f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} "
                      f"({t['interested_per_condition_update']}) |")
+    lines += ["", "Where the decision latency goes (p50, ms; send stamps on one clock): the "
+              "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
+              "the last robot's DECISION.", "",
+              "| robots | pre-started | made -> FACT | FACT -> last READY | last READY -> "
+              "last DECISION |", "|---|---|---|---|---|"]
+    for t in results["team"]:
+        parts = t.get("decision_breakdown_ms")
+        if parts:
+            lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | " + " | ".join(
+                str(parts[k].get("p50")) for k in ("made_to_fact_on_team_topic",
+                                                   "fact_to_last_ready_sent",
+                                                   "last_ready_to_last_decision")) + " |")
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
@@ -473,7 +485,40 @@ def render(results: dict) -> str:
               f"{ref['vote_then_leaf']} s when the new node is a leaf, "
               f"{ref['vote_then_expansion']} s when it expands; its measured median was "
               f"{ref['measured_by_ROS-ON-DEBIAN_median']} s.", ""]
+    lines += ["## Goals (issue #8), as measured in this run", ""] + \
+        [f"- {text}" for text in goals(results)] + [""]
     return "\n".join(lines)
+
+
+def goals(results: dict) -> List[str]:
+    """Each goal of the benchmark issue against this run's figures: met or not."""
+    def verdict(ok: bool) -> str:
+        return "met" if ok else "NOT met"
+    out = []
+    for t in results["team"]:
+        p50 = (t.get("decision_latency_ms") or {}).get("p50")
+        if t.get("robots") == 8 and p50 is not None:
+            out.append(f"Decision latency p50 within 10 ms for 8 robots "
+                       f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}")
+    for t in results["team"]:
+        p50 = (t.get("start_latency_ms") or {}).get("p50")
+        if t.get("prestart") and p50 is not None:
+            out.append(f"Start latency p50 within 50 ms with pre-started launchers, "
+                       f"{t['robots']} robots: {p50} ms, {verdict(p50 <= 50)}")
+    worst = max((t.get("fact_messages_per_update", 0) for t in results["team"]), default=0)
+    over = [t for t in results["team"]
+            if t.get("recipients_per_fact", 0) > t.get("interested_per_condition_update", 0)]
+    out.append(f"Team messages per update no more than the interested robots: at most "
+               f"{worst} FACT message per update, recipients above the interested robots "
+               f"in {len(over)} scenarios: {verdict(worst <= 1 and not over)}")
+    idle = results["idle"].get("total_percent")
+    if idle is not None:
+        out.append(f"Idle CPU under 1 % of a core per robot: {idle} %, {verdict(idle < 1)}")
+    big = [s for s in results["scale"] if s["robots"] == 32]
+    if big:
+        out.append(f"32 robots complete the sample mission: {big[0]['verdict']} in "
+                   f"{big[0]['wall_s']} s, {verdict(big[0]['completed'])}")
+    return out
 
 
 def main() -> int:
@@ -505,6 +550,7 @@ def main() -> int:
     idle = sub.add_parser("probe-idle")
     idle.add_argument("seconds", type=float)
     sub.add_parser("echo")
+    sub.add_parser("render", help="rewrite RESULTS.md from results.json")
     args = parser.parse_args()
     if args.command == "all":
         return main_all(args)
@@ -519,6 +565,11 @@ def main() -> int:
         print(json.dumps(probe_idle(args.seconds)))
     elif args.command == "echo":
         return run_echo()
+    elif args.command == "render":
+        with open(os.path.join(HERE, "results.json")) as handle:
+            text = render(json.load(handle))
+        with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+            handle.write(text)
     return 0
 
 
