@@ -19,6 +19,7 @@ import rosgraph
 import rospy
 import rostest
 from bite.msg import Event
+from std_msgs.msg import String
 
 from bite.bagtrace import read_bag
 from bite.report import barrier_of, render
@@ -69,6 +70,20 @@ class Killer:
             self.nodes = kill_robot(ARGS.killed)
 
 
+class Standbys:
+    """The pre-started launchers each robot announced (latched on <robot>/bite/standby)."""
+
+    def __init__(self, robots) -> None:
+        self.lock = threading.Lock()
+        self.names = {robot: set() for robot in robots}
+        self.subs = [rospy.Subscriber(f"/{r}/bite/standby", String, self.on_name,
+                                      callback_args=r) for r in robots]
+
+    def on_name(self, msg: String, robot: str) -> None:
+        with self.lock:
+            self.names[robot].add(msg.data)
+
+
 class MissionCheck(unittest.TestCase):
     def test_mission(self):
         deadline = time.time() + ARGS.timeout
@@ -102,6 +117,13 @@ class MissionCheck(unittest.TestCase):
                     self.assertIn(barrier_of(event), page, "and every decision")
         self.assertEqual(check_balanced([e for e in run.events
                                          if e.robot != ARGS.killed]), [])
+        if ARGS.prestart:
+            with STANDBYS.lock:
+                for robot, names in STANDBYS.names.items():
+                    # more launchers than the pool holds: one was used and replaced
+                    self.assertGreater(len(names), ARGS.prestart,
+                                       f"{robot} used and refilled its pre-started "
+                                       f"launchers: {sorted(names)}")
         if ARGS.killed:
             self.assertTrue(KILLER.done.is_set(), f"{ARGS.killed} was killed")
             self.assertIn(f"/{ARGS.killed}/bite", KILLER.nodes)
@@ -128,7 +150,10 @@ if __name__ == "__main__":
                         help="kill when that robot starts this node")
     parser.add_argument("--dropped", action="append", default=[],
                         help="a drop cause the robots' counters must show")
+    parser.add_argument("--prestart", type=int, default=0,
+                        help="pre-started launchers per robot the run was given")
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     rospy.init_node("mission_check")
     KILLER = Killer() if ARGS.killed else None
+    STANDBYS = Standbys([f"robot{i}" for i in range(1, ARGS.robots + 1)])
     rostest.rosrun("bite", "mission_check", MissionCheck, sys.argv[:1])
