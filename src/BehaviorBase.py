@@ -36,6 +36,7 @@ import argparse
 import importlib
 import os
 import queue
+import select
 import signal
 import sys
 import threading
@@ -174,7 +175,7 @@ class _Deliveries:
 
     def __init__(self, process: _Process) -> None:
         self.process = process
-        self.queue: "queue.Queue[Tuple[str, str, str, int]]" = queue.Queue()
+        self.queue: "queue.Queue[Optional[Tuple[str, str, str, int]]]" = queue.Queue()
         self.early: List[Tuple[str, str, str, int]] = []
         self.attached = False
         self.lock = threading.Lock()
@@ -205,11 +206,11 @@ class _Deliveries:
         behavior = self.process.behavior
         assert behavior is not None
         while not behavior.isStopped():
-            try:
-                key, value, origin, clock = self.queue.get(timeout=0.5)
-            except queue.Empty:
+            item = self.queue.get()           # the terminator puts None to wake us
+            if item is None or behavior.isStopped():
                 continue
-            if (origin, clock) in self.seen or behavior.isStopped():
+            key, value, origin, clock = item
+            if (origin, clock) in self.seen:
                 continue
             self.seen.add((origin, clock))
             try:
@@ -257,6 +258,7 @@ class _Terminator:
             if behavior._stopped.is_set():
                 return
             behavior._stopped.set()
+        self.process.deliveries.queue.put(None)
         try:
             behavior.onTerminate()
         except Exception:  # noqa: BLE001 - still end the process
@@ -277,12 +279,19 @@ def _watch_parent() -> None:
     when the parent process changes, terminate (or, before that is possible, just end)."""
     # The spawner names itself: a parent that died before we got here is noticed too.
     parent = int(os.environ.get("BITE_PARENT_PID", "0") or 0) or os.getppid()
-    while True:
-        if os.getppid() != parent:
-            if _PARENT_GONE:
-                _PARENT_GONE[-1]()
-            os._exit(0)
+    try:
+        handle = os.pidfd_open(parent)      # readable once the parent has ended
+    except ProcessLookupError:
+        handle = None                       # already gone
+    except (AttributeError, OSError):
+        handle = -1                         # no pidfd here (old kernel): look 4 times a second
+    if handle is not None and handle >= 0 and os.getppid() == parent:
+        select.select([handle], [], [])
+    while handle == -1 and os.getppid() == parent:
         time.sleep(0.25)
+    if _PARENT_GONE:
+        _PARENT_GONE[-1]()
+    os._exit(0)
 
 
 def _load(registry: Dict[str, str], name: str) -> type:
