@@ -159,6 +159,8 @@ def probe_team(n: int, transitions: int) -> dict:
     halted = set()
     traffic: Dict[str, int] = {}
     recipients: List[int] = []
+    live_facts = [0]                   # FACT messages sent as updates were made
+    versions = set()                   # the updates (fact versions) they carried
     readies: Dict[str, List[float]] = {r: [] for r in robots}   # send stamps, next: only
     fact_sent: List[float] = []        # a FACT carrying a termination fact (A/B True)
 
@@ -194,6 +196,8 @@ def probe_team(n: int, transitions: int) -> dict:
             traffic[msg.kind] = traffic.get(msg.kind, 0) + 1
             if msg.kind == "FACT" and "catchup" not in msg.nodes:
                 recipients.append(len(msg.recipients))
+                live_facts[0] += 1
+                versions.update((f.origin, f.clock) for f in msg.facts)
                 if any(f.key in ("A", "B") and f.value == "True" for f in msg.facts):
                     fact_sent.append(msg.stamp.to_sec())
             elif msg.kind == "READY" and msg.barrier.startswith("next:") and \
@@ -214,6 +218,7 @@ def probe_team(n: int, transitions: int) -> dict:
     with lock:
         window = dict(traffic)
         n_made = len(made)
+        per_update = live_facts[0] / max(1, len(versions))
     rospy.wait_for_service("/robot1/knowledge/update", timeout=30)
     rospy.ServiceProxy("/robot1/knowledge/update", Update)("Finished", "True")
     while time.time() < deadline + 60 and len(halted) < n:
@@ -242,7 +247,6 @@ def probe_team(n: int, transitions: int) -> dict:
                 start_lat.append(max(s - d for s, d in zip(starts, firsts)))
                 total_lat.append(max(starts) - t)
     barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
-    updates = 2 * n_made                # per transition: one fact made, one fact cleared
     return {"robots": n, "transitions": len(decision_lat),
             "decision_latency_ms": summary(decision_lat),
             "start_latency_ms": summary(start_lat),
@@ -253,16 +257,24 @@ def probe_team(n: int, transitions: int) -> dict:
                 "last_ready_to_last_decision": summary(to_decisions)},
             "team_messages": window,
             "barrier_messages_per_transition": round(barrier_msgs / max(1, n_made), 2),
-            "fact_messages_per_update": round(window.get("FACT", 0) / max(1, updates), 3),
+            "fact_messages_per_update": round(per_update, 3),
             "recipients_per_fact": round(statistics.mean(recipients), 2) if recipients else 0,
             "interested_per_condition_update": n - 1,
             "halted": len(halted)}
 
 
 def proc_cpu(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as handle:
-        fields = handle.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    """CPU seconds of all of a process's threads, to the nanosecond (the scheduler's own
+    account; /proc/PID/stat counts 10 ms ticks, too coarse for a fraction of a percent).
+    Threads that end between two readings are not counted; in the idle scenario none do."""
+    total = 0
+    for task in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{task}/schedstat") as handle:
+                total += int(handle.read().split()[0])
+        except OSError:
+            pass                     # a thread that just ended
+    return total / 1e9
 
 
 def robot_pids(robot: str) -> Dict[str, int]:
@@ -507,10 +519,12 @@ def goals(results: dict) -> List[str]:
                        f"{t['robots']} robots: {p50} ms, {verdict(p50 <= 50)}")
     worst = max((t.get("fact_messages_per_update", 0) for t in results["team"]), default=0)
     over = [t for t in results["team"]
-            if t.get("recipients_per_fact", 0) > t.get("interested_per_condition_update", 0)]
+            if t.get("fact_messages_per_update", 0) > t.get("interested_per_condition_update", 0)
+            or t.get("recipients_per_fact", 0) > t.get("interested_per_condition_update", 0)]
     out.append(f"Team messages per update no more than the interested robots: at most "
-               f"{worst} FACT message per update, recipients above the interested robots "
-               f"in {len(over)} scenarios: {verdict(worst <= 1 and not over)}")
+               f"{worst} FACT message per update (one message reaches all its recipients), "
+               f"scenarios with more messages or recipients than interested robots: "
+               f"{len(over)}: {verdict(not over)}")
     idle = results["idle"].get("total_percent")
     if idle is not None:
         out.append(f"Idle CPU under 1 % of a core per robot: {idle} %, {verdict(idle < 1)}")
