@@ -10,8 +10,8 @@ With `prestart` > 0, that many launchers per robot are started ahead (still ROSL
 processes of BehaviorLauncher.py, with `--standby NAME`), fully connected and waiting; a
 start then only publishes the assignment on the latched `bite/assign`, which takes
 milliseconds instead of a Python process start-up. Their node names are `standby_<n>`.
-A used launcher is replaced `refill_delay` seconds later, one at a time, and only while
-the robot is not deciding: a Python start-up costs about half a second of CPU, which at
+A used launcher is replaced REFILL_DELAY seconds later (one that ended by itself at
+once), one at a time, and only while the robot is not deciding: a Python start-up costs about half a second of CPU, which at
 the moment of a decision would be taken from the teammates still deciding.
 """
 from __future__ import annotations
@@ -33,6 +33,7 @@ from std_msgs.msg import String
 from bite.messages import Entry
 
 
+REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
 
@@ -56,13 +57,12 @@ class Spawner:
     """Starts, stops and watches the behaviour processes of `robot`."""
 
     def __init__(self, robot: str, package: str, grace: float, output: str = "log",
-                 prestart: int = 0, refill_delay: float = 1.0) -> None:
+                 prestart: int = 0) -> None:
         self.robot = robot
         self.package = package
         self.grace = grace
         self.output = output
         self.prestart = max(0, prestart)
-        self.refill_delay = refill_delay
         self._refills: Deque[float] = deque()     # when each missing launcher is due
         self._standbys: Dict[str, object] = {}
         self._ready: List[str] = []
@@ -124,7 +124,7 @@ class Spawner:
                                                 ",".join(entry.team), entry.node)))
             self._assign_pub.publish(String(data="\n".join(self._assignments)))
             self._running[entry.ident] = _Running(entry, process)
-            self._refills.append(time.monotonic() + self.refill_delay)
+            self._refills.append(time.monotonic() + REFILL_DELAY)
             return
         args = " ".join(shlex.quote(a) for a in (
             self.robot, behavior, entry.params, "--entry", entry.ident,
@@ -166,7 +166,7 @@ class Spawner:
             self._standby_failures += 1
             if self._standby_failures <= 3:
                 rospy.logwarn("bite: pre-started launcher %s ended; starting another", name)
-                self._launch_standby()
+                self._refills.append(now)
             elif self._standby_failures == 4:
                 rospy.logerr("bite: pre-started launchers keep ending; starting behaviours "
                              "the ordinary way from now on")
