@@ -281,14 +281,13 @@ def _watch_parent() -> None:
     parent = int(os.environ.get("BITE_PARENT_PID", "0") or 0) or os.getppid()
     try:
         handle = os.pidfd_open(parent)      # readable once the parent has ended
+        if os.getppid() == parent:
+            select.select([handle], [], [])
     except ProcessLookupError:
-        handle = None                       # already gone
-    except (AttributeError, OSError):
-        handle = -1                         # no pidfd here (old kernel): look 4 times a second
-    if handle is not None and handle >= 0 and os.getppid() == parent:
-        select.select([handle], [], [])
-    while handle == -1 and os.getppid() == parent:
-        time.sleep(0.25)
+        pass                                # already gone
+    except (AttributeError, OSError):       # no pidfd here (old kernel): look 4 times a second
+        while os.getppid() == parent:
+            time.sleep(0.25)
     if _PARENT_GONE:
         _PARENT_GONE[-1]()
     os._exit(0)

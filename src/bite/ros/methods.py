@@ -35,10 +35,6 @@ class MethodCaller:
                 self._proxies[name] = proxy
             return proxy
 
-    def _connected(self, name: str) -> bool:
-        with self._lock:
-            return name in self._proxies
-
     def _forget(self, name: str) -> None:
         with self._lock:
             proxy = self._proxies.pop(name, None)
@@ -61,9 +57,11 @@ class MethodCaller:
         A connection that broke (the service restarted) is looked up and opened again."""
         assert isinstance(action, (CallAllocate, CallVote))
         args = (list(action.nodes), list(action.team))
-        if self._connected(name):
+        with self._lock:
+            proxy = self._proxies.get(name)
+        if proxy is not None:
             try:
-                return self._proxy(name, srv_type)(*args)
+                return proxy(*args)
             except rospy.ServiceException:
                 self._forget(name)
         self._wait(name, kind)
