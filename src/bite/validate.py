@@ -7,7 +7,7 @@ counted, and the node never crashes on input.
 """
 from __future__ import annotations
 
-from typing import Iterable, Optional
+from typing import Collection, Optional
 
 from bite.messages import (ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
                            TeamMsg)
@@ -19,11 +19,11 @@ MAX_VALUE = 65536
 MAX_STACK_ITEM = MAX_TEXT * 64
 
 
-def refusal(msg: TeamMsg, team: Iterable[str]) -> Optional[str]:
+def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
     """Why `msg` is refused (a short cause), or None when it is acceptable."""
     if msg.kind not in ALL_KINDS:
         return "unknown_kind"
-    if msg.sender not in set(team):
+    if msg.sender not in team:
         return "foreign_sender"
     texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients]
     if any(len(t) > MAX_TEXT for t in texts) or \
