@@ -10,7 +10,7 @@ from bite.messages import FACT, HEARTBEAT, Send, TeamMsg
 from bite.sim import NetConfig, Simulation
 from bite.simbehaviors import SAMPLE
 from bite.stackinfo import StackItem
-from helpers import sample_plan
+from helpers import counting_wait_for_information, sample_plan
 
 PLAN = sample_plan()
 
@@ -107,17 +107,10 @@ def test_every_report_is_delivered_exactly_once_despite_loss(seed):
 
 
 def test_two_robots_wait_for_information_counts_five_once_each():
-    from bite.simbehaviors import WaitForInformation
     counts = []
-
-    class Counting(WaitForInformation):
-        def on_receive(self, key, value):
-            super().on_receive(key, value)
-            if key == "EnemyFound":
-                counts.append((id(self), self.reports))
-
+    counting = counting_wait_for_information(lambda b, n: counts.append((id(b), n)))
     sim = Simulation(PLAN, robots(2), seed=11, behaviors=dict(SAMPLE,
-                                                              WaitForInformation=Counting))
+                                                              WaitForInformation=counting))
     assert sim.run()
     per_instance = collections.defaultdict(list)
     for instance, n in counts:

@@ -5,7 +5,7 @@ import pytest
 
 from bite.sim import NetConfig, Simulation
 from bite.story import attack_rounds, check_sample
-from helpers import sample_plan
+from helpers import counting_wait_for_information, sample_plan
 
 PLAN = sample_plan()
 
@@ -62,21 +62,14 @@ def test_no_robot_runs_an_entry_that_left_its_stack():
 
 def test_two_robots_count_exactly_five_reports():
     """The original never left patrol with 2 robots; every report must count once."""
-    from bite.simbehaviors import SAMPLE, WaitForInformation
+    from bite.simbehaviors import SAMPLE
     counted = []
-
-    class Counting(WaitForInformation):
-        def on_receive(self, key, value):
-            super().on_receive(key, value)
-            if key == "EnemyFound":
-                counted.append(self.reports)
-
-    behaviors = dict(SAMPLE, WaitForInformation=Counting)
+    counting = counting_wait_for_information(lambda _b, n: counted.append(n))
+    behaviors = dict(SAMPLE, WaitForInformation=counting)
     sim = Simulation(PLAN, robots(2), seed=7, behaviors=behaviors)
     assert sim.run()
     assert check_sample(sim.trace, robots(2)) == []
-    rounds = [list(range(1, 6))]
-    assert counted[:5] == rounds[0]
+    assert counted[:5] == [1, 2, 3, 4, 5]
 
 
 def test_eight_robots_run_well_under_a_second():
