@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
-from bite.messages import (COMMIT, ENGINE_KINDS, HEARTBEAT, READY, CallAllocate, CallVote,
+from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, CallAllocate, CallVote,
                            Counters, EngineEvent, Entry, Halt, Inform, Send, StartEntry,
                            StopEntry, TeamMsg)
 from bite.plan import Plan
@@ -53,6 +53,7 @@ class EngineConfig:
     max_restarts: int = 2
     remember_barriers: int = 512
     startup_grace: float = 10.0      # a teammate never heard from is failed only after this
+    stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
 
 
 def entry_ident(*parts: object) -> str:
@@ -137,6 +138,9 @@ class Engine:
         if msg.sender in self.failed:
             return self._drop("from_failed")
         self._last_heard[msg.sender] = now
+        if msg.kind == FACT:
+            self._on_fact_message(msg)
+            return self._flush()
         if msg.kind not in ENGINE_KINDS:
             return self._flush()
         self.counters.count(self.counters.received, msg.kind)
@@ -161,6 +165,16 @@ class Engine:
         if fact.key in self.condition_keys and self.facts.fuse(fact):
             self._react()
         return self._flush()
+
+    def _on_fact_message(self, msg: TeamMsg) -> None:
+        """A teammate's knowledge base sent condition facts to this robot: take them at
+        once. The local knowledge base takes the same message and would hand them on a
+        moment later, one process hop further; fusing is idempotent, so its copy is a
+        no-op here, and a termination the fact causes is noticed that hop earlier."""
+        if self.robot not in msg.recipients or self.phase in (HALTED, IDLE):
+            return
+        if self.facts.fuse_all(f for f in msg.facts if f.key in self.condition_keys):
+            self._react()
 
     def on_allocate_answer(self, request: int, node: str, team: Sequence[str],
                            params: str, now: float) -> List[object]:
@@ -284,7 +298,7 @@ class Engine:
                 self._event("START", entry)
         self.barrier = None
         self.phase = MONITORING
-        self._heartbeat()
+        self._announce_stack()
         if self._check_termination():
             return
         while self._pending_repairs and self.phase == MONITORING:
@@ -489,6 +503,17 @@ class Engine:
             self._remember(self._early_commits, msg.barrier, outcome)
 
     # ------------------------------------------------------------ liveness
+    def _announce_stack(self) -> None:
+        """The stack changed: tell the team by a heartbeat soon, not at once.
+
+        Teammates decide at about the same moment; a heartbeat sent by the first one to
+        settle would reach the others while they still decide, one more message for
+        each of them to read in the busiest moment of a transition. Nothing there waits
+        for it (repair and routing read stacks on a scale of the failure timeout)."""
+        soon = self._now + min(self.config.stack_announce_delay,
+                               self.config.heartbeat_period)
+        self._next_heartbeat = min(self._next_heartbeat, soon)
+
     def _heartbeat(self) -> None:
         self._next_heartbeat = self._now + self.config.heartbeat_period
         stack = tuple(StackItem(e.node, e.ident, e.team, self._started.get(e.ident, 0.0))

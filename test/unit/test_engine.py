@@ -135,3 +135,28 @@ def test_foreign_senders_are_counted_and_ignored():
     engine.start(0.0)
     assert engine.on_message(TeamMsg(sender="mallory", kind=READY, barrier="x:y"), 0.1) == []
     assert engine.counters.dropped == {"foreign_sender": 1}
+
+
+def test_a_fact_message_addressed_here_ends_an_entry_without_the_knowledge_base():
+    engine = Engine("r1", PLAN, TEAM)
+    started(engine)
+    done = Fact(10, "r2", "AllRobotsReachedDestination", "True")
+    others = TeamMsg(sender="r2", kind="FACT", recipients=("r3",), seqs=(1,),
+                     facts=(done,))
+    assert not of(engine.on_message(others, 1.0), StopEntry), "not addressed to r1"
+    mine = TeamMsg(sender="r2", kind="FACT", recipients=("r1",), seqs=(1,), facts=(done,))
+    out = engine.on_message(mine, 1.0)
+    assert [a.entry.node for a in of(out, StopEntry)] == ["move_to_destination"]
+    assert ready_of(out)[0].barrier.startswith("next:")
+    assert not of(engine.on_fact(done, 1.01), Send), "the knowledge base's copy is a no-op"
+
+
+def test_the_new_stack_is_announced_soon_after_settling_not_in_the_decision_batch():
+    config = EngineConfig(heartbeat_period=0.5, stack_announce_delay=0.1)
+    engine = Engine("r1", PLAN, TEAM, config)
+    out = started(engine)
+    assert of(out, StartEntry) and not [a for a in of(out, Send)
+                                        if a.msg.kind == "HEARTBEAT"]
+    assert engine.next_deadline() <= 0.02 + 0.1 + 1e-9
+    beat = [a.msg for a in of(engine.on_tick(0.13), Send) if a.msg.kind == "HEARTBEAT"]
+    assert len(beat) == 1 and len(beat[0].stack) == 2, "both new entries announced"
