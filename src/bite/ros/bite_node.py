@@ -19,8 +19,8 @@ from bite.msg import Counters as CountersMsg, Event, FactList, Status
 
 from bite.auth import Authenticator
 from bite.engine import Engine, EngineConfig
-from bite.messages import (CallAllocate, CallVote, EngineEvent, Halt, Inform, Send,
-                           StartEntry, StopEntry, TeamMsg)
+from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
+                           Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
@@ -65,6 +65,20 @@ def check_registry(plan: Plan, package: str, plan_file: str) -> None:
         raise LauncherError(f"behaviour(s) {missing} ({where}) are not registered in "
                             f"{package}'s BehaviorLauncher.py (it knows {sorted(known)}); "
                             "add them to its BEHAVIORS registry or fix behaviorName")
+
+
+def urgency(action: object) -> int:
+    """The order a batch of engine actions is carried out in (a stable sort keeps the
+    order within each class). First what teammates wait for (READY, COMMIT) and the
+    allocate/vote call, which then runs in its thread while the rest is done; then the
+    local actions (stop, start, events, knowledge) as the engine ordered them; last the
+    heartbeats, which nobody waits for. A loaded robot's publish can take milliseconds,
+    and a READY behind a process stop delays every teammate's decision."""
+    if isinstance(action, Send):
+        return 2 if action.msg.kind == HEARTBEAT else 0
+    if isinstance(action, (CallAllocate, CallVote)):
+        return 0
+    return 1
 
 
 class BiteNode:
@@ -198,9 +212,7 @@ class BiteNode:
             self._execute(self.engine.on_method_error(item[1], item[2], now))
 
     def _execute(self, actions: Sequence[object]) -> None:
-        # Team messages first: a READY should not wait for a local process to be stopped
-        # or started (the order of local actions among themselves is kept).
-        actions = sorted(actions, key=lambda a: not isinstance(a, Send))
+        actions = sorted(actions, key=urgency)
         for action in actions:
             if isinstance(action, Send):
                 self.channel.send(action.msg)

@@ -31,6 +31,7 @@ import rospy
 from std_msgs.msg import String
 
 from bite.messages import Entry
+from bite.ros import pmonpace
 
 
 REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
@@ -76,6 +77,7 @@ class Spawner:
         self._terminate_pub = rospy.Publisher("bite/terminate", String, queue_size=10,
                                               latch=True)
         self._assign_pub = rospy.Publisher("bite/assign", String, queue_size=10, latch=True)
+        pmonpace.slow_down()
         self._launch = roslaunch.scriptapi.ROSLaunch()
         self._launch.start()
         if self.prestart:
