@@ -9,14 +9,15 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
   team N     the toggle plan (bench/plans/toggle.xml) on N robots: decision latency from
              the fact that ends an entry (stamped where made) to every robot's DECISION;
              start latency from each robot's DECISION to its new process in run() (the
-             slowest robot of the transition); team
-             messages per transition and per knowledge update
+             slowest robot of the transition); team messages per transition and per
+             knowledge update; how busy the cores were while the team decided
   idle       CPU of one robot's processes while it monitors a plan that does not change
   scale N    the sample mission at a high time scale: completed, wall time, peak memory
 """
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
 import os
 import platform
@@ -27,7 +28,7 @@ import subprocess
 import sys
 import threading
 import time
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -146,6 +147,40 @@ def run_echo() -> int:
     return 0
 
 
+class BusySampler:
+    """How busy the machine's cores are, from /proc/stat every few milliseconds: shows
+    whether a decision waited for messages or for CPU. Reading one small file 200 times
+    a second costs this probe well under 1 % of a core."""
+
+    def __init__(self, period: float = 0.005) -> None:
+        self.period = period
+        self.rows: List[Tuple[float, int, int]] = []     # (time, all jiffies, idle ones)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.period):
+            with open("/proc/stat") as handle:
+                fields = [int(v) for v in handle.readline().split()[1:9]]
+            self.rows.append((time.time(), sum(fields), fields[3] + fields[4]))
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    def busy(self, start: float, end: float) -> Optional[float]:
+        """Fraction of all cores busy between two wall times (None: too short to tell)."""
+        times = [row[0] for row in self.rows]
+        first = bisect.bisect_right(times, start) - 1
+        last = bisect.bisect_left(times, end)
+        if first < 0 or last >= len(self.rows) or last <= first:
+            return None
+        total0, idle0 = self.rows[first][1:]
+        total1, idle1 = self.rows[last][1:]
+        return 1 - (idle1 - idle0) / (total1 - total0) if total1 > total0 else None
+
+
 def probe_team(n: int, transitions: int) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
@@ -207,6 +242,7 @@ def probe_team(n: int, transitions: int) -> dict:
     subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
             for r in robots]
     subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
+    sampler = BusySampler()
     began = time.time()
     deadline = began + 120 + 20 * n + (5 + n) * transitions
     while time.time() < deadline:
@@ -224,8 +260,9 @@ def probe_team(n: int, transitions: int) -> dict:
     while time.time() < deadline + 60 and len(halted) < n:
         time.sleep(0.1)
     read_marks()
+    sampler.stop()
     with lock:
-        decision_lat, start_lat, total_lat = [], [], []
+        decision_lat, start_lat, total_lat, busy = [], [], [], []
         to_channel, to_readies, to_decisions = [], [], []
         for t in made[1:transitions + 1]:      # the first one includes start-up
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
@@ -233,6 +270,9 @@ def probe_team(n: int, transitions: int) -> dict:
                 continue
             last_decision = max(firsts)
             decision_lat.append(last_decision - t)
+            share = sampler.busy(t, last_decision)
+            if share is not None:
+                busy.append(share)
             # where the time goes: made -> its FACT on the team topic -> every robot's
             # READY sent -> every robot's DECISION (send stamps, one clock on one machine)
             sent = next((f for f in fact_sent if f > t), None)
@@ -251,6 +291,7 @@ def probe_team(n: int, transitions: int) -> dict:
             "decision_latency_ms": summary(decision_lat),
             "start_latency_ms": summary(start_lat),
             "fact_to_all_running_ms": summary(total_lat),
+            "cores_busy_during_decision_percent": summary(busy, 100.0),
             "decision_breakdown_ms": {
                 "made_to_fact_on_team_topic": summary(to_channel),
                 "fact_to_last_ready_sent": summary(to_readies),
@@ -393,6 +434,17 @@ def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
     return figures
 
 
+def run_idle(seconds: float) -> dict:
+    """Two robots holding one entry; robot1's nodes measured by probe-idle."""
+    idle = Scenario(f'''<launch>
+  <param name="/bite/plan_file" value="{ROOT}/test/plans/hold.xml"/>
+  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>{robot_includes(2)}
+</launch>''', free_port())
+    figures = idle.probe("probe-idle", str(seconds))
+    idle.close()
+    return figures
+
+
 def main_all(args: argparse.Namespace) -> int:
     results: dict = {"machine": {"host": platform.node(), "cpus": os.cpu_count(),
                                  "python": platform.python_version(),
@@ -413,13 +465,7 @@ def main_all(args: argparse.Namespace) -> int:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
         results["team"].append(figures)
         print("team", n, json.dumps(figures), flush=True)
-    port = free_port()
-    idle = Scenario(f'''<launch>
-  <param name="/bite/plan_file" value="{ROOT}/test/plans/hold.xml"/>
-  <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>{robot_includes(2)}
-</launch>''', port)
-    results["idle"] = idle.probe("probe-idle", str(args.idle_seconds))
-    idle.close()
+    results["idle"] = run_idle(args.idle_seconds)
     print("idle", json.dumps(results["idle"]), flush=True)
     results["scale"] = []
     for n in args.scale:
@@ -470,16 +516,19 @@ def render(results: dict) -> str:
                      f"({t['interested_per_condition_update']}) |")
     lines += ["", "Where the decision latency goes (p50, ms; send stamps on one clock): the "
               "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
-              "the last robot's DECISION.", "",
+              "the last robot's DECISION; and how busy the machine's cores were from the "
+              "fact made to the last DECISION (/proc/stat every 5 ms).", "",
               "| robots | pre-started | made -> FACT | FACT -> last READY | last READY -> "
-              "last DECISION |", "|---|---|---|---|---|"]
+              "last DECISION | cores busy meanwhile |", "|---|---|---|---|---|---|"]
     for t in results["team"]:
         parts = t.get("decision_breakdown_ms")
         if parts:
             lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | " + " | ".join(
                 str(parts[k].get("p50")) for k in ("made_to_fact_on_team_topic",
                                                    "fact_to_last_ready_sent",
-                                                   "last_ready_to_last_decision")) + " |")
+                                                   "last_ready_to_last_decision")) +
+                         f" | {(t.get('cores_busy_during_decision_percent') or {}).get('p50')} %"
+                         " |")
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
@@ -556,6 +605,8 @@ def main() -> int:
     one.add_argument("--prestart", type=int, default=0)
     one.add_argument("--transitions", type=int, default=30)
     one.add_argument("--pause", type=float, default=0.5)
+    one_idle = sub.add_parser("idle", help="the idle scenario alone, printed")
+    one_idle.add_argument("--seconds", type=float, default=30.0)
     floor = sub.add_parser("probe-floor")
     floor.add_argument("samples", type=int)
     team = sub.add_parser("probe-team")
@@ -571,6 +622,8 @@ def main() -> int:
     if args.command == "team":
         print(json.dumps(run_team(args.robots, args.prestart, args.transitions,
                                   args.pause), indent=1))
+    elif args.command == "idle":
+        print(json.dumps(run_idle(args.seconds), indent=1))
     elif args.command == "probe-floor":
         print(json.dumps(probe_floor(args.samples)))
     elif args.command == "probe-team":
