@@ -137,6 +137,15 @@ class MissionCheck(unittest.TestCase):
             time.sleep(0.2)
             leftover = run_processes(run_id, "BehaviorLauncher.py")
         self.assertEqual(leftover, [], "no behaviour process is left running")
+        # the standard service nodes end by themselves a few seconds after their robot
+        # halted (they learn it from the latched bite/halted), so a launch can end
+        services = run_processes(run_id, "Vote.py") + run_processes(run_id, "Allocate.py")
+        end = time.time() + 15
+        while services and time.time() < end:
+            time.sleep(0.2)
+            services = run_processes(run_id, "Vote.py") + \
+                run_processes(run_id, "Allocate.py")
+        self.assertEqual(services, [], "the allocate and vote nodes ended after the halt")
 
 
 if __name__ == "__main__":

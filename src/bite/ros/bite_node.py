@@ -16,6 +16,7 @@ from typing import List, Optional, Sequence, Tuple
 import roslib.packages
 import rospy
 from bite.msg import Counters as CountersMsg, Event, FactList, Status
+from std_msgs.msg import String
 
 from bite.auth import Authenticator
 from bite.engine import Engine, EngineConfig
@@ -30,6 +31,7 @@ from bite.ros.relay import KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
+HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
@@ -97,6 +99,9 @@ class BiteNode:
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
         self.events_pub = rospy.Publisher("bite/events", Event, queue_size=1000)
         self.status_pub = rospy.Publisher("bite/status", Status, queue_size=10, latch=True)
+        # Those that only need to know when the robot is done (the standard service
+        # nodes) listen here, not to every status change of every transition.
+        self.halted_pub = rospy.Publisher(HALTED_TOPIC, String, queue_size=1, latch=True)
         self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
         self.inform_pub = rospy.Publisher("knowledge/inform", FactList, queue_size=1000)
         self.changes_sub = rospy.Subscriber(
@@ -230,6 +235,7 @@ class BiteNode:
             elif isinstance(action, Halt):
                 self.halt = action
                 self._halt_time = time.time()
+                self.halted_pub.publish(String(data=action.reason))
         self._publish_status()
 
     def _start(self, action: StartEntry) -> None:

@@ -10,7 +10,7 @@ import threading
 from typing import Callable, Dict, List
 
 import rospy
-from bite.msg import Status
+from std_msgs.msg import String
 from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
@@ -27,13 +27,10 @@ def _robot_name(argv: List[str]) -> str:
 
 
 def _serve_until_halt() -> int:
+    """Serve until the robot's BITE node says it halted (its latched bite/halted; the
+    status topic would wake this node at every transition for nothing)."""
     halted = threading.Event()
-
-    def on_status(msg: Status) -> None:
-        if msg.phase == "HALTED":
-            halted.set()
-
-    rospy.Subscriber("bite/status", Status, on_status)
+    rospy.Subscriber("bite/halted", String, lambda _msg: halted.set())
     while not rospy.is_shutdown() and not halted.wait(0.5):
         pass
     if not rospy.is_shutdown():
