@@ -34,6 +34,8 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
+MARKS_VARIABLE = "BITE_BENCH_MARKS"   # the file the benchmark behaviours append marks to
+
 # ----------------------------------------------------------------- helpers
 def pct(values: List[float], q: float) -> Optional[float]:
     if not values:
@@ -79,9 +81,10 @@ def common_params(n: int) -> str:
 class Scenario:
     """roslaunch on a private master, torn down on exit."""
 
-    def __init__(self, launch_xml: str, port: int) -> None:
+    def __init__(self, launch_xml: str, port: int, env: Optional[Dict[str, str]] = None
+                 ) -> None:
         self.port = port
-        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", **(env or {}))
         self.proc = subprocess.Popen(["roslaunch", "-p", str(port), "--no-summary", "-"],
                                      stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL, env=self.env,
@@ -206,10 +209,7 @@ def probe_team(n: int, transitions: int) -> dict:
             elif msg.kind == "HALT":
                 halted.add(msg.robot)
 
-    until = time.time() + 60
-    while not rospy.has_param("/bench/marks_file") and time.time() < until:
-        time.sleep(0.05)        # roslaunch sets the parameters a moment after it starts
-    marks_file = str(rospy.get_param("/bench/marks_file"))
+    marks_file = os.environ[MARKS_VARIABLE]
     marks_read = [0]
 
     def read_marks() -> None:
@@ -423,9 +423,11 @@ def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
   <param name="/bench/pause" value="{pause * n}"/>
-  <param name="/bench/marks_file" value="{marks}"/>{robot_includes(n)}
+{robot_includes(n)}
 </launch>'''
-    scenario = Scenario(xml, port)
+    # an environment variable, inherited by every process roslaunch and BITE start: a
+    # parameter would cost each new behaviour a call to the master at the measured moment
+    scenario = Scenario(xml, port, {MARKS_VARIABLE: marks})
     figures = scenario.probe("probe-team", str(n), str(transitions))
     scenario.close()
     if os.path.exists(marks) and not os.environ.get("BENCH_KEEP"):

@@ -12,15 +12,11 @@ import rospy
 from BehaviorBase import BehaviorBase
 
 
-_path = None
-
-
 def mark(text: str) -> None:
-    """Append 'robot node kind wall-time' to the file named by /bench/marks_file."""
-    global _path
-    if _path is None:
-        _path = str(rospy.get_param("/bench/marks_file", ""))
-    path = _path
+    """Append 'robot node kind wall-time' to the file named by $BITE_BENCH_MARKS (set by
+    bench.py for the whole launch: reading a parameter would ask the master, at the very
+    moment the benchmark measures)."""
+    path = os.environ.get("BITE_BENCH_MARKS", "")
     if path:
         fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
         try:
