@@ -151,13 +151,16 @@ def run_echo() -> int:
 
 
 class BusySampler:
-    """How busy the machine's cores are, from /proc/stat every few milliseconds: shows
-    whether a decision waited for messages or for CPU. Reading one small file 200 times
-    a second costs this probe well under 1 % of a core."""
+    """Whether a decision waited for messages or for CPU, sampled every few milliseconds:
+    the share of the cores busy (/proc/stat, counted in 10 ms ticks, so only a median over
+    many windows means much) and the share of the time some runnable task waited for a
+    core (the kernel's CPU pressure, /proc/pressure/cpu "some", in microseconds). Reading
+    two small files 200 times a second costs this probe well under 1 % of a core."""
 
     def __init__(self, period: float = 0.005) -> None:
         self.period = period
-        self.rows: List[Tuple[float, int, int]] = []     # (time, all jiffies, idle ones)
+        self.pressure = os.path.exists("/proc/pressure/cpu")
+        self.rows: List[Tuple[float, int, int, int]] = []   # time, ticks, idle, waited µs
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
@@ -165,29 +168,41 @@ class BusySampler:
     def _run(self) -> None:
         while not self._stop.wait(self.period):
             with open("/proc/stat") as handle:
-                fields = [int(v) for v in handle.readline().split()[1:9]]
-            self.rows.append((time.time(), sum(fields), fields[3] + fields[4]))
+                ticks = [int(v) for v in handle.readline().split()[1:9]]
+            waited = 0
+            if self.pressure:
+                with open("/proc/pressure/cpu") as handle:
+                    waited = int(handle.readline().rsplit("total=", 1)[1])
+            self.rows.append((time.time(), sum(ticks), ticks[3] + ticks[4], waited))
 
     def stop(self) -> None:
         self._stop.set()
         self._thread.join()
 
-    def busy(self, start: float, end: float) -> Optional[float]:
-        """Fraction of all cores busy between two wall times (None: too short to tell)."""
+    def window(self, start: float, end: float) -> Optional[Tuple[float, Optional[float]]]:
+        """(share of the cores busy, share of the time work waited for a core or None)
+        between two wall times, from the samples around them; None if not measurable."""
         times = [row[0] for row in self.rows]
         first = bisect.bisect_right(times, start) - 1
         last = bisect.bisect_left(times, end)
         if first < 0 or last >= len(self.rows) or last <= first:
             return None
-        total0, idle0 = self.rows[first][1:]
-        total1, idle1 = self.rows[last][1:]
-        return 1 - (idle1 - idle0) / (total1 - total0) if total1 > total0 else None
+        t0, ticks0, idle0, waited0 = self.rows[first]
+        t1, ticks1, idle1, waited1 = self.rows[last]
+        if ticks1 <= ticks0:
+            return None
+        waited = (waited1 - waited0) / ((t1 - t0) * 1e6) if self.pressure else None
+        return 1 - (idle1 - idle0) / (ticks1 - ticks0), waited
 
 
 def probe_team(n: int, transitions: int) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
     from bite.srv import Update
+    # Every figure comes from stamps taken where things happened (send stamps, marks), so
+    # the probe's own delays never enter them; at the lowest priority it takes no CPU
+    # from the robots while they decide.
+    os.nice(19)
     rospy.init_node("bench_team")
     robots = [f"robot{i}" for i in range(1, n + 1)]
     lock = threading.Lock()
@@ -262,7 +277,7 @@ def probe_team(n: int, transitions: int) -> dict:
     read_marks()
     sampler.stop()
     with lock:
-        decision_lat, start_lat, total_lat, busy = [], [], [], []
+        decision_lat, start_lat, total_lat, busy, waiting = [], [], [], [], []
         to_channel, to_readies, to_decisions = [], [], []
         for t in made[1:transitions + 1]:      # the first one includes start-up
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
@@ -270,9 +285,11 @@ def probe_team(n: int, transitions: int) -> dict:
                 continue
             last_decision = max(firsts)
             decision_lat.append(last_decision - t)
-            share = sampler.busy(t, last_decision)
-            if share is not None:
-                busy.append(share)
+            shares = sampler.window(t, last_decision)
+            if shares is not None:
+                busy.append(shares[0])
+                if shares[1] is not None:
+                    waiting.append(shares[1])
             # where the time goes: made -> its FACT on the team topic -> every robot's
             # READY sent -> every robot's DECISION (send stamps, one clock on one machine)
             sent = next((f for f in fact_sent if f > t), None)
@@ -292,6 +309,7 @@ def probe_team(n: int, transitions: int) -> dict:
             "start_latency_ms": summary(start_lat),
             "fact_to_all_running_ms": summary(total_lat),
             "cores_busy_during_decision_percent": summary(busy, 100.0),
+            "cpu_waited_during_decision_percent": summary(waiting, 100.0),
             "decision_breakdown_ms": {
                 "made_to_fact_on_team_topic": summary(to_channel),
                 "fact_to_last_ready_sent": summary(to_readies),
@@ -518,10 +536,12 @@ def render(results: dict) -> str:
                      f"({t['interested_per_condition_update']}) |")
     lines += ["", "Where the decision latency goes (p50, ms; send stamps on one clock): the "
               "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
-              "the last robot's DECISION; and how busy the machine's cores were from the "
-              "fact made to the last DECISION (/proc/stat every 5 ms).", "",
+              "the last robot's DECISION; and from the fact made to the last DECISION, the "
+              "share of the cores busy (/proc/stat, 10 ms ticks) and of the time some "
+              "runnable task waited for a core (CPU pressure), sampled every 5 ms.", "",
               "| robots | pre-started | made -> FACT | FACT -> last READY | last READY -> "
-              "last DECISION | cores busy meanwhile |", "|---|---|---|---|---|---|"]
+              "last DECISION | cores busy | some task waited for a core |",
+              "|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         parts = t.get("decision_breakdown_ms")
         if parts:
@@ -530,6 +550,7 @@ def render(results: dict) -> str:
                                                    "fact_to_last_ready_sent",
                                                    "last_ready_to_last_decision")) +
                          f" | {(t.get('cores_busy_during_decision_percent') or {}).get('p50')} %"
+                         f" | {(t.get('cpu_waited_during_decision_percent') or {}).get('p50')} %"
                          " |")
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
