@@ -2,7 +2,7 @@
 """rostest node: BITE.py refuses bad input with one clear message and a non-zero exit.
 
 Runs BITE.py as a user would (with the test's master): a plan naming an unregistered
-behaviour, a plan with three mistakes, and a missing team argument.
+behaviour, a plan with three mistakes, a missing team argument, an unknown FUSE policy.
 """
 import os
 import subprocess
@@ -42,6 +42,13 @@ class StartupCheck(unittest.TestCase):
         done = bite("bite", "robot1", "__name:=bite_no_team")
         self.assertEqual(done.returncode, 2)
         self.assertIn("usage: BITE.py <package> <robot> <member1,...,memberN>", done.stderr)
+        self.assertNotIn("Traceback", done.stderr)
+
+    def test_unknown_fuse_policy(self):
+        done = bite("bite", "robot1", "robot1", "_fuse:=newest", "__name:=bite_bad_fuse")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("fuse", done.stderr)
+        self.assertIn("'newest'", done.stderr)
         self.assertNotIn("Traceback", done.stderr)
 
 

@@ -14,6 +14,7 @@ import rospkg
 import rospy
 
 from bite.auth import KeyFileError, load_key_file
+from bite.knowledge import make_policy
 from bite.plan import package_plan_paths
 
 
@@ -92,6 +93,12 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
             key = key_text.encode("utf-8")
     except KeyFileError as error:
         raise SettingsError(f"{node}: {error}") from None
+    fuse = str(param("fuse", "latest"))
+    ranking = tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",") if r)
+    try:
+        make_policy(fuse, ranking)
+    except ValueError as error:
+        raise SettingsError(f"{node}: parameter fuse: {error}") from None
     return RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),
@@ -105,9 +112,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         grace=float(param("stop_grace", 2.0)),
         max_restarts=int(param("max_restarts", 2)),
         method_timeout=float(param("method_timeout", 30.0)),
-        fuse=str(param("fuse", "latest")),
-        ranking=tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",")
-                      if r),
+        fuse=fuse,
+        ranking=ranking,
         key=key,
         behavior_output=str(param("behavior_output", "log")),
         prestart=int(param("prestart", 0)),
