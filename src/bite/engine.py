@@ -167,13 +167,13 @@ class Engine:
         return self._flush()
 
     def _on_fact_message(self, msg: TeamMsg) -> None:
-        """A teammate's knowledge base sent condition facts to this robot: take them at
-        once. The local knowledge base takes the same message and would hand them on a
-        moment later, one process hop further; fusing is idempotent, so its copy is a
-        no-op here, and a termination the fact causes is noticed that hop earlier."""
-        if self.robot not in msg.recipients or self.phase in (HALTED, IDLE):
-            return
-        if self.facts.fuse_all(f for f in msg.facts if f.key in self.condition_keys):
+        """A teammate's knowledge base sent facts to this robot: take the condition facts
+        here, as on_fact would. The local knowledge base reads the same message and
+        keeps the facts, but does not hand teammates' facts back (bite.kb.ToEngine): one
+        process hop and two messages less per fact, and a termination the fact causes
+        is noticed that hop earlier."""
+        if self.robot in msg.recipients and \
+                self.facts.fuse_all([f for f in msg.facts if f.key in self.condition_keys]):
             self._react()
 
     def on_allocate_answer(self, request: int, node: str, team: Sequence[str],

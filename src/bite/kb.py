@@ -47,7 +47,9 @@ class Deliver:
 
 @dataclass(frozen=True)
 class ToEngine:
-    """A newly held condition fact for the local engine (monitoring, barriers)."""
+    """A condition fact a behaviour of this robot wrote, for the local engine (monitoring,
+    barriers). Teammates' facts are not passed on: the engine reads the same FACT
+    messages from the team channel, and the facts of its INFORMs it had first."""
 
     fact: Fact
 
@@ -98,7 +100,7 @@ class KnowledgeBase:
         self._now = now
         fact = self.store.write(self.robot, key, value)
         self._own.append((now, fact))
-        self._took(fact)
+        self._took(fact, local=True)
         recipients = self._recipients(key)
         if recipients:
             self._send_facts(recipients, (fact,), catchup=False)
@@ -188,8 +190,9 @@ class KnowledgeBase:
                 wanted.append(peer)
         return tuple(sorted(wanted))
 
-    def _took(self, fact: Fact) -> None:
-        """A version new to this robot: queue it for the running entries."""
+    def _took(self, fact: Fact, local: bool = False) -> None:
+        """A version new to this robot: queue it for the running entries (and, if a
+        local behaviour wrote it, tell the engine)."""
         if self.local:
             entries = tuple(sorted(self.local))
             for ident in entries:
@@ -197,7 +200,7 @@ class KnowledgeBase:
                 if len(queue) < self.config.backlog_limit:
                     queue.append(fact)
             self._out.append(Deliver(entries, fact))
-        if fact.key in self.condition_keys:
+        if local and fact.key in self.condition_keys:
             self._out.append(ToEngine(fact))
 
     def _send_facts(self, recipients: Sequence[str], facts: Tuple[Fact, ...],
@@ -232,12 +235,8 @@ class KnowledgeBase:
             self._gap_since.pop(msg.sender, None)
         catchup = CATCHUP in msg.nodes
         for fact in msg.facts:
-            if self.store.fuse(fact):
-                if catchup:
-                    if fact.key in self.condition_keys:
-                        self._out.append(ToEngine(fact))
-                else:
-                    self._took(fact)
+            if self.store.fuse(fact) and not catchup:
+                self._took(fact)
 
     def _missing(self, origin: str) -> List[int]:
         """Sequences of `origin` known to exist (seen or digested) but not received."""

@@ -189,3 +189,21 @@ def test_catch_up_gives_the_current_value_without_firing_on_receive():
     later = [a.msg for a in kb1.local_update("EnemyFound", "robot1", 6.0)
              if isinstance(a, Send)]
     assert [a for a in kb2.on_message(later[0], 6.1) if isinstance(a, Deliver)]
+
+
+def test_only_this_robots_own_condition_facts_are_handed_to_its_engine():
+    """The engine reads teammates' FACT messages itself; the knowledge base hands it only
+    what a local behaviour wrote, so no fact reaches the engine twice."""
+    from bite.kb import ToEngine
+    team = robots(2)
+    kb = KnowledgeBase("robot1", PLAN, team)
+    key = sorted(PLAN.condition_keys())[0]
+    out = kb.local_update(key, "True", 1.0)
+    assert [a.fact.key for a in out if isinstance(a, ToEngine)] == [key]
+    peer = KnowledgeBase("robot2", PLAN, team)
+    sent = [a.msg for a in peer.local_update(key, "False", 1.1)
+            if isinstance(a, Send) and a.msg.kind == FACT]
+    assert sent and "robot1" in sent[0].recipients
+    out = kb.on_message(sent[0], 1.2)
+    assert kb.store.has(sent[0].facts[0]), "the knowledge base keeps the teammate's fact"
+    assert not [a for a in out if isinstance(a, ToEngine)]
