@@ -2,7 +2,8 @@
 
 Serves the robot's behaviours (`knowledge/get`, `knowledge/update`, `knowledge/attach`,
 and the `knowledge/deliveries` stream for their onReceive), feeds the main node the
-condition facts it tests (`knowledge/changes`), takes the facts the main node collected at
+condition facts its behaviours write (`knowledge/changes`; teammates' ones the main node
+reads from the team channel itself), takes the facts the main node collected at
 barriers (`knowledge/inform`) and its running entries (`bite/status`), and exchanges fact
 versions with teammates: it sends on the team channel and receives what its main node
 passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
