@@ -27,9 +27,9 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
-from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, CallAllocate, CallVote,
-                           Counters, EngineEvent, Entry, Halt, Inform, Send, StartEntry,
-                           StopEntry, TeamMsg)
+from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, CallAllocate,
+                           CallVote, Counters, EngineEvent, Entry, Halt, Inform, Send,
+                           StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.stackinfo import StackItem, parse_stack
 
@@ -135,12 +135,12 @@ class Engine:
             return self._flush()
         if msg.sender not in self.team:
             return self._drop("foreign_sender")
+        if msg.kind == FACT:
+            # knowledge, even from a robot declared failed: its knowledge base takes it too
+            self._on_fact_message(msg)
         if msg.sender in self.failed:
             return self._drop("from_failed")
         self._last_heard[msg.sender] = now
-        if msg.kind == FACT:
-            self._on_fact_message(msg)
-            return self._flush()
         if msg.kind not in ENGINE_KINDS:
             return self._flush()
         self.counters.count(self.counters.received, msg.kind)
