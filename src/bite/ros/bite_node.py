@@ -20,7 +20,6 @@ from std_msgs.msg import String
 
 from bite.auth import Authenticator
 from bite.engine import Engine, EngineConfig
-from bite.knowledge import make_policy
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
@@ -95,9 +94,7 @@ class BiteNode:
                               failure_timeout=settings.failure_timeout,
                               startup_grace=settings.startup_grace,
                               max_restarts=settings.max_restarts)
-        # the knowledge base's FUSE policy, so both believe alike (as in bite.sim)
-        self.engine = Engine(settings.robot, plan, settings.team, config,
-                             make_policy(settings.fuse, settings.ranking))
+        self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy())
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
         self.events_pub = rospy.Publisher("bite/events", Event, queue_size=1000)

@@ -21,7 +21,6 @@ from bite.srv import (Attach, AttachResponse, GetKnowledge, GetKnowledgeResponse
 
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
-from bite.knowledge import make_policy
 from bite.messages import Send
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
@@ -37,8 +36,8 @@ LINGER = 3.0   # after the robot halted, keep answering NACKs this long
 class KnowledgeBaseNode:
     def __init__(self, settings: RobotSettings, plan: Plan) -> None:
         self.settings = settings
-        policy = make_policy(settings.fuse, settings.ranking)
-        self.kb = KnowledgeBase(settings.robot, plan, settings.team, policy, KbConfig())
+        self.kb = KnowledgeBase(settings.robot, plan, settings.team, settings.policy(),
+                                KbConfig())
         self.lock = threading.RLock()
         self.wake = threading.Event()
         self.halted_at: Optional[float] = None

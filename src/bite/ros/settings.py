@@ -14,7 +14,7 @@ import rospkg
 import rospy
 
 from bite.auth import KeyFileError, load_key_file
-from bite.knowledge import make_policy
+from bite.knowledge import FusePolicy, make_policy
 from bite.plan import package_plan_paths
 
 
@@ -43,6 +43,11 @@ class RobotSettings:
     prestart: int
     plan_file: str
     dependencies_file: str
+
+    def policy(self) -> FusePolicy:
+        """A fresh FUSE policy as set (checked by read_settings): the main node's engine
+        and the knowledge base each take one, so both believe alike."""
+        return make_policy(self.fuse, self.ranking)
 
 
 def param(name: str, default: object) -> object:
