@@ -42,6 +42,17 @@ def run_processes(run_id: str, pattern: str):
     return [line for line in out.splitlines() if run_id in line and pattern in line]
 
 
+def still_running(run_id: str, patterns: list, seconds: float) -> list:
+    """The processes matching any of `patterns` still there after waiting up to
+    `seconds` for them all to end."""
+    end = time.time() + seconds
+    while True:
+        left = [line for pattern in patterns for line in run_processes(run_id, pattern)]
+        if not left or time.time() >= end:
+            return left
+        time.sleep(0.2)
+
+
 def kill_robot(robot: str) -> list:
     """SIGKILL the robot's own nodes (no goodbye); its behaviour processes are left alone
     and must notice by themselves that their BITE node is gone."""
@@ -131,21 +142,12 @@ class MissionCheck(unittest.TestCase):
             total = sum(c["dropped"].get(cause, 0) for c in run.counters.values())
             self.assertGreater(total, 0, f"counters show drops for {cause}: {run.counters}")
         run_id = rospy.get_param("/run_id")
-        leftover = run_processes(run_id, "BehaviorLauncher.py")
-        end = time.time() + 10
-        while leftover and time.time() < end:
-            time.sleep(0.2)
-            leftover = run_processes(run_id, "BehaviorLauncher.py")
-        self.assertEqual(leftover, [], "no behaviour process is left running")
+        self.assertEqual(still_running(run_id, ["BehaviorLauncher.py"], 10), [],
+                         "no behaviour process is left running")
         # the standard service nodes end by themselves a few seconds after their robot
         # halted (they learn it from the latched bite/halted), so a launch can end
-        services = run_processes(run_id, "Vote.py") + run_processes(run_id, "Allocate.py")
-        end = time.time() + 15
-        while services and time.time() < end:
-            time.sleep(0.2)
-            services = run_processes(run_id, "Vote.py") + \
-                run_processes(run_id, "Allocate.py")
-        self.assertEqual(services, [], "the allocate and vote nodes ended after the halt")
+        self.assertEqual(still_running(run_id, ["Vote.py", "Allocate.py"], 15), [],
+                         "the allocate and vote nodes ended after the halt")
 
 
 if __name__ == "__main__":
