@@ -112,7 +112,7 @@ class _Process:
     """Everything of one behaviour process that does not depend on its assignment, so a
     pre-started launcher can have it ready before it knows what it will run."""
 
-    def __init__(self) -> None:
+    def __init__(self, standby: bool = False) -> None:
         self.behavior: Optional[BehaviorBase] = None
         self.time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
         rospy.wait_for_service("knowledge/update", timeout=30.0)
@@ -120,15 +120,32 @@ class _Process:
         self.update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
         rospy.wait_for_service("knowledge/attach", timeout=30.0)
         self.attach = rospy.ServiceProxy("knowledge/attach", Attach, persistent=True)
+        if standby:
+            self._connect()
         self.deliveries = _Deliveries(self)
         self.terminator = _Terminator(self)
         rospy.Subscriber("knowledge/deliveries", Delivery, self.deliveries.live,
                          queue_size=10000, tcp_nodelay=True)
-        rospy.Subscriber("bite/terminate", String, self.terminator.on_message, queue_size=10)
+        if not standby:
+            # (a pre-started launcher hears its stop on its own control topic: _standby)
+            rospy.Subscriber("bite/terminate", String, self.terminator.on_message,
+                             queue_size=10)
         _PARENT_GONE.append(lambda: self.terminator.terminate("the BITE node is gone"))
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_a: threading.Thread(
                 target=self.terminator.terminate, args=("signal",), daemon=True).start())
+
+    def _connect(self) -> None:
+        """Open the three knowledge-base connections now, with calls that change
+        nothing: a persistent proxy otherwise connects at its first call, which asks the
+        master and makes the knowledge base accept a connection, at the very moment the
+        entry starts and the whole team is busy with the transition."""
+        self.attach("")         # the backlog of no entry: empty
+        self.get("")            # the value of no key
+        try:
+            self.update("", "")  # refused (an empty key), after the connection is open
+        except rospy.ServiceException:
+            pass
 
     def run(self, behavior: BehaviorBase, entry: str, team: Sequence[str],
             node: str) -> int:
@@ -147,18 +164,8 @@ class _Process:
                 _crash(behavior, "run")
         self.terminator.run_returned.set()
         self.terminator.done.wait()
-        _yield_cpu()
         rospy.signal_shutdown("stopped by BITE")
         return 0
-
-
-def _yield_cpu() -> None:
-    """The entry is over: its teardown (unregistering from the master, interpreter exit)
-    runs at the lowest priority, so it never slows the team's decision it made room for."""
-    try:
-        os.nice(19)
-    except OSError:
-        pass
 
 
 def _crash(behavior: BehaviorBase, where: str) -> None:
@@ -298,25 +305,31 @@ def _load(registry: Dict[str, str], name: str) -> type:
     return getattr(importlib.import_module(module_name), class_name)
 
 
+STANDBY_PROTOCOL = "control"   # announced with readiness: BITE.py then uses <name>/control
+
+
 def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
     """A pre-started launcher: connect everything, announce readiness on bite/standby,
-    then run whatever assignment bite/assign names for us."""
+    then run the assignment that comes on our own `<name>/control` topic (which later
+    brings the stop too: one line each, the latched message holding them all)."""
     for behavior_name in registry:
         _load(registry, behavior_name)          # import every behaviour's module now
     rospy.init_node("behavior", disable_signals=True)
-    process = _Process()
+    process = _Process(standby=True)
     assigned: Dict[str, List[str]] = {}
     ready = threading.Event()
 
-    def on_assign(msg: String) -> None:
+    def on_control(msg: String) -> None:
         for line in msg.data.splitlines():
             fields = line.split("\t")
-            if len(fields) == 6 and fields[0] == name and not ready.is_set():
+            if fields[0] == "assign" and len(fields) == 6 and not ready.is_set():
                 assigned["fields"] = fields
                 ready.set()
-    rospy.Subscriber("bite/assign", String, on_assign, queue_size=10)
+            elif fields[0] == "terminate":
+                process.terminator.terminate("stopped by BITE")
+    rospy.Subscriber(f"{name}/control", String, on_control, queue_size=10)
     announce = rospy.Publisher("bite/standby", String, queue_size=10, latch=True)
-    announce.publish(String(data=name))
+    announce.publish(String(data=f"{name} {STANDBY_PROTOCOL}"))
     while not ready.wait(0.5):
         if rospy.is_shutdown() or process.terminator.unassigned_stop:
             return 0

@@ -27,6 +27,7 @@ from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
+from bite.ros.outbox import Outbox
 from bite.ros.relay import KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
@@ -97,13 +98,15 @@ class BiteNode:
         self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy())
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
-        self.events_pub = rospy.Publisher("bite/events", Event, queue_size=1000)
-        self.status_pub = rospy.Publisher("bite/status", Status, queue_size=10, latch=True)
+        # every publication goes out through one sending thread (see bite.ros.outbox)
+        self.outbox = Outbox()
+        self.events_pub = self.outbox.publisher("bite/events", Event)
+        self.status_pub = self.outbox.publisher("bite/status", Status, latch=True)
         # Those that only need to know when the robot is done (the standard service
         # nodes) listen here, not to every status change of every transition.
-        self.halted_pub = rospy.Publisher(HALTED_TOPIC, String, queue_size=1, latch=True)
-        self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
-        self.inform_pub = rospy.Publisher("knowledge/inform", FactList, queue_size=1000)
+        self.halted_pub = self.outbox.publisher(HALTED_TOPIC, String, latch=True)
+        self.counters_pub = self.outbox.publisher("bite/counters", CountersMsg)
+        self.inform_pub = self.outbox.publisher("knowledge/inform", FactList)
         self.changes_sub = rospy.Subscriber(
             "knowledge/changes", FactList,
             lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
@@ -112,10 +115,10 @@ class BiteNode:
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
-        self.relay = KnowledgeRelay()
+        self.relay = KnowledgeRelay(self.outbox)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   self._on_team, self.engine.counters, auth)
-        self.spawner = Spawner(settings.robot, settings.package, settings.grace,
+                                   self._on_team, self.engine.counters, self.outbox, auth)
+        self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(self.queue.put, settings.method_timeout)
         self.halt: Optional[Halt] = None
@@ -166,6 +169,7 @@ class BiteNode:
         self.spawner.shutdown()
         self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
                                                   self.engine.counters))
+        self.outbox.flush(2.0)
         if self.halt is None:
             return 1
         return 0 if self.halt.ok else 1

@@ -27,6 +27,7 @@ from bite.ros.channel import TeamChannel
 from bite.ros import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.counters import counters_to_ros
+from bite.ros.outbox import Outbox
 from bite.ros.settings import RobotSettings
 from bite.stackinfo import StackItem
 
@@ -42,15 +43,14 @@ class KnowledgeBaseNode:
         self.wake = threading.Event()
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
-        self.deliveries_pub = rospy.Publisher("knowledge/deliveries", Delivery,
-                                              queue_size=10000, tcp_nodelay=True)
-        self.changes_pub = rospy.Publisher("knowledge/changes", FactList, queue_size=10000,
-                                           tcp_nodelay=True)
-        self.counters_pub = rospy.Publisher("bite/counters", CountersMsg, queue_size=10)
+        self.outbox = Outbox()     # one sending thread for every publication
+        self.deliveries_pub = self.outbox.publisher("knowledge/deliveries", Delivery)
+        self.changes_pub = self.outbox.publisher("knowledge/changes", FactList)
+        self.counters_pub = self.outbox.publisher("bite/counters", CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   None, self.kb.counters, auth)
+                                   None, self.kb.counters, self.outbox, auth)
         rospy.Subscriber(relay.TOPIC, TeamMessage, self._on_team, queue_size=10000,
                          tcp_nodelay=True)
         rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,
@@ -133,4 +133,5 @@ class KnowledgeBaseNode:
                 break
             self.wake.clear()
             self.wake.wait(timeout=max(0.005, min(deadline, next_counters) - time.time()))
+        self.outbox.flush(2.0)
         return 0

@@ -11,20 +11,19 @@ from __future__ import annotations
 import threading
 import time
 
-import rospy
 from bite.msg import TeamMessage
 
 from bite.kbfeed import KnowledgeFeed
 from bite.messages import TeamMsg
 from bite.ros.convert import team_to_ros
+from bite.ros.outbox import Outbox
 
 TOPIC = "knowledge/team"
 
 
 class KnowledgeRelay:
-    def __init__(self) -> None:
-        self.publisher = rospy.Publisher(TOPIC, TeamMessage, queue_size=10000,
-                                         tcp_nodelay=True)
+    def __init__(self, outbox: Outbox) -> None:
+        self.publisher = outbox.publisher(TOPIC, TeamMessage)
         self._lock = threading.Lock()
         self._feed = KnowledgeFeed()
 

@@ -8,8 +8,10 @@ ends itself), then a bounded grace period, then SIGKILL: roslaunch's own stop() 
 
 With `prestart` > 0, that many launchers per robot are started ahead (still ROSLaunch
 processes of BehaviorLauncher.py, with `--standby NAME`), fully connected and waiting; a
-start then only publishes the assignment on the latched `bite/assign`, which takes
-milliseconds instead of a Python process start-up. Their node names are `standby_<n>`.
+start then only publishes the assignment, which takes milliseconds instead of a Python
+process start-up. Their node names are `standby_<n>`. Each has a latched control topic
+of its own (`standby_<n>/control`: its assignment, later its stop), so a start or a stop
+wakes the one process it is for, not every launcher of the robot.
 A used launcher is replaced REFILL_DELAY seconds later (one that ended by itself at
 once), one at a time, and only while the robot is not deciding: a Python start-up costs about half a second of CPU, which at
 the moment of a decision would be taken from the teammates still deciding.
@@ -32,10 +34,14 @@ from std_msgs.msg import String
 
 from bite.messages import Entry
 from bite.ros import pmonpace
+from bite.ros.outbox import Outbox
 
 
 REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
+
+
+STANDBY_PROTOCOL = "control"   # what a launcher of this version adds to its readiness
 
 
 @dataclass
@@ -43,6 +49,24 @@ class _Running:
     entry: Entry
     process: object
     stop_deadline: float = 0.0
+    control: Optional["_Control"] = None    # a pre-started launcher's own topic
+
+
+class _Control:
+    """The latched control topic of one pre-started launcher. Its whole history is sent
+    each time (the assignment, then the stop), so a late subscriber misses nothing."""
+
+    def __init__(self, outbox: Outbox, name: str) -> None:
+        self.outbox = outbox
+        self.publication = outbox.publisher(f"{name}/control", String, latch=True)
+        self.lines: List[str] = []
+
+    def send(self, line: str) -> None:
+        self.lines.append(line)
+        self.publication.publish(String(data="\n".join(self.lines)))
+
+    def close(self) -> None:
+        self.outbox.unregister(self.publication)
 
 
 def node_name(entry: Entry) -> str:
@@ -57,26 +81,25 @@ def node_name(entry: Entry) -> str:
 class Spawner:
     """Starts, stops and watches the behaviour processes of `robot`."""
 
-    def __init__(self, robot: str, package: str, grace: float, output: str = "log",
-                 prestart: int = 0) -> None:
+    def __init__(self, robot: str, package: str, outbox: Outbox, grace: float,
+                 output: str = "log", prestart: int = 0) -> None:
         self.robot = robot
         self.package = package
         self.grace = grace
         self.output = output
         self.prestart = max(0, prestart)
+        self.outbox = outbox
         self._refills: Deque[float] = deque()     # when each missing launcher is due
         self._standbys: Dict[str, object] = {}
+        self._controls: Dict[str, _Control] = {}
         self._ready: List[str] = []
         self._standby_failures = 0
         self._counter = 0
         self._lock = threading.Lock()
-        self._assignments: Deque[str] = deque(maxlen=32)
         self._running: Dict[str, _Running] = {}
         self.killed: List[Entry] = []     # stopped entries killed after the grace period
         self._terminated: Deque[str] = deque(maxlen=64)
-        self._terminate_pub = rospy.Publisher("bite/terminate", String, queue_size=10,
-                                              latch=True)
-        self._assign_pub = rospy.Publisher("bite/assign", String, queue_size=10, latch=True)
+        self._terminate_pub = outbox.publisher("bite/terminate", String, latch=True)
         pmonpace.slow_down()
         self._launch = roslaunch.scriptapi.ROSLaunch()
         self._launch.start()
@@ -95,37 +118,51 @@ class Spawner:
     def _launch_standby(self) -> None:
         self._counter += 1
         name = f"standby_{self._counter}"
+        control = _Control(self.outbox, name)      # before the launcher subscribes to it
         process = self._launch.launch(self._node(name, f"{shlex.quote(self.robot)} "
                                                        f"--standby {name}"))
         with self._lock:
             self._standbys[name] = process
+            self._controls[name] = control
 
     def _on_ready(self, msg: String) -> None:
+        name, _, protocol = msg.data.partition(" ")
         with self._lock:
-            if msg.data in self._standbys and msg.data not in self._ready:
-                self._ready.append(msg.data)
+            if name not in self._standbys or name in self._ready:
+                return
+            if protocol == STANDBY_PROTOCOL:
+                self._ready.append(name)
+                return
+            self.prestart = 0                      # none of them would ever start
+            self._refills.clear()
+        rospy.logerr("bite: pre-started launcher %s runs an older BehaviorBase.py (package "
+                     "%s); copy bite's src/BehaviorBase.py into that package again. "
+                     "Starting behaviours without pre-started launchers.", name,
+                     self.package)
 
-    def _take_standby(self) -> Optional[Tuple[str, object]]:
+    def _take_standby(self) -> Optional[Tuple[str, object, "_Control"]]:
         with self._lock:
             while self._ready:
                 name = self._ready.pop(0)
                 process = self._standbys.pop(name, None)
-                if process is not None and process.is_alive():
-                    return name, process
+                control = self._controls.pop(name, None)
+                if process is not None and control is not None and process.is_alive():
+                    return name, process, control
+                if control is not None:
+                    control.close()
         return None
 
     def start(self, entry: Entry, behavior: str) -> None:
         """Spawn BehaviorLauncher.py for the entry (a restart replaces an ended one)."""
-        old = self._running.pop(entry.ident, None)
-        if old is not None:
-            self._kill(old)
+        if entry.ident in self._running:
+            self._kill(self._running[entry.ident])
+            self._forget(entry.ident)
         standby = self._take_standby()
         if standby is not None:
-            name, process = standby
-            self._assignments.append("\t".join((name, entry.ident, behavior, entry.params,
-                                                ",".join(entry.team), entry.node)))
-            self._assign_pub.publish(String(data="\n".join(self._assignments)))
-            self._running[entry.ident] = _Running(entry, process)
+            _name, process, control = standby
+            control.send("\t".join(("assign", entry.ident, behavior, entry.params,
+                                     ",".join(entry.team), entry.node)))
+            self._running[entry.ident] = _Running(entry, process, control=control)
             self._refills.append(time.monotonic() + REFILL_DELAY)
             return
         args = " ".join(shlex.quote(a) for a in (
@@ -140,6 +177,9 @@ class Spawner:
         if running is None or running.stop_deadline:
             return
         running.stop_deadline = time.monotonic() + self.grace
+        if running.control is not None:
+            running.control.send("terminate")
+            return
         self._terminated.append(entry.ident)
         self._terminate_pub.publish(String(data=" ".join(self._terminated)))
 
@@ -164,6 +204,7 @@ class Spawner:
             dead = [n for n, p in self._standbys.items() if not p.is_alive()]
             for name in dead:
                 del self._standbys[name]
+                self._controls.pop(name).close()
         for name in dead:
             self._standby_failures += 1
             if self._standby_failures <= 3:
@@ -176,18 +217,24 @@ class Spawner:
             alive = running.process.is_alive()
             if running.stop_deadline:
                 if not alive:
-                    del self._running[ident]
+                    self._forget(ident)
                 elif now >= running.stop_deadline:
                     rospy.logwarn("bite: behaviour %s ignored the stop message for %.1f s; "
                                   "killing it", running.entry.node, self.grace)
                     self._kill(running)
-                    del self._running[ident]
+                    self._forget(ident)
                     self.killed.append(running.entry)
             elif not alive:
                 code = running.process.exit_code
                 ended.append((ident, -1 if code is None else int(code)))
-                del self._running[ident]
+                self._forget(ident)
         return ended
+
+    def _forget(self, ident: str) -> None:
+        """The entry's process is gone: so is its control topic, if it had one."""
+        running = self._running.pop(ident)
+        if running.control is not None:
+            running.control.close()
 
     def pending(self) -> int:
         """Processes still alive (running, or stopping within their grace period)."""
