@@ -93,8 +93,10 @@ class Scenario:
         self.proc.stdin.close()
 
     def probe(self, *args: str, timeout: float = 900) -> dict:
+        # a session of its own, so that its priority can be lowered alone (see lowest_priority)
         done = subprocess.run([sys.executable, __file__, *args], env=self.env,
-                              capture_output=True, text=True, timeout=timeout)
+                              capture_output=True, text=True, timeout=timeout,
+                              start_new_session=True)
         lines = [l for l in done.stdout.splitlines() if l.startswith("{")]
         if done.returncode != 0 or not lines:
             return {"error": (done.stderr or done.stdout)[-800:]}
@@ -195,6 +197,20 @@ class BusySampler:
         return 1 - (idle1 - idle0) / (ticks1 - ticks0), waited
 
 
+def lowest_priority() -> None:
+    """Run this process at the lowest priority. Its nice value alone is not enough: with
+    the kernel's autogroup scheduling (on by default) every session gets an equal share
+    whatever its nice values, so the session's own value is lowered too (the probe is a
+    session leader, see Scenario.probe)."""
+    os.nice(19)
+    if os.getsid(0) == os.getpid():
+        try:
+            with open("/proc/self/autogroup", "w") as autogroup:
+                autogroup.write("19")
+        except OSError:
+            pass                            # no autogroup scheduling here
+
+
 def probe_team(n: int, transitions: int) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
@@ -202,7 +218,7 @@ def probe_team(n: int, transitions: int) -> dict:
     # Every figure comes from stamps taken where things happened (send stamps, marks), so
     # the probe's own delays never enter them; at the lowest priority it takes no CPU
     # from the robots while they decide.
-    os.nice(19)
+    lowest_priority()
     rospy.init_node("bench_team")
     robots = [f"robot{i}" for i in range(1, n + 1)]
     lock = threading.Lock()
