@@ -27,8 +27,9 @@ for an unknown key), ``update(key, value)``, ``sleep(seconds)`` (plan seconds, d
 the global parameter ``/bite/time_scale``; returns False at once when the entry is
 stopped), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
 ``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
-``node`` (the plan node). After ``onTerminate`` returns the process ends; one that is still
-busy after BITE's grace period is killed, so long loops should check ``isStopped()``.
+``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later);
+one still busy after BITE's grace period is killed, so long loops should check
+``isStopped()``.
 """
 from __future__ import annotations
 
@@ -51,6 +52,7 @@ from bite.msg import Delivery
 from bite.srv import Attach, GetKnowledge, Update
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
+TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
 
 
 class BehaviorBase:
@@ -164,6 +166,12 @@ class _Process:
                 _crash(behavior, "run")
         self.terminator.run_returned.set()
         self.terminator.done.wait()
+        # The entry is over; the process's teardown (unregistering every topic from the
+        # master, the interpreter's exit) waits a moment, for the team is deciding what
+        # comes next right now and that work would take CPU from it (a third of the
+        # 8-robot decision time in bench/). A lower priority is no answer: starved under
+        # load, the teardown overran BITE's grace period and the stop counted as ignored.
+        time.sleep(TEARDOWN_DELAY)
         rospy.signal_shutdown("stopped by BITE")
         return 0
 
@@ -305,13 +313,10 @@ def _load(registry: Dict[str, str], name: str) -> type:
     return getattr(importlib.import_module(module_name), class_name)
 
 
-STANDBY_PROTOCOL = "control"   # announced with readiness: BITE.py then uses <name>/control
-
-
 def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
-    """A pre-started launcher: connect everything, announce readiness on bite/standby,
-    then run the assignment that comes on our own `<name>/control` topic (which later
-    brings the stop too: one line each, the latched message holding them all)."""
+    """A pre-started launcher: connect everything, then subscribe to our own
+    `<name>/control` topic, which BITE.py takes as our readiness. It brings the
+    assignment, later the stop (one line each, the latched message holding them all)."""
     for behavior_name in registry:
         _load(registry, behavior_name)          # import every behaviour's module now
     rospy.init_node("behavior", disable_signals=True)
@@ -327,9 +332,7 @@ def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
                 ready.set()
             elif fields[0] == "terminate":
                 process.terminator.terminate("stopped by BITE")
-    rospy.Subscriber(f"{name}/control", String, on_control, queue_size=10)
-    announce = rospy.Publisher("bite/standby", String, queue_size=10, latch=True)
-    announce.publish(String(data=f"{name} {STANDBY_PROTOCOL}"))
+    rospy.Subscriber(f"{name}/control", String, on_control, queue_size=10)   # ready
     while not ready.wait(0.5):
         if rospy.is_shutdown() or process.terminator.unassigned_stop:
             return 0

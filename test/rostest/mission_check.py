@@ -82,17 +82,23 @@ class Killer:
 
 
 class Standbys:
-    """The pre-started launchers each robot announced (latched on <robot>/bite/standby)."""
+    """The pre-started launchers each robot gave an assignment: BITE sends it on the
+    launcher's own latched <robot>/standby_<n>/control (n counts up from 1 per robot)."""
+
+    MOST = 60    # launchers per robot looked at: far more than a sample mission uses
 
     def __init__(self, robots) -> None:
         self.lock = threading.Lock()
         self.names = {robot: set() for robot in robots}
-        self.subs = [rospy.Subscriber(f"/{r}/bite/standby", String, self.on_name,
-                                      callback_args=r) for r in robots]
+        self.subs = [rospy.Subscriber(f"/{r}/standby_{n}/control", String, self.on_control,
+                                      callback_args=(r, f"standby_{n}"))
+                     for r in robots for n in range(1, self.MOST + 1)]
 
-    def on_name(self, msg: String, robot: str) -> None:
-        with self.lock:
-            self.names[robot].add(msg.data)
+    def on_control(self, msg: String, where) -> None:
+        robot, name = where
+        if msg.data.startswith("assign\t"):
+            with self.lock:
+                self.names[robot].add(name)
 
 
 class MissionCheck(unittest.TestCase):
@@ -131,7 +137,7 @@ class MissionCheck(unittest.TestCase):
         if ARGS.prestart:
             with STANDBYS.lock:
                 for robot, names in STANDBYS.names.items():
-                    # more launchers than the pool holds: one was used and replaced
+                    # more launchers used than the pool holds: they were replaced
                     self.assertGreater(len(names), ARGS.prestart,
                                        f"{robot} used and refilled its pre-started "
                                        f"launchers: {sorted(names)}")

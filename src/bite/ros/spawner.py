@@ -41,9 +41,6 @@ REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
 
-STANDBY_PROTOCOL = "control"   # what a launcher of this version adds to its readiness
-
-
 @dataclass
 class _Running:
     entry: Entry
@@ -92,7 +89,6 @@ class Spawner:
         self._refills: Deque[float] = deque()     # when each missing launcher is due
         self._standbys: Dict[str, object] = {}
         self._controls: Dict[str, _Control] = {}
-        self._ready: List[str] = []
         self._standby_failures = 0
         self._counter = 0
         self._lock = threading.Lock()
@@ -104,8 +100,8 @@ class Spawner:
         self._launch = roslaunch.scriptapi.ROSLaunch()
         self._launch.start()
         if self.prestart:
-            self._ready_sub = rospy.Subscriber("bite/standby", String, self._on_ready,
-                                               queue_size=100)
+            self._older_sub = rospy.Subscriber("bite/standby", String,
+                                               self._on_older_launcher, queue_size=100)
             for _ in range(self.prestart):
                 self._launch_standby()
 
@@ -125,31 +121,32 @@ class Spawner:
             self._standbys[name] = process
             self._controls[name] = control
 
-    def _on_ready(self, msg: String) -> None:
-        name, _, protocol = msg.data.partition(" ")
+    def _on_older_launcher(self, msg: String) -> None:
+        """A launcher announced itself on bite/standby, as copies of BehaviorBase.py
+        older than this BITE do: it waits on a topic nobody publishes any more."""
         with self._lock:
-            if name not in self._standbys or name in self._ready:
-                return
-            if protocol == STANDBY_PROTOCOL:
-                self._ready.append(name)
+            if msg.data not in self._standbys or not self.prestart:
                 return
             self.prestart = 0                      # none of them would ever start
             self._refills.clear()
         rospy.logerr("bite: pre-started launcher %s runs an older BehaviorBase.py (package "
                      "%s); copy bite's src/BehaviorBase.py into that package again. "
-                     "Starting behaviours without pre-started launchers.", name,
+                     "Starting behaviours without pre-started launchers.", msg.data,
                      self.package)
 
     def _take_standby(self) -> Optional[Tuple[str, object, "_Control"]]:
+        """The oldest launcher that is ready: one subscribes to its control topic as the
+        last step of its preparation, so a connection there means it is ready (no
+        announcement of its own to register, receive, and unregister again)."""
+        if not self.prestart:
+            return None
         with self._lock:
-            while self._ready:
-                name = self._ready.pop(0)
-                process = self._standbys.pop(name, None)
-                control = self._controls.pop(name, None)
-                if process is not None and control is not None and process.is_alive():
-                    return name, process, control
-                if control is not None:
-                    control.close()
+            for name in list(self._standbys):
+                process, control = self._standbys[name], self._controls[name]
+                if not process.is_alive() or control.publication.get_num_connections() < 1:
+                    continue
+                del self._standbys[name], self._controls[name]
+                return name, process, control
         return None
 
     def start(self, entry: Entry, behavior: str) -> None:
