@@ -19,7 +19,7 @@ from bite.msg import Counters as CountersMsg, Event, FactList, Status
 from std_msgs.msg import String
 
 from bite.auth import Authenticator
-from bite.engine import Engine, EngineConfig
+from bite.engine import HALTED, Engine, EngineConfig
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
@@ -28,7 +28,7 @@ from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
 from bite.ros.outbox import Outbox
-from bite.ros.relay import KnowledgeRelay
+from bite.ros.relay import STACK_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
@@ -102,6 +102,9 @@ class BiteNode:
         self.outbox = Outbox()
         self.events_pub = self.outbox.publisher("bite/events", Event)
         self.status_pub = self.outbox.publisher("bite/status", Status, latch=True)
+        # The knowledge base needs the running entries only: bite/status also changes
+        # with every READY a barrier collects, and would wake it at each one.
+        self.stack_pub = self.outbox.publisher(STACK_TOPIC, Status, latch=True)
         # Those that only need to know when the robot is done (the standard service
         # nodes) listen here, not to every status change of every transition.
         self.halted_pub = self.outbox.publisher(HALTED_TOPIC, String, latch=True)
@@ -124,6 +127,7 @@ class BiteNode:
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
         self._last_status: Optional[tuple] = None
+        self._last_stack: Optional[tuple] = None
         self._next_counters = 0.0
         self._install_signal_handlers()
 
@@ -268,10 +272,15 @@ class BiteNode:
         if key == self._last_status:
             return
         self._last_status = key
-        self.status_pub.publish(Status(
+        status = Status(
             stamp=rospy.Time.now(), robot=self.settings.robot, phase=engine.phase,
             stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
-            barrier=key[3], waiting_for=list(key[4]), failed=list(key[5])))
+            barrier=key[3], waiting_for=list(key[4]), failed=list(key[5]))
+        self.status_pub.publish(status)
+        stack = (engine.phase == HALTED, key[1], key[2])
+        if stack != self._last_stack:
+            self._last_stack = stack
+            self.stack_pub.publish(status)
 
     # ------------------------------------------------------------- signals
     def _install_signal_handlers(self) -> None:

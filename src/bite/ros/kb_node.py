@@ -4,7 +4,7 @@ Serves the robot's behaviours (`knowledge/get`, `knowledge/update`, `knowledge/a
 and the `knowledge/deliveries` stream for their onReceive), feeds the main node the
 condition facts its behaviours write (`knowledge/changes`; teammates' ones the main node
 reads from the team channel itself), takes the facts the main node collected at
-barriers (`knowledge/inform`) and its running entries (`bite/status`), and exchanges fact
+barriers (`knowledge/inform`) and its running entries (`knowledge/stack`), and exchanges fact
 versions with teammates: it sends on the team channel and receives what its main node
 passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
 """
@@ -55,7 +55,7 @@ class KnowledgeBaseNode:
                          tcp_nodelay=True)
         rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,
                          tcp_nodelay=True)
-        rospy.Subscriber("bite/status", Status, self._on_status, queue_size=100)
+        rospy.Subscriber(relay.STACK_TOPIC, Status, self._on_status, queue_size=100)
         rospy.Service("knowledge/get", GetKnowledge, self._get)
         rospy.Service("knowledge/update", Update, self._update)
         rospy.Service("knowledge/attach", Attach, self._attach)
