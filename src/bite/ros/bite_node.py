@@ -7,6 +7,7 @@ moment its last READY or fact arrives.
 """
 from __future__ import annotations
 
+import functools
 import queue
 import signal
 import subprocess
@@ -262,7 +263,10 @@ class BiteNode:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
         if event.detail and event.kind in ("FAILURE", "HALT", "STOP"):
             text += f" ({event.detail})"
-        (rospy.logwarn if event.kind == "FAILURE" else rospy.loginfo)(text)
+        # A rospy log line costs about 0.4 ms (console, log file, /rosout): written by the
+        # sending thread, after what was sent before it, not by the engine's thread.
+        self.outbox.call(functools.partial(
+            rospy.logwarn if event.kind == "FAILURE" else rospy.loginfo, text))
 
     def _publish_status(self) -> None:
         engine = self.engine

@@ -57,7 +57,11 @@ class Outbox:
     def unregister(self, publication: "Publication") -> None:
         """Unregister a publisher after what was put for it so far (that costs a call to
         the master, which the engine's thread need not wait for either)."""
-        self._queue.put(publication.publisher.unregister)
+        self.call(publication.publisher.unregister)
+
+    def call(self, work: Callable[[], None]) -> None:
+        """Run `work` in the sending thread, after everything put before it."""
+        self._queue.put(work)
 
     def flush(self, timeout: float) -> bool:
         """Wait until everything put so far was written (at a node's end: the last
