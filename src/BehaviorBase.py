@@ -27,7 +27,8 @@ for an unknown key), ``update(key, value)``, ``sleep(seconds)`` (plan seconds, d
 the global parameter ``/bite/time_scale``; returns False at once when the entry is
 stopped), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
 ``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
-``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later);
+``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later,
+at most a quarter of BITE's stop grace period);
 one still busy after BITE's grace period is killed, so long loops should check
 ``isStopped()``.
 """
@@ -53,6 +54,17 @@ from bite.srv import Attach, GetKnowledge, Update
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
+
+
+def _teardown_delay() -> float:
+    """TEARDOWN_DELAY, but at most a quarter of the stop grace period BITE.py gives this
+    process (it names it in BITE_STOP_GRACE): the delay must never make a stop count as
+    ignored."""
+    try:
+        grace = float(os.environ.get("BITE_STOP_GRACE", "") or "inf")
+    except ValueError:
+        grace = float("inf")
+    return max(0.0, min(TEARDOWN_DELAY, grace / 4))
 
 
 class BehaviorBase:
@@ -171,7 +183,7 @@ class _Process:
         # comes next right now and that work would take CPU from it (a third of the
         # 8-robot decision time in bench/). A lower priority is no answer: starved under
         # load, the teardown overran BITE's grace period and the stop counted as ignored.
-        time.sleep(TEARDOWN_DELAY)
+        time.sleep(_teardown_delay())
         rospy.signal_shutdown("stopped by BITE")
         return 0
 

@@ -121,7 +121,7 @@ class BiteNode:
                           "messages are not authenticated")
         self.relay = KnowledgeRelay(self.outbox)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   self._on_team, self.engine.counters, self.outbox, auth)
+                                   self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(self.queue.put, settings.method_timeout)

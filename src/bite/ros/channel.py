@@ -10,7 +10,6 @@ from bite.msg import TeamMessage
 from bite.auth import Authenticator
 from bite.messages import Counters, TeamMsg
 from bite.ros.convert import team_from_ros, team_to_ros
-from bite.ros.outbox import Outbox
 from bite.validate import refusal
 
 
@@ -20,7 +19,7 @@ class TeamChannel:
 
     def __init__(self, robot: str, team: Iterable[str], topic: str,
                  on_message: Optional[Callable[[TeamMsg], None]], counters: Counters,
-                 outbox: Outbox, auth: Optional[Authenticator] = None) -> None:
+                 auth: Optional[Authenticator] = None) -> None:
         """`on_message` None: this node only sends (the knowledge base, which gets what
         it needs through its main node: see bite.ros.relay)."""
         self.robot = robot
@@ -30,7 +29,9 @@ class TeamChannel:
         self._on_message = on_message
         self._logged: Set[str] = set()
         self._lock = threading.Lock()
-        self._pub = outbox.publisher(topic, TeamMessage)
+        # rospy's own queued publisher, a thread per subscriber: one stalled teammate must
+        # not hold up, nor cost, anyone's messages (bite.ros.outbox is for local topics).
+        self._pub = rospy.Publisher(topic, TeamMessage, queue_size=1000)
         self._sub = None if on_message is None else rospy.Subscriber(
             topic, TeamMessage, self._receive, queue_size=1000, tcp_nodelay=True)
 

@@ -50,7 +50,7 @@ class KnowledgeBaseNode:
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   None, self.kb.counters, self.outbox, auth)
+                                   None, self.kb.counters, auth)
         rospy.Subscriber(relay.TOPIC, TeamMessage, self._on_team, queue_size=10000,
                          tcp_nodelay=True)
         rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,

@@ -1,18 +1,20 @@
-"""One sending thread per node, writing every publication straight to its sockets.
+"""One sending thread per node, writing its local publications straight to the sockets.
 
 A rospy publisher made with a queue_size gives each subscriber connection a thread of
-its own: one publish wakes as many threads as there are subscribers, and on the team
-topic of 8 robots that cost about 1.1 ms of CPU per message, against 0.3 ms written
-from one thread (measured with rospy 1.15 on this project's 2-core machine). At a
-decision every robot sends and every robot is short of CPU, so this is most of the
-difference. Here each node has one thread that takes publications in order from a queue
-and publishes them on publishers made without a queue (rospy then writes to each
-connection in the calling thread). The engine's thread never waits for a socket.
+its own: one publish wakes as many threads as there are subscribers (1.1 ms of CPU per
+message to 8 subscribers, against 0.3 ms written from one thread, measured with rospy
+1.15 on this project's 2-core machine). For the robot's own topics (events, status, the
+knowledge base's feeds, the launchers' control topics) each node has one thread that
+takes publications in order from a queue and publishes them on publishers made without
+a queue (rospy then writes to each connection in the calling thread). The engine's
+thread never waits for a socket.
 
-A subscriber that stops reading (a robot whose link went down) would make such a write
-block once its socket buffer is full, and with it every publication of the node. So
-every connection gets a send timeout: a write that cannot finish within it fails, rospy
-closes that one connection, and its subscriber connects again when it can.
+A subscriber that stops reading would make such a write block once its socket buffer is
+full, and with it every publication of the node. So every connection gets a send
+timeout: a write that cannot finish within it fails, rospy closes that one connection,
+and its subscriber connects again. That is why the team topic is not sent from here
+(bite.ros.channel): with 32 robots on 2 cores, overloaded teammates lost connections
+that way, heard nothing more from some robots and declared them failed.
 """
 from __future__ import annotations
 

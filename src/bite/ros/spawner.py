@@ -109,7 +109,8 @@ class Spawner:
         return roslaunch.core.Node(self.package, "BehaviorLauncher.py", name=name,
                                    namespace=f"/{self.robot}/", args=args,
                                    output=self.output,
-                                   env_args=[("BITE_PARENT_PID", str(os.getpid()))])
+                                   env_args=[("BITE_PARENT_PID", str(os.getpid())),
+                                             ("BITE_STOP_GRACE", f"{self.grace:g}")])
 
     def _launch_standby(self) -> None:
         self._counter += 1
