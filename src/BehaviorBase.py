@@ -372,7 +372,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     parser.add_argument("--team", default="")
     parser.add_argument("--node", default="")
     parser.add_argument("--standby", metavar="NAME",
-                        help="start ready and wait for an assignment on bite/assign")
+                        help="start ready and wait for an assignment on NAME/control")
     parser.add_argument("--list", action="store_true", help="print registered behaviours")
     args = parser.parse_args(rospy.myargv(list(argv))[1:])
     if args.list:
