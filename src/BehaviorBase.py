@@ -28,9 +28,8 @@ the global parameter ``/bite/time_scale``; returns False at once when the entry 
 stopped), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
 ``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
 ``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later,
-at most a quarter of BITE's stop grace period);
-one still busy after BITE's grace period is killed, so long loops should check
-``isStopped()``.
+at most a quarter of BITE's stop grace period); one still busy after BITE's grace period
+is killed, so long loops should check ``isStopped()``.
 """
 from __future__ import annotations
 

@@ -99,7 +99,8 @@ class BiteNode:
         self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy())
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
-        # every publication goes out through one sending thread (see bite.ros.outbox)
+        # the robot's own topics go out through one sending thread (bite.ros.outbox); the
+        # team topic keeps rospy's queued publisher (bite.ros.channel)
         self.outbox = Outbox()
         self.events_pub = self.outbox.publisher("bite/events", Event)
         self.status_pub = self.outbox.publisher("bite/status", Status, latch=True)

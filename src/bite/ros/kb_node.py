@@ -43,7 +43,7 @@ class KnowledgeBaseNode:
         self.wake = threading.Event()
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
-        self.outbox = Outbox()     # one sending thread for every publication
+        self.outbox = Outbox()     # one sending thread for the robot's own topics
         self.deliveries_pub = self.outbox.publisher("knowledge/deliveries", Delivery)
         self.changes_pub = self.outbox.publisher("knowledge/changes", FactList)
         self.counters_pub = self.outbox.publisher("bite/counters", CountersMsg)

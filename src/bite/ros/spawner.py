@@ -87,8 +87,7 @@ class Spawner:
         self.prestart = max(0, prestart)
         self.outbox = outbox
         self._refills: Deque[float] = deque()     # when each missing launcher is due
-        self._standbys: Dict[str, object] = {}
-        self._controls: Dict[str, _Control] = {}
+        self._standbys: Dict[str, Tuple[object, _Control]] = {}   # name: process, control
         self._standby_failures = 0
         self._counter = 0
         self._lock = threading.Lock()
@@ -119,8 +118,7 @@ class Spawner:
         process = self._launch.launch(self._node(name, f"{shlex.quote(self.robot)} "
                                                        f"--standby {name}"))
         with self._lock:
-            self._standbys[name] = process
-            self._controls[name] = control
+            self._standbys[name] = (process, control)
 
     def _on_older_launcher(self, msg: String) -> None:
         """A launcher announced itself on bite/standby, as copies of BehaviorBase.py
@@ -135,19 +133,17 @@ class Spawner:
                      "Starting behaviours without pre-started launchers.", msg.data,
                      self.package)
 
-    def _take_standby(self) -> Optional[Tuple[str, object, "_Control"]]:
+    def _take_standby(self) -> Optional[Tuple[object, _Control]]:
         """The oldest launcher that is ready: one subscribes to its control topic as the
         last step of its preparation, so a connection there means it is ready (no
         announcement of its own to register, receive, and unregister again)."""
         if not self.prestart:
             return None
         with self._lock:
-            for name in list(self._standbys):
-                process, control = self._standbys[name], self._controls[name]
-                if not process.is_alive() or control.publication.get_num_connections() < 1:
-                    continue
-                del self._standbys[name], self._controls[name]
-                return name, process, control
+            for name, (process, control) in self._standbys.items():
+                if process.is_alive() and control.publication.get_num_connections() > 0:
+                    del self._standbys[name]
+                    return process, control
         return None
 
     def start(self, entry: Entry, behavior: str) -> None:
@@ -157,7 +153,7 @@ class Spawner:
             self._forget(entry.ident)
         standby = self._take_standby()
         if standby is not None:
-            _name, process, control = standby
+            process, control = standby
             control.send("\t".join(("assign", entry.ident, behavior, entry.params,
                                      ",".join(entry.team), entry.node)))
             self._running[entry.ident] = _Running(entry, process, control=control)
@@ -199,10 +195,9 @@ class Spawner:
         ended = []
         now = time.monotonic()
         with self._lock:
-            dead = [n for n, p in self._standbys.items() if not p.is_alive()]
+            dead = [n for n, (p, _c) in self._standbys.items() if not p.is_alive()]
             for name in dead:
-                del self._standbys[name]
-                self._controls.pop(name).close()
+                self._standbys.pop(name)[1].close()
         for name in dead:
             self._standby_failures += 1
             if self._standby_failures <= 3:
@@ -250,7 +245,7 @@ class Spawner:
             self._kill(running)
         self._running.clear()
         with self._lock:
-            standbys = list(self._standbys.values())
+            standbys = [process for process, _control in self._standbys.values()]
             self._standbys.clear()
         for process in standbys:
             self._kill(_Running(Entry("", "", ()), process))
