@@ -35,6 +35,7 @@ ROOT = os.path.dirname(HERE)
 
 
 MARKS_VARIABLE = "BITE_BENCH_MARKS"   # the file the benchmark behaviours append marks to
+PAUSE_VARIABLE = "BITE_BENCH_PAUSE"   # seconds the fact maker waits between transitions
 
 # ----------------------------------------------------------------- helpers
 def pct(values: List[float], q: float) -> Optional[float]:
@@ -142,6 +143,14 @@ def probe_floor(samples: int) -> dict:
     return {"one_hop_ms": summary(got)}
 
 
+def probe_exchange(n: int, count: int) -> dict:
+    """The decision's message exchange alone (bench/exchange.py) for n robots."""
+    sys.path.insert(0, HERE)
+    import exchange
+    got = exchange.probe(n, count)
+    return {"robots": n, "latency_ms": summary(got["samples"])}
+
+
 def run_echo() -> int:
     import rospy
     from std_msgs.msg import Float64
@@ -211,7 +220,16 @@ def lowest_priority() -> None:
             pass                            # no autogroup scheduling here
 
 
-def probe_team(n: int, transitions: int) -> dict:
+def probe_team(n: int, observed: int, transitions: int) -> dict:
+    """Decision and start latency over `transitions` measured transitions, after
+    `observed` ones during which the probe also reads the team topic.
+
+    The team topic's figures (messages per transition and per update, READY send stamps
+    for the breakdown) need a subscriber there, and that subscriber is one more
+    connection every READY is written to and one more process taking every message: it
+    slows the decisions it watches, as a recorder of the team topic would. So those
+    transitions are reported on their own, and the headline latencies come from the
+    transitions after the probe left the team topic."""
     import rospy
     from bite.msg import Event, TeamMessage
     from bite.srv import Update
@@ -270,32 +288,52 @@ def probe_team(n: int, transitions: int) -> dict:
                     msg.sender in readies:
                 readies[msg.sender].append(msg.stamp.to_sec())
 
+    def all_decided(t: float) -> bool:
+        return all(any(d > t for d in decisions[r]) for r in robots)
+
     subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
             for r in robots]
-    subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
+    team_sub = rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000)
     sampler = BusySampler()
     began = time.time()
-    deadline = began + 120 + 20 * n + (5 + n) * transitions
+    total = observed + transitions
+    deadline = began + 120 + 20 * n + (5 + n) * total
+    window: Dict[str, int] = {}
+    n_observed = 0
+    per_update = 0.0
     while time.time() < deadline:
         read_marks()
         with lock:
-            if len(made) >= transitions + 2:
-                break
+            # made[0] includes the start-up; made[1..observed] are observed
+            leave = team_sub is not None and len(made) > observed and \
+                all_decided(made[observed])
+            finished = len(made) >= total + 2
+        if leave:
+            team_sub.unregister()
+            team_sub = None
+            with lock:
+                window, n_observed = dict(traffic), len(made)
+                per_update = live_facts[0] / max(1, len(versions))
+        if finished:
+            break
         time.sleep(0.1)
-    with lock:
-        window = dict(traffic)
-        n_made = len(made)
-        per_update = live_facts[0] / max(1, len(versions))
+    if team_sub is not None:       # the observed phase never ended: use what it saw
+        with lock:
+            window, n_observed = dict(traffic), len(made)
+            per_update = live_facts[0] / max(1, len(versions))
     rospy.wait_for_service("/robot1/knowledge/update", timeout=30)
     rospy.ServiceProxy("/robot1/knowledge/update", Update)("Finished", "True")
     while time.time() < deadline + 60 and len(halted) < n:
         time.sleep(0.1)
     read_marks()
     sampler.stop()
-    with lock:
+    for sub in subs:
+        sub.unregister()
+
+    def latencies(facts: List[float], breakdown: bool) -> dict:
         decision_lat, start_lat, total_lat, busy, waiting = [], [], [], [], []
         to_channel, to_readies, to_decisions = [], [], []
-        for t in made[1:transitions + 1]:      # the first one includes start-up
+        for t in facts:
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
             if None in firsts:
                 continue
@@ -310,7 +348,8 @@ def probe_team(n: int, transitions: int) -> dict:
             # READY sent -> every robot's DECISION (send stamps, one clock on one machine)
             sent = next((f for f in fact_sent if f > t), None)
             ready = [next((s for s in readies[r] if s > t), None) for r in robots]
-            if sent is not None and None not in ready and max(ready) <= last_decision:
+            if breakdown and sent is not None and None not in ready and \
+                    max(ready) <= last_decision:
                 to_channel.append(sent - t)
                 to_readies.append(max(ready) - sent)
                 to_decisions.append(last_decision - max(ready))
@@ -319,23 +358,31 @@ def probe_team(n: int, transitions: int) -> dict:
             if None not in starts:
                 start_lat.append(max(s - d for s, d in zip(starts, firsts)))
                 total_lat.append(max(starts) - t)
-    barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
-    return {"robots": n, "transitions": len(decision_lat),
-            "decision_latency_ms": summary(decision_lat),
-            "start_latency_ms": summary(start_lat),
-            "fact_to_all_running_ms": summary(total_lat),
-            "cores_busy_during_decision_percent": summary(busy, 100.0),
-            "cpu_waited_during_decision_percent": summary(waiting, 100.0),
-            "decision_breakdown_ms": {
+        figures = {"transitions": len(decision_lat),
+                   "decision_latency_ms": summary(decision_lat),
+                   "start_latency_ms": summary(start_lat),
+                   "fact_to_all_running_ms": summary(total_lat),
+                   "cores_busy_during_decision_percent": summary(busy, 100.0),
+                   "cpu_waited_during_decision_percent": summary(waiting, 100.0)}
+        if breakdown:
+            figures["decision_breakdown_ms"] = {
                 "made_to_fact_on_team_topic": summary(to_channel),
                 "fact_to_last_ready_sent": summary(to_readies),
-                "last_ready_to_last_decision": summary(to_decisions)},
-            "team_messages": window,
-            "barrier_messages_per_transition": round(barrier_msgs / max(1, n_made), 2),
-            "fact_messages_per_update": round(per_update, 3),
-            "recipients_per_fact": round(statistics.mean(recipients), 2) if recipients else 0,
-            "interested_per_condition_update": n - 1,
-            "halted": len(halted)}
+                "last_ready_to_last_decision": summary(to_decisions)}
+        return figures
+
+    with lock:
+        headline = latencies(made[observed + 1:total + 1], False)
+        watched = latencies(made[1:observed + 1], True)
+    barrier_msgs = window.get("READY", 0) + window.get("COMMIT", 0)
+    return dict(headline, robots=n, observed=watched,
+                team_messages=window,
+                barrier_messages_per_transition=round(barrier_msgs / max(1, n_observed), 2),
+                fact_messages_per_update=round(per_update, 3),
+                recipients_per_fact=round(statistics.mean(recipients), 2)
+                if recipients else 0,
+                interested_per_condition_update=n - 1,
+                halted=len(halted))
 
 
 def proc_cpu(pid: int) -> float:
@@ -445,7 +492,7 @@ def original_reference(with_expansion: bool) -> float:
     return 0.5 + barriers * (1.0 + 1.0) + 1.0
 
 
-def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
+def run_team(n: int, prestart: int, observed: int, transitions: int, pause: float) -> dict:
     """The toggle plan on n robots on a private master, measured by probe-team."""
     port = free_port()
     marks = f"/tmp/bite-bench-marks-{port}.txt"
@@ -456,13 +503,12 @@ def run_team(n: int, prestart: int, transitions: int, pause: float) -> dict:
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
-  <param name="/bench/pause" value="{pause * n}"/>
 {robot_includes(n)}
 </launch>'''
     # an environment variable, inherited by every process roslaunch and BITE start: a
     # parameter would cost each new behaviour a call to the master at the measured moment
-    scenario = Scenario(xml, port, {MARKS_VARIABLE: marks})
-    figures = scenario.probe("probe-team", str(n), str(transitions))
+    scenario = Scenario(xml, port, {MARKS_VARIABLE: marks, PAUSE_VARIABLE: str(pause * n)})
+    figures = scenario.probe("probe-team", str(n), str(observed), str(transitions))
     scenario.close()
     if os.path.exists(marks) and not os.environ.get("BENCH_KEEP"):
         os.unlink(marks)
@@ -492,10 +538,18 @@ def main_all(args: argparse.Namespace) -> int:
     results["floor"] = floor.probe("probe-floor", str(args.samples))
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
+    results["exchange"] = []
+    for n in args.team:
+        scenario = Scenario("<launch/>", free_port())
+        time.sleep(2.0)
+        results["exchange"].append(scenario.probe("probe-exchange", str(n),
+                                                  str(args.transitions)))
+        scenario.close()
+        print("exchange", json.dumps(results["exchange"][-1]), flush=True)
     results["team"] = []
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n, prestart in [(n, p) for n in args.team for p in args.prestart]:
-        figures = run_team(n, prestart, args.transitions, args.pause)
+        figures = run_team(n, prestart, args.observed, args.transitions, args.pause)
         p50 = (figures.get("decision_latency_ms") or {}).get("p50")
         if one_hop and p50:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
@@ -534,23 +588,41 @@ def render(results: dict) -> str:
              "## Floor", "",
              f"One hop of a small message between two processes on one master: "
              f"{fmt(results['floor'].get('one_hop_ms', {}))}.", "",
-             "## Team transitions (bench/plans/toggle.xml)", "",
-             "| robots | pre-started launchers | transitions | decision latency | in floors "
-             "(p50) | start latency (a robot's decision to its process in run(), slowest "
-             "robot) | barrier msgs / transition | FACT msgs / update | recipients / FACT "
-             "(interested) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "## Floor of a decision: its message exchange alone (bench/exchange.py)", "",
+             "n processes on one master do only what a decision needs: the fact reaches "
+             "each, each sends its READY to all the others on one topic (the team topic's "
+             "message type and publisher settings), and each, holding all READYs, calls "
+             "its own vote service. No engine, knowledge base, behaviours, events or "
+             "logs. From the fact sent to the last vote answered:", "",
+             "| robots | exchange alone | in one-hop floors (p50) |", "|---|---|---|"]
+    one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
+    for e in results.get("exchange", []):
+        lat = e.get("latency_ms") or {}
+        ratio = round(lat["p50"] / one_hop, 1) if one_hop and lat.get("p50") else "n/a"
+        lines.append(f"| {e.get('robots', '?')} | {fmt(lat)} | {ratio} |")
+    lines += ["", "## Team transitions (bench/plans/toggle.xml)", "",
+              "Measured with nobody else on the team topic. The probe reads the team "
+              "topic (message counts, READY send stamps) only during the observed "
+              "transitions before them, because a reader there (a recorder, too) slows "
+              "every decision: those transitions' latency is the column 'observed'.", "",
+              "| robots | pre-started launchers | transitions | decision latency | in floors "
+              "(p50) | observed: decision latency | start latency (a robot's decision to "
+              "its process in run(), slowest robot) | barrier msgs / transition | FACT msgs "
+              "/ update | recipients / FACT (interested) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         if "error" in t:
-            lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | |")
+            lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | | |")
             continue
         lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t['transitions']} | "
                      f"{fmt(t['decision_latency_ms'])}"
                      f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
+                     f"{fmt((t.get('observed') or {}).get('decision_latency_ms', {}))} | "
                      f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
                      f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} "
                      f"({t['interested_per_condition_update']}) |")
-    lines += ["", "Where the decision latency goes (p50, ms; send stamps on one clock): the "
+    lines += ["", "Where the decision latency goes, in the observed transitions (p50, ms; "
+              "send stamps on one clock): the "
               "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
               "the last robot's DECISION; and from the fact made to the last DECISION, the "
               "share of the cores busy (/proc/stat, 10 ms ticks) and of the time some "
@@ -559,14 +631,15 @@ def render(results: dict) -> str:
               "last DECISION | cores busy | some task waited for a core |",
               "|---|---|---|---|---|---|---|"]
     for t in results["team"]:
-        parts = t.get("decision_breakdown_ms")
+        watched = t.get("observed") or {}
+        parts = watched.get("decision_breakdown_ms")
         if parts:
             lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | " + " | ".join(
                 str(parts[k].get("p50")) for k in ("made_to_fact_on_team_topic",
                                                    "fact_to_last_ready_sent",
                                                    "last_ready_to_last_decision")) +
-                         f" | {(t.get('cores_busy_during_decision_percent') or {}).get('p50')} %"
-                         f" | {(t.get('cpu_waited_during_decision_percent') or {}).get('p50')} %"
+                         f" | {(watched.get('cores_busy_during_decision_percent') or {}).get('p50')} %"
+                         f" | {(watched.get('cpu_waited_during_decision_percent') or {}).get('p50')} %"
                          " |")
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
@@ -598,8 +671,11 @@ def goals(results: dict) -> List[str]:
     for t in results["team"]:
         p50 = (t.get("decision_latency_ms") or {}).get("p50")
         if t.get("robots") == 8 and p50 is not None:
+            floor = next(((e.get("latency_ms") or {}).get("p50")
+                          for e in results.get("exchange", []) if e.get("robots") == 8), None)
             out.append(f"Decision latency p50 within 10 ms for 8 robots "
-                       f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}")
+                       f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}"
+                       f" (the exchange alone: {floor} ms)")
     for t in results["team"]:
         p50 = (t.get("start_latency_ms") or {}).get("p50")
         if t.get("prestart") and p50 is not None:
@@ -630,6 +706,9 @@ def main() -> int:
     every.add_argument("--samples", type=int, default=300)
     every.add_argument("--team", type=int, nargs="*", default=[2, 4, 8])
     every.add_argument("--transitions", type=int, default=30)
+    every.add_argument("--observed", type=int, default=10,
+                       help="transitions, before the measured ones, during which the probe "
+                       "also reads the team topic (message counts, READY stamps)")
     every.add_argument("--prestart", type=int, nargs="*", default=[0, 2],
                        help="pre-started launchers per robot to measure (0 = spawn)")
     every.add_argument("--pause", type=float, default=0.5,
@@ -643,13 +722,23 @@ def main() -> int:
     one.add_argument("robots", type=int)
     one.add_argument("--prestart", type=int, default=0)
     one.add_argument("--transitions", type=int, default=30)
+    one.add_argument("--observed", type=int, default=10,
+                       help="transitions, before the measured ones, during which the probe "
+                       "also reads the team topic (message counts, READY stamps)")
     one.add_argument("--pause", type=float, default=0.5)
     one_idle = sub.add_parser("idle", help="the idle scenario alone, printed")
     one_idle.add_argument("--seconds", type=float, default=30.0)
     floor = sub.add_parser("probe-floor")
     floor.add_argument("samples", type=int)
+    one_exchange = sub.add_parser("exchange", help="the exchange floor alone, printed")
+    one_exchange.add_argument("robots", type=int)
+    one_exchange.add_argument("--count", type=int, default=30)
+    exchange = sub.add_parser("probe-exchange")
+    exchange.add_argument("robots", type=int)
+    exchange.add_argument("count", type=int)
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
+    team.add_argument("observed", type=int)
     team.add_argument("transitions", type=int)
     idle = sub.add_parser("probe-idle")
     idle.add_argument("seconds", type=float)
@@ -659,14 +748,22 @@ def main() -> int:
     if args.command == "all":
         return main_all(args)
     if args.command == "team":
-        print(json.dumps(run_team(args.robots, args.prestart, args.transitions,
-                                  args.pause), indent=1))
+        print(json.dumps(run_team(args.robots, args.prestart, args.observed,
+                                  args.transitions, args.pause), indent=1))
     elif args.command == "idle":
         print(json.dumps(run_idle(args.seconds), indent=1))
     elif args.command == "probe-floor":
         print(json.dumps(probe_floor(args.samples)))
+    elif args.command == "exchange":
+        scenario = Scenario("<launch/>", free_port())
+        time.sleep(2.0)
+        print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
+                                        str(args.count)), indent=1))
+        scenario.close()
+    elif args.command == "probe-exchange":
+        print(json.dumps(probe_exchange(args.robots, args.count)))
     elif args.command == "probe-team":
-        print(json.dumps(probe_team(args.robots, args.transitions)))
+        print(json.dumps(probe_team(args.robots, args.observed, args.transitions)))
     elif args.command == "probe-idle":
         print(json.dumps(probe_idle(args.seconds)))
     elif args.command == "echo":

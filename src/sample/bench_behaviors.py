@@ -7,15 +7,13 @@ each), not to a ROS topic whose set-up would load the master at the measured mom
 import os
 import time
 
-import rospy
-
 from BehaviorBase import BehaviorBase
 
 
 def mark(text: str) -> None:
-    """Append 'robot node kind wall-time' to the file named by $BITE_BENCH_MARKS (set by
-    bench.py for the whole launch: reading a parameter would ask the master, at the very
-    moment the benchmark measures)."""
+    """Append 'robot node kind wall-time' to the file named by $BITE_BENCH_MARKS. Like
+    $BITE_BENCH_PAUSE, bench.py sets it for the whole launch: reading a parameter would
+    ask the master, at the very moment the benchmark measures."""
     path = os.environ.get("BITE_BENCH_MARKS", "")
     if path:
         fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
@@ -26,15 +24,21 @@ def mark(text: str) -> None:
 
 
 class Toggler(BehaviorBase):
-    """At a: the first robot clears B, then sets A after a pause. At b: the mirror."""
+    """At a: the first robot clears B halfway through a pause, then sets A. At b: the
+    mirror. The clearing is a fact update of its own, sent to the whole team: made at
+    once, it would land while teammates are still deciding the transition that started
+    this entry, and the decision measured would not be the engine's alone."""
 
     def run(self):
         mine, other = ("A", "B") if self.node == "a" else ("B", "A")
         mark(f"{self.robotName} {self.node} run {time.time():.6f}")
         if self.robotName != sorted(self.team)[0]:
             return
+        half = float(os.environ.get("BITE_BENCH_PAUSE", "") or 0.5) / 2
+        if not self.sleep(half):
+            return
         self.update(other, "False")
-        if self.sleep(float(rospy.get_param("/bench/pause", 0.5))):
+        if self.sleep(half):
             made = time.time()
             self.update(mine, "True")
             mark(f"{self.robotName} {self.node} made {made:.6f}")
