@@ -104,8 +104,8 @@ class BiteNode:
         self.outbox = Outbox()
         self.events_pub = self.outbox.publisher("bite/events", Event)
         self.status_pub = self.outbox.publisher("bite/status", Status, latch=True)
-        # The knowledge base needs the running entries only: bite/status also changes
-        # with every READY a barrier collects, and would wake it at each one.
+        # The knowledge base needs the running entries only, once settled: bite/status
+        # also changes with every READY a barrier collects, and would wake it at each one.
         self.stack_pub = self.outbox.publisher(STACK_TOPIC, Status, latch=True)
         # Those that only need to know when the robot is done (the standard service
         # nodes) listen here, not to every status change of every transition.
@@ -249,6 +249,8 @@ class BiteNode:
         self._publish_status()
 
     def _start(self, action: StartEntry) -> None:
+        # the knowledge base first hears of the entry, then its behaviour attaches to it
+        self._publish_status()
         try:
             self.spawner.start(action.entry, action.behavior)
         except Exception as error:  # noqa: BLE001 - roslaunch raises several kinds
@@ -264,10 +266,13 @@ class BiteNode:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
         if event.detail and event.kind in ("FAILURE", "HALT", "STOP"):
             text += f" ({event.detail})"
-        # A rospy log line costs about 0.4 ms (console, log file, /rosout): written by the
-        # sending thread, after what was sent before it, not by the engine's thread.
-        self.outbox.call(functools.partial(
-            rospy.logwarn if event.kind == "FAILURE" else rospy.loginfo, text))
+        # A rospy log line costs about 0.4 ms of CPU (console, log file, /rosout, and the
+        # rosout node's share): written by the sending thread, after what was sent before
+        # it, not by the engine's thread. A DECISION line only at debug level: the START
+        # line of the same entry follows it with the same node, team and params.
+        log = {"FAILURE": rospy.logwarn, "DECISION": rospy.logdebug}.get(event.kind,
+                                                                         rospy.loginfo)
+        self.outbox.call(functools.partial(log, text))
 
     def _publish_status(self) -> None:
         engine = self.engine
@@ -282,6 +287,13 @@ class BiteNode:
             stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
             barrier=key[3], waiting_for=list(key[4]), failed=list(key[5]))
         self.status_pub.publish(status)
+        # The knowledge base hears of the running entries once the robot settled (or
+        # halted), not at every step of a transition (the pop, each expansion): it needs
+        # the new entries before their behaviours attach, and a stopped behaviour
+        # ignores what it is still sent. One wake-up per robot less while the team
+        # decides.
+        if engine.barrier is not None and engine.phase != HALTED:
+            return
         stack = (engine.phase == HALTED, key[1], key[2])
         if stack != self._last_stack:
             self._last_stack = stack

@@ -19,7 +19,7 @@ from bite.ros.convert import team_to_ros
 from bite.ros.outbox import Outbox
 
 TOPIC = "knowledge/team"
-STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the running entries changed
+STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled running entries changed
 
 
 class KnowledgeRelay:
