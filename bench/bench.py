@@ -633,13 +633,14 @@ def render(results: dict) -> str:
     for t in results["team"]:
         watched = t.get("observed") or {}
         parts = watched.get("decision_breakdown_ms")
+        busy = (watched.get("cores_busy_during_decision_percent") or {}).get("p50")
+        waited = (watched.get("cpu_waited_during_decision_percent") or {}).get("p50")
         if parts:
             lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | " + " | ".join(
                 str(parts[k].get("p50")) for k in ("made_to_fact_on_team_topic",
                                                    "fact_to_last_ready_sent",
                                                    "last_ready_to_last_decision")) +
-                         f" | {(watched.get('cores_busy_during_decision_percent') or {}).get('p50')} %"
-                         f" | {(watched.get('cpu_waited_during_decision_percent') or {}).get('p50')} %"
+                         f" | {busy} % | {waited} %"
                          " |")
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",

@@ -7,16 +7,15 @@ that with rospy, on the team topic's message type and the Vote service, and no e
 knowledge base, behaviours, events or logging at all. What the real team takes beyond
 this figure is BITE's own work; this figure itself is what rospy on the machine costs.
 
-bench.py runs `probe N COUNT`, which starts the peers and vote services, sends COUNT
-facts (one at a time, a pause apart) and prints the latencies as JSON: from the fact
-sent to the last peer's vote answered.
+bench.py calls probe() (in its `probe-exchange` process, on a private master), which
+starts the peers and vote services as `exchange.py peer|vote` processes, sends the facts
+one at a time, a pause apart, and returns the latencies: from the fact sent to the last
+peer's vote answered.
 """
 from __future__ import annotations
 
-import json
 import os
 import queue
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -136,12 +135,6 @@ def main() -> int:
         return run_vote(sys.argv[2])
     if command == "peer":
         return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4])
-    if command == "probe":
-        result = probe(int(sys.argv[2]), int(sys.argv[3]))
-        if result["samples"]:
-            result["median_s"] = statistics.median(result["samples"])
-        print(json.dumps(result))
-        return 0
     raise SystemExit(f"unknown command {command}")
 
 
