@@ -18,6 +18,20 @@ How teammates stay in agreement:
 - a member that already decided answers a late READY with a COMMIT holding its basis, which
   the late member adopts: retransmission plus COMMIT make loss delay a decision, never block
   it, and a robot silent past the failure timeout is no longer waited for.
+
+How the team stays live when robots disagree about who failed: a robot declared failed is
+never heard again by the one that declared it (its messages are dropped), so everyone must
+know of the declaration, or some wait at barriers for READYs that will never come.
+- a heartbeat names the members its sender still counts (`team`) and the barrier it is at;
+- a robot adopts every failure a teammate it counts declared, and a robot that finds itself
+  declared failed by a teammate it counts halts (not ok): the team has re-allocated its
+  work, and it will never be heard again, so it behaves as the failed robot it was taken
+  for (teammates that declared each other failed never hear each other, and go on);
+- a member that is heard but has been at another barrier, not one this robot decided, for
+  two failure timeouts has diverged (a decision taken with different members, while a
+  failure was being declared) and is declared failed like a silent one.
+Each declaration is final, so this ends: the robots that go on agree on their members,
+instead of waiting for each other forever.
 """
 from __future__ import annotations
 
@@ -56,6 +70,9 @@ class EngineConfig:
     stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
 
 
+DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier (see _diverged)
+
+
 def entry_ident(*parts: object) -> str:
     """A short identity that every robot computes alike from the same decision."""
     text = "\x1f".join(str(p) for p in parts)
@@ -73,6 +90,7 @@ class _Barrier:
     mine: TeamMsg
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
     last_sent: float = 0.0
+    entered: float = 0.0
     outcome: Optional[Outcome] = None
     request: int = 0
 
@@ -98,6 +116,8 @@ class Engine:
         self.failed: Set[str] = set()
         self.counters = Counters()
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
+        # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
+        self.peer_barriers: Dict[str, Tuple[str, float, float]] = {}
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
         self._pending_repairs: Set[str] = set()
@@ -150,9 +170,14 @@ class Engine:
             return self._flush()
         if msg.kind == HEARTBEAT:
             self.peer_stacks[msg.sender] = tuple(msg.stack)
+            known = self.peer_barriers.get(msg.sender)
+            since = known[1] if known is not None and known[0] == msg.barrier else now
+            self.peer_barriers[msg.sender] = (msg.barrier, since, now)
             if msg.nodes[:1] == (HALTED,):
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
+            if msg.team:
+                self._on_view(msg.sender, msg.team)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -339,7 +364,7 @@ class Engine:
         mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident, team=members,
                        nodes=self._qualifying(options, self.facts.holds),
                        facts=self._my_facts())
-        barrier = _Barrier(ident, kind, subject, members, mine)
+        barrier = _Barrier(ident, kind, subject, members, mine, entered=self._now)
         barrier.readies.update(self._early.pop(ident, {}))
         barrier.readies[self.robot] = mine.facts
         self.barrier = barrier
@@ -518,25 +543,75 @@ class Engine:
         self._next_heartbeat = self._now + self.config.heartbeat_period
         stack = tuple(StackItem(e.node, e.ident, e.team, self._started.get(e.ident, 0.0))
                       .format() for e in self.stack if e.ident in self.running)
-        self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack,
+        view = tuple(m for m in self.team if m not in self.failed)
+        self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
+                           barrier=self.barrier.ident if self.barrier else "",
                            nodes=(self.phase,)))
 
     def _detect_failures(self) -> None:
+        timeout = self.config.failure_timeout
         for member in self.team:
             if member == self.robot or member in self.failed or member in self.departed:
                 continue
-            if self._now - self._last_heard.get(member, self._now) > \
-                    self.config.failure_timeout:
+            if self._now - self._last_heard.get(member, self._now) > timeout:
                 if member in self.halted_peers:
                     self.departed.add(member)
                     continue
-                self.failed.add(member)
-                self._event("FAILURE", Entry("", "", (member,)),
-                            f"robot '{member}' silent for more than "
-                            f"{self.config.failure_timeout:g} s: declared failed")
-                self._repair(member)
+                self._declare_failed(member, f"robot '{member}' silent for more than "
+                                             f"{timeout:g} s: declared failed")
+        barrier = self.barrier
+        if barrier is not None and barrier.outcome is None:
+            for member in self.waiting_for():
+                elsewhere = self._diverged(member, barrier)
+                if elsewhere is not None:
+                    self._declare_failed(
+                        member, f"robot '{member}' is heard but has been at barrier "
+                                f"'{elsewhere or 'none'}', not '{barrier.ident}', for "
+                                f"more than {DIVERGED * timeout:g} s: declared failed")
         if self.barrier is not None:
             self._try_complete(self.barrier)
+
+    def _diverged(self, member: str, barrier: _Barrier) -> Optional[str]:
+        """The barrier `member` is at (its heartbeats, "" for none) if it will never come
+        to `barrier`, where this robot waits for it; None otherwise.
+
+        It will not if it has been elsewhere all along for DIVERGED failure timeouts: at
+        a barrier that is not this one and not one this robot decided (behind, it waits
+        for its method or a COMMIT). Ahead of this robot, it answers its READYs with a
+        COMMIT within a few retries; the wait is long enough for that on a lossy
+        network."""
+        if member in self.halted_peers or member not in self.peer_barriers:
+            return None
+        theirs, since, heard = self.peer_barriers[member]
+        if theirs == barrier.ident or theirs in self._completed or heard < barrier.entered:
+            return None
+        if self._now - max(since, barrier.entered) <= DIVERGED * self.config.failure_timeout:
+            return None
+        return theirs
+
+    def _on_view(self, sender: str, view: Sequence[str]) -> None:
+        """`sender` counts the members in `view`: take on its failure declarations, or
+        halt if it left this robot out (it drops all this robot sends)."""
+        if self.robot not in view:
+            # The team re-allocates this robot's work: going on alone would do it twice.
+            self._halt(Halt(False, f"robot '{sender}' declared this robot failed; the "
+                                   "team goes on without it"))
+            return
+        for member in self.team:
+            if member not in view and member != sender and \
+                    member not in self.failed and member not in self.departed:
+                self._declare_failed(member, f"robot '{member}' declared failed by "
+                                             f"'{sender}'")
+        if self.barrier is not None:
+            self._try_complete(self.barrier)
+
+    def _declare_failed(self, member: str, detail: str) -> None:
+        """`member` is out of the team for good: report, repair, and tell the team at
+        once by a heartbeat (teammates may be waiting for it at a barrier)."""
+        self.failed.add(member)
+        self._event("FAILURE", Entry("", "", (member,)), detail)
+        self._next_heartbeat = min(self._next_heartbeat, self._now)
+        self._repair(member)
 
     # ------------------------------------------------------ team maintenance
     def _repair(self, member: str) -> None:

@@ -91,6 +91,7 @@ class Simulation:
         self._queue: List[Tuple[float, int, Callable[[], None]]] = []
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
+        self._cuts: List[Tuple[str, str, float, float]] = []
         team = tuple(sorted(robots))
         self.robots: Dict[str, SimRobot] = {
             name: SimRobot(name, Engine(name, plan, team, engine_config, policy()),
@@ -112,6 +113,16 @@ class Simulation:
                 robot.behaviors.clear()
                 self.trace.append(TraceLine(self.now, name, "KILLED"))
         heapq.heappush(self._queue, (at, next(self._seq), die))
+
+    def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
+        """`receiver` hears nothing from `sender` between virtual times `start` and `end`
+        (one direction of one link: an overloaded robot, a flaky radio), while both go
+        on hearing everyone else."""
+        self._cuts.append((sender, receiver, start, end))
+
+    def _is_cut(self, sender: str, receiver: str) -> bool:
+        return any(s == sender and r == receiver and start <= self.now < end
+                   for s, r, start, end in self._cuts)
 
     def run(self, until: float = 3600.0, max_events: int = 5_000_000) -> bool:
         """Run until every live robot halted (True) or `until` virtual seconds pass."""
@@ -151,7 +162,7 @@ class Simulation:
     def _broadcast(self, sender: str, msg: TeamMsg) -> None:
         self.messages += 1
         for name, robot in self.robots.items():
-            if name == sender:
+            if name == sender or self._is_cut(sender, name):
                 continue
             copies = 0 if self.rng.random() < self.net.drop else 1
             if copies and self.rng.random() < self.net.duplicate:

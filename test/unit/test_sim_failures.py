@@ -66,3 +66,50 @@ def test_the_lonely_waiter_dies_and_a_searcher_takes_over():
     assert "expand:" in takeover[0].detail
     for robot in ("robot2", "robot3"):
         assert attack_rounds(sim.trace, robot) == 2
+
+
+def one_way_cut(seed, sender, receiver, start):
+    """The sample mission where `receiver` hears nothing from `sender` for three failure
+    timeouts from `start` (an overloaded robot, a flaky radio), all else intact."""
+    timeout = EngineConfig().failure_timeout
+    sim = Simulation(PLAN, robots(3), seed=seed)
+    sim.cut(sender, receiver, start, start + 3 * timeout)
+    return sim, sim.run(until=3000)
+
+
+def test_a_robot_its_teammate_cannot_hear_halts_and_the_rest_finish_the_mission():
+    sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
+    assert finished
+    halts = {t.robot: t.detail for t in sim.lines(kind="HALT")}
+    # whichever teammate's heartbeat told it first (robot3 takes on robot1's declaration)
+    assert halts["robot2"] in [f"robot '{r}' declared this robot failed; the team goes on "
+                               "without it" for r in ("robot1", "robot3")]
+    assert not sim.robots["robot2"].halted.ok
+    for robot in ("robot1", "robot3"):
+        assert halts[robot] == "plan finished"
+        assert "robot2" in sim.robots[robot].engine.failed
+        assert attack_rounds(sim.trace, robot) == 2
+    # robot3 heard robot2 all along: it took on robot1's declaration
+    adopted = [t for t in sim.lines("robot3", "FAILURE") if t.team == ("robot2",)]
+    assert adopted and adopted[0].detail == "robot 'robot2' declared failed by 'robot1'"
+
+
+@pytest.mark.parametrize("sender,receiver", [("robot2", "robot1"), ("robot1", "robot2"),
+                                             ("robot3", "robot2")])
+def test_after_a_one_way_cut_nobody_waits_at_a_barrier_forever(sender, receiver):
+    """Before views were shared, a robot declared failed by one teammate only was waited
+    for by the others at barriers its declarer never reached: the whole team hung."""
+    stuck = []
+    for seed in range(12):
+        for start in (5.0, 20.0, 40.0, 60.0):
+            sim, finished = one_way_cut(seed, sender, receiver, start)
+            waiting = {name: robot.engine.waiting_for()
+                       for name, robot in sim.robots.items()
+                       if robot.halted is None and robot.engine.barrier is not None}
+            if waiting:
+                stuck.append((seed, start, waiting))
+            elif not finished:
+                # the plan itself may need teammates a split took away: never a barrier
+                assert all(r.engine.phase == "MONITORING" for r in sim.robots.values()
+                           if r.halted is None)
+    assert stuck == []
