@@ -150,7 +150,7 @@ class Engine:
 
     def on_message(self, msg: TeamMsg, now: float) -> List[object]:
         """A message from the team channel (any kind; the engine keeps its own)."""
-        self._now = now
+        self._advance(now)
         if msg.sender == self.robot:
             return self._flush()
         if msg.sender not in self.team:
@@ -186,7 +186,7 @@ class Engine:
 
     def on_fact(self, fact: Fact, now: float) -> List[object]:
         """A fact version from the local knowledge base (conditions matter here)."""
-        self._now = now
+        self._advance(now)
         if fact.key in self.condition_keys and self.facts.fuse(fact):
             self._react()
         return self._flush()
@@ -204,7 +204,7 @@ class Engine:
     def on_allocate_answer(self, request: int, node: str, team: Sequence[str],
                            params: str, now: float) -> List[object]:
         """ALLOCATE's answer for this robot (lines 12-13)."""
-        self._now = now
+        self._advance(now)
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "expand":
             return self._flush()
@@ -225,7 +225,7 @@ class Engine:
     def on_vote_answer(self, request: int, node: str, params: str,
                        now: float) -> List[object]:
         """VOTE's answer (line 40): the next node for the same team; goto 4."""
-        self._now = now
+        self._advance(now)
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "next":
             return self._flush()
@@ -243,14 +243,14 @@ class Engine:
 
     def on_method_error(self, request: int, message: str, now: float) -> List[object]:
         """The allocate/vote service could not be called or failed."""
-        self._now = now
+        self._advance(now)
         if self.barrier is not None and self.barrier.request == request:
             return self._method_failed(message)
         return self._flush()
 
     def on_behavior_exit(self, entry_id: str, code: int, now: float) -> List[object]:
         """A behaviour process ended by itself: restart it per policy, or report it."""
-        self._now = now
+        self._advance(now)
         entry = self.running.get(entry_id)
         if entry is None:
             return self._flush()
@@ -272,7 +272,7 @@ class Engine:
 
     def on_tick(self, now: float) -> List[object]:
         """Time passed: heartbeats, retransmissions, failure detection."""
-        self._now = now
+        self._advance(now)
         if now >= self._next_heartbeat:
             self._heartbeat()
         if self.phase == HALTED:
@@ -296,6 +296,18 @@ class Engine:
                  for m in self.team if m != self.robot and m not in self.failed
                  and m not in self.departed]
         return min([deadline] + watch)
+
+    def _advance(self, now: float) -> None:
+        """The clock moves to `now`. The shell calls in at least every heartbeat period
+        (next_deadline), so a gap of half a failure timeout means this robot itself did
+        not run (stopped, swapped out, starved): the teammates' silence in it is its own
+        doing, and their failure clocks move on by the gap. Otherwise it would declare the
+        whole team failed as it resumes, before it reads what they sent meanwhile."""
+        gap = now - self._now
+        if gap > self.config.failure_timeout / 2:
+            for member in self._last_heard:
+                self._last_heard[member] += gap
+        self._now = now
 
     # ---------------------------------------------------------- the algorithm
     def _push(self, entry: Entry) -> None:

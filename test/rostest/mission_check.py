@@ -53,22 +53,41 @@ def still_running(run_id: str, patterns: list, seconds: float) -> list:
         time.sleep(0.2)
 
 
-def kill_robot(robot: str) -> list:
-    """SIGKILL the robot's own nodes (no goodbye); its behaviour processes are left alone
-    and must notice by themselves that their BITE node is gone."""
-    killed = []
+def robot_pids(robot: str) -> dict:
+    """The process of each of the robot's own nodes (not its behaviour processes)."""
+    pids = {}
     master = rosgraph.Master("/mission_check")
     for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base", "allocate", "vote")]:
         uri = master.lookupNode(node)
-        _code, _msg, pid = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
-        os.kill(pid, signal.SIGKILL)
-        killed.append(node)
-    rospy.loginfo("mission_check: killed %s", killed)
-    return killed
+        _code, _msg, pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
+    return pids
+
+
+def signal_nodes(pids: dict, signum: int) -> list:
+    for pid in pids.values():
+        os.kill(pid, signum)
+    rospy.loginfo("mission_check: sent %s to %s", signal.Signals(signum).name, list(pids))
+    return list(pids)
+
+
+def kill_robot(robot: str) -> list:
+    """SIGKILL the robot's own nodes (no goodbye); its behaviour processes must notice by
+    themselves that their BITE node is gone."""
+    return signal_nodes(robot_pids(robot), signal.SIGKILL)
+
+
+def pause_robot(robot: str, seconds: float) -> list:
+    """SIGSTOP the robot's own nodes for `seconds`, then SIGCONT them: a robot frozen (a
+    loaded machine, a debugger) past the failure timeout, that then runs on. (The pids
+    are asked for once: a stopped node cannot answer getPid.)"""
+    pids = robot_pids(robot)
+    signal_nodes(pids, signal.SIGSTOP)
+    time.sleep(seconds)                  # the pause itself, not a wait for an event
+    return signal_nodes(pids, signal.SIGCONT)
 
 
 class Killer:
-    """Kills ARGS.killed's nodes when it starts ARGS.kill_on."""
+    """Kills (or pauses) ARGS.killed's nodes when it starts ARGS.kill_on."""
 
     def __init__(self) -> None:
         self.done = threading.Event()
@@ -78,7 +97,13 @@ class Killer:
     def on_event(self, msg: Event) -> None:
         if msg.kind == "START" and msg.node == ARGS.kill_on and not self.done.is_set():
             self.done.set()
-            self.nodes = kill_robot(ARGS.killed)
+            if ARGS.pause:
+                threading.Thread(target=self._pause, daemon=True).start()
+            else:
+                self.nodes = kill_robot(ARGS.killed)
+
+    def _pause(self) -> None:
+        self.nodes = pause_robot(ARGS.killed, ARGS.pause)
 
 
 class Standbys:
@@ -120,7 +145,19 @@ class MissionCheck(unittest.TestCase):
                 failures = [e for e in run.events if e.robot == robot and
                             e.kind == "FAILURE" and ARGS.killed in e.team]
                 self.assertTrue(failures, f"{robot} declared {ARGS.killed} failed")
-            self.assertEqual(check_agreement(run.events), [])
+            self.assertEqual(check_agreement([e for e in run.events
+                                              if e.robot != ARGS.killed]), [])
+            if ARGS.pause:
+                # it ran on after the pause: the team had left it, and it stopped
+                halts = [e.detail for e in run.events
+                         if e.robot == ARGS.killed and e.kind == "HALT"]
+                self.assertEqual(len(halts), 1, f"{ARGS.killed} halted once: {halts}")
+                self.assertIn("declared this robot failed; the team goes on without it",
+                              halts[0])
+                declared = [e for e in run.events if e.robot == ARGS.killed and
+                            e.kind == "FAILURE" and "declared failed" in e.detail]
+                self.assertEqual(declared, [], f"{ARGS.killed} did not take its own "
+                                 "pause for its teammates' silence")
         else:
             self.assertEqual(check_sample(run.events, robots), [])
             self.assertTrue(verdict.startswith("OK"), verdict)
@@ -165,6 +202,8 @@ if __name__ == "__main__":
     parser.add_argument("--killed", default="", help="robot to SIGKILL mid-mission")
     parser.add_argument("--kill-on", default="wait_for_information",
                         help="kill when that robot starts this node")
+    parser.add_argument("--pause", type=float, default=0.0,
+                        help="instead of killing, stop --killed's nodes this many seconds")
     parser.add_argument("--dropped", action="append", default=[],
                         help="a drop cause the robots' counters must show")
     parser.add_argument("--prestart", type=int, default=0,

@@ -124,10 +124,43 @@ def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
     config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
     engine = Engine("r1", PLAN, TEAM, config)
     engine.start(0.0)
-    out = engine.on_tick(2.5)
+    out = []
+    for step in range(1, 26):            # ticked as the shell does, at every deadline
+        out += engine.on_tick(step / 10)
     failures = [a for a in of(out, EngineEvent) if a.kind == "FAILURE"]
     assert failures and "r2" in failures[0].detail
     assert of(out, CallAllocate), "the barrier completes with the survivor"
+
+
+def heartbeat(sender, view, at):
+    return TeamMsg(sender=sender, kind="HEARTBEAT", team=view, nodes=("MONITORING",),
+                   counter=int(at * 1000))
+
+
+def test_a_robot_that_was_itself_stopped_does_not_declare_its_team_failed():
+    config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
+    engine = Engine("r1", PLAN, TEAM, config)
+    started(engine)
+    engine.on_message(heartbeat("r2", TEAM, 0.5), 0.5)
+    out = engine.on_tick(6.0)            # r1 did not run from 0.5 s to 6 s (SIGSTOP)
+    assert [a for a in of(out, EngineEvent) if a.kind == "FAILURE"] == []
+    out = engine.on_message(heartbeat("r2", TEAM, 5.9), 6.01)   # what r2 sent meanwhile
+    assert not of(out, Halt) and engine.failed == set()
+    out = []
+    for step in range(61, 90):           # and silence from then on is r2's
+        out += engine.on_tick(step / 10)
+    assert [a.team for a in of(out, EngineEvent) if a.kind == "FAILURE"] == [("r2",)]
+
+
+def test_a_robot_its_teammate_declared_failed_halts_when_it_hears_so():
+    engine = Engine("r1", PLAN, TEAM, EngineConfig(failure_timeout=2.0))
+    started(engine)
+    out = engine.on_message(heartbeat("r2", ("r2",), 3.0), 3.0)
+    halts = of(out, Halt)
+    assert halts and not halts[0].ok
+    assert halts[0].reason == "robot 'r2' declared this robot failed; the team goes on " \
+                              "without it"
+    assert of(out, StopEntry), "its behaviours are stopped"
 
 
 def test_foreign_senders_are_counted_and_ignored():
