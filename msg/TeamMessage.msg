@@ -7,7 +7,8 @@ uint64 counter          # per-sender counter: orders a sender's messages, defeat
 string barrier          # READY/COMMIT: the barrier identity (which decision of which entry);
                         # HEARTBEAT: the barrier the sender is at, empty if none
 string[] team           # READY: the barrier's members; COMMIT: members whose READY was used;
-                        # HEARTBEAT: the members the sender counts (those not declared failed)
+                        # HEARTBEAT: the members the sender counts, once it declared any
+                        # failed (empty: it counts the whole team)
 string[] nodes          # READY: candidates the sender found; COMMIT: one 'robot=n1|n2' per member
 Fact[] facts            # READY: sender's condition facts; FACT: the versions sent
 string[] recipients     # FACT: robots that should take the versions; NACK: the origin asked

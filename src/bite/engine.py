@@ -20,16 +20,16 @@ How teammates stay in agreement:
   it, and a robot silent past the failure timeout is no longer waited for.
 
 How the team stays live when robots disagree about who failed: a robot declared failed is
-never heard again by the one that declared it (its messages are dropped), so everyone must
-know of the declaration, or some wait at barriers for READYs that will never come.
-- a heartbeat names the members its sender still counts (`team`) and the barrier it is at;
-- a robot adopts every failure a teammate it counts declared, and a robot that finds itself
-  declared failed by a teammate it counts halts (not ok): the team has re-allocated its
-  work, and it will never be heard again, so it behaves as the failed robot it was taken
-  for (teammates that declared each other failed never hear each other, and go on);
+never heard again by the one that declared it (its messages are dropped), and teammates
+that still count it may wait at barriers for READYs that will never come.
 - a member that is heard but has been at another barrier, not one this robot decided, for
   two failure timeouts has diverged (a decision taken with different members, while a
-  failure was being declared) and is declared failed like a silent one.
+  failure was being declared) and is declared failed like a silent one;
+- a heartbeat names the barrier its sender is at and, once it declared anyone failed, the
+  members it still counts (`team`); a robot that at least half of the team has declared
+  failed halts (not ok): the team has re-allocated its work, so it behaves as the failed
+  robot it was taken for. One overloaded robot that takes its teammates for silent does
+  not make them halt: it is the one that diverges from the rest, and the rest declare it.
 Each declaration is final, so this ends: the robots that go on agree on their members,
 instead of waiting for each other forever.
 """
@@ -118,6 +118,7 @@ class Engine:
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
         # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
         self.peer_barriers: Dict[str, Tuple[str, float, float]] = {}
+        self.declared_me: Set[str] = set()   # teammates whose heartbeats leave this robot out
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
         self._pending_repairs: Set[str] = set()
@@ -176,8 +177,7 @@ class Engine:
             if msg.nodes[:1] == (HALTED,):
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
-            if msg.team:
-                self._on_view(msg.sender, msg.team)
+            self._on_view(msg.sender, msg.team)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -555,7 +555,7 @@ class Engine:
         self._next_heartbeat = self._now + self.config.heartbeat_period
         stack = tuple(StackItem(e.node, e.ident, e.team, self._started.get(e.ident, 0.0))
                       .format() for e in self.stack if e.ident in self.running)
-        view = tuple(m for m in self.team if m not in self.failed)
+        view = tuple(m for m in self.team if m not in self.failed) if self.failed else ()
         self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
                            barrier=self.barrier.ident if self.barrier else "",
                            nodes=(self.phase,)))
@@ -602,20 +602,17 @@ class Engine:
         return theirs
 
     def _on_view(self, sender: str, view: Sequence[str]) -> None:
-        """`sender` counts the members in `view`: take on its failure declarations, or
-        halt if it left this robot out (it drops all this robot sends)."""
-        if self.robot not in view:
-            # The team re-allocates this robot's work: going on alone would do it twice.
-            self._halt(Halt(False, f"robot '{sender}' declared this robot failed; the "
-                                   "team goes on without it"))
+        """`sender` counts the members in `view` (empty: the whole team). Halt once at
+        least half of the team has left this robot out: they drop all it sends, and have
+        re-allocated its work; going on alone would do it twice."""
+        if not view or self.robot in view:
+            self.declared_me.discard(sender)
             return
-        for member in self.team:
-            if member not in view and member != sender and \
-                    member not in self.failed and member not in self.departed:
-                self._declare_failed(member, f"robot '{member}' declared failed by "
-                                             f"'{sender}'")
-        if self.barrier is not None:
-            self._try_complete(self.barrier)
+        self.declared_me.add(sender)
+        if 2 * len(self.declared_me) >= len(self.team):
+            names = ", ".join(f"'{m}'" for m in sorted(self.declared_me))
+            self._halt(Halt(False, f"robots {names} (half the team or more) declared this "
+                                   "robot failed; the team goes on without it"))
 
     def _declare_failed(self, member: str, detail: str) -> None:
         """`member` is out of the team for good: report, repair, and tell the team at

@@ -152,15 +152,25 @@ def test_a_robot_that_was_itself_stopped_does_not_declare_its_team_failed():
     assert [a.team for a in of(out, EngineEvent) if a.kind == "FAILURE"] == [("r2",)]
 
 
-def test_a_robot_its_teammate_declared_failed_halts_when_it_hears_so():
+def test_a_robot_half_its_team_declared_failed_halts_when_it_hears_so():
     engine = Engine("r1", PLAN, TEAM, EngineConfig(failure_timeout=2.0))
     started(engine)
     out = engine.on_message(heartbeat("r2", ("r2",), 3.0), 3.0)
     halts = of(out, Halt)
     assert halts and not halts[0].ok
-    assert halts[0].reason == "robot 'r2' declared this robot failed; the team goes on " \
-                              "without it"
+    assert halts[0].reason == "robots 'r2' (half the team or more) declared this robot " \
+                              "failed; the team goes on without it"
     assert of(out, StopEntry), "its behaviours are stopped"
+
+
+def test_one_teammate_alone_cannot_make_a_robot_of_three_halt():
+    team = ("r1", "r2", "r3")
+    engine = Engine("r1", PLAN, team, EngineConfig(failure_timeout=2.0))
+    engine.start(0.0)
+    out = engine.on_message(heartbeat("r2", ("r2", "r3"), 1.0), 1.0)
+    assert not of(out, Halt), "an overloaded r2 may take everyone for silent"
+    out = engine.on_message(heartbeat("r3", ("r2", "r3"), 1.1), 1.1)
+    assert of(out, Halt)
 
 
 def test_foreign_senders_are_counted_and_ignored():

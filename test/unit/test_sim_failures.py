@@ -77,21 +77,21 @@ def one_way_cut(seed, sender, receiver, start):
     return sim, sim.run(until=3000)
 
 
-def test_a_robot_its_teammate_cannot_hear_halts_and_the_rest_finish_the_mission():
+def test_a_one_way_cut_splits_the_team_along_it_and_each_part_finishes():
+    # robot1 stops hearing robot2: it takes robot2 for failed and decides without it,
+    # robot2 and robot3 decide with robot1; each side sees the other stay at barriers it
+    # never comes to, and declares it failed (neither is half the team's declaration)
     sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
-    assert finished
-    halts = {t.robot: t.detail for t in sim.lines(kind="HALT")}
-    # whichever teammate's heartbeat told it first (robot3 takes on robot1's declaration)
-    assert halts["robot2"] in [f"robot '{r}' declared this robot failed; the team goes on "
-                               "without it" for r in ("robot1", "robot3")]
-    assert not sim.robots["robot2"].halted.ok
-    for robot in ("robot1", "robot3"):
-        assert halts[robot] == "plan finished"
-        assert "robot2" in sim.robots[robot].engine.failed
+    assert finished and sim.halted_ok()
+    failed = {name: robot.engine.failed for name, robot in sim.robots.items()}
+    assert failed == {"robot1": {"robot2", "robot3"}, "robot2": {"robot1"},
+                      "robot3": {"robot1"}}
+    assert [t.detail for t in sim.lines("robot1", "FAILURE")][0] == \
+        "robot 'robot2' silent for more than 2 s: declared failed"
+    for robot in ("robot2", "robot3"):
+        [declared] = sim.lines(robot, "FAILURE")
+        assert declared.detail.startswith("robot 'robot1' is heard but has been at barrier")
         assert attack_rounds(sim.trace, robot) == 2
-    # robot3 heard robot2 all along: it took on robot1's declaration
-    adopted = [t for t in sim.lines("robot3", "FAILURE") if t.team == ("robot2",)]
-    assert adopted and adopted[0].detail == "robot 'robot2' declared failed by 'robot1'"
 
 
 @pytest.mark.parametrize("sender,receiver", [("robot2", "robot1"), ("robot1", "robot2"),
