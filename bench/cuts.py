@@ -17,16 +17,15 @@ import sys
 from typing import Counter, Tuple
 
 from bite.engine import EngineConfig
-from bite.plan import load_plan
+from bite.plan import Plan, load_plan
 from bite.sim import Simulation
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), ".."))
 ROBOTS = ["robot1", "robot2", "robot3"]
 
 
-def outcome(seed: int, pick: random.Random) -> Tuple[int, int, bool]:
+def outcome(plan: Plan, seed: int, pick: random.Random) -> Tuple[int, int, bool]:
     """(robots that finished, robots halted as failed, some robot waits at a barrier)."""
-    plan = load_plan(os.path.join(ROOT, "plan.xml"), os.path.join(ROOT, "dependencies.xml"))
     sender, receiver = pick.sample(ROBOTS, 2)
     start = pick.uniform(0.0, 90.0)
     sim = Simulation(plan, ROBOTS, seed=seed)
@@ -42,8 +41,9 @@ def outcome(seed: int, pick: random.Random) -> Tuple[int, int, bool]:
 def main() -> int:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 150
     pick = random.Random(7)
+    plan = load_plan(os.path.join(ROOT, "plan.xml"), os.path.join(ROOT, "dependencies.xml"))
     table: Counter[Tuple[int, int, bool]] = collections.Counter(
-        outcome(seed, pick) for seed in range(runs))
+        outcome(plan, seed, pick) for seed in range(runs))
     print("| finished the plan | halted as failed | waiting at a barrier | runs |")
     print("|---|---|---|---|")
     for (finished, halted, waiting), count in sorted(table.items(), reverse=True):

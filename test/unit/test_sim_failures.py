@@ -97,8 +97,8 @@ def test_a_one_way_cut_splits_the_team_along_it_and_each_part_finishes():
 @pytest.mark.parametrize("sender,receiver", [("robot2", "robot1"), ("robot1", "robot2"),
                                              ("robot3", "robot2")])
 def test_after_a_one_way_cut_nobody_waits_at_a_barrier_forever(sender, receiver):
-    """Before views were shared, a robot declared failed by one teammate only was waited
-    for by the others at barriers its declarer never reached: the whole team hung."""
+    """Before divergence was detected, a robot declared failed by one teammate only was
+    waited for by the others at barriers its declarer never reached: the team hung."""
     stuck = []
     for seed in range(12):
         for start in (5.0, 20.0, 40.0, 60.0):
