@@ -6,6 +6,8 @@ and is measured by a probe process inside that master, which prints one JSON obj
 Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.md.
 
   floor      one-hop latency of a small message between two processes (ping-pong / 2)
+  exchange N the messages of one decision alone, by processes that do nothing else; with
+             --rounds, those of the whole architecture (bench/exchange.py)
   team N     the toggle plan (bench/plans/toggle.xml) on N robots: decision latency from
              the fact that ends an entry (stamped where made) to every robot's DECISION;
              start latency from each robot's DECISION to its new process in run() (the
@@ -143,12 +145,13 @@ def probe_floor(samples: int) -> dict:
     return {"one_hop_ms": summary(got)}
 
 
-def probe_exchange(n: int, count: int) -> dict:
-    """The decision's message exchange alone (bench/exchange.py) for n robots."""
+def probe_exchange(n: int, count: int, rounds: bool = False) -> dict:
+    """The decision's message exchange alone (bench/exchange.py) for n robots; with
+    `rounds`, the messages of the rest of the architecture too."""
     sys.path.insert(0, HERE)
     import exchange
-    got = exchange.probe(n, count)
-    return {"robots": n, "latency_ms": summary(got["samples"])}
+    got = exchange.probe(n, count, rounds=rounds)
+    return {"robots": n, "rounds": rounds, "latency_ms": summary(got["samples"])}
 
 
 def run_echo() -> int:
@@ -539,11 +542,11 @@ def main_all(args: argparse.Namespace) -> int:
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
     results["exchange"] = []
-    for n in args.team:
+    for n, rounds in [(n, r) for n in args.team for r in ([], ["--rounds"])]:
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
         results["exchange"].append(scenario.probe("probe-exchange", str(n),
-                                                  str(args.transitions)))
+                                                  str(args.transitions), *rounds))
         scenario.close()
         print("exchange", json.dumps(results["exchange"][-1]), flush=True)
     results["team"] = []
@@ -593,13 +596,26 @@ def render(results: dict) -> str:
              "each, each sends its READY to all the others on one topic (the team topic's "
              "message type and publisher settings), and each, holding all READYs, calls "
              "its own vote service. No engine, knowledge base, behaviours, events or "
-             "logs. From the fact sent to the last vote answered:", "",
-             "| robots | exchange alone | in one-hop floors (p50) |", "|---|---|---|"]
+             "logs. From the fact sent to the last vote answered.", "",
+             "'Whole architecture' adds, for each robot, the other processes the "
+             "architecture requires (a knowledge base, two behaviour processes) and the "
+             "least each must hear in a decision: the fact passed to the knowledge base "
+             "and a stop to the running behaviour; after the vote, the DECISION event "
+             "(read by the probe), an assignment to the next behaviour process, which "
+             "attaches to the knowledge base (the Attach service), and the new stack to "
+             "the knowledge base. Still no engine, no logs, no work of its own in any "
+             "process: what the architecture costs with rospy on this machine.", "",
+             "| robots | exchange alone | in one-hop floors (p50) | whole architecture "
+             "| in one-hop floors (p50) |", "|---|---|---|---|---|"]
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
-    for e in results.get("exchange", []):
-        lat = e.get("latency_ms") or {}
-        ratio = round(lat["p50"] / one_hop, 1) if one_hop and lat.get("p50") else "n/a"
-        lines.append(f"| {e.get('robots', '?')} | {fmt(lat)} | {ratio} |")
+    for n in sorted({e.get("robots") for e in results.get("exchange", [])}):
+        cells = []
+        for rounds in (False, True):
+            lat = next((e.get("latency_ms") or {} for e in results.get("exchange", [])
+                        if e.get("robots") == n and bool(e.get("rounds")) == rounds), {})
+            ratio = round(lat["p50"] / one_hop, 1) if one_hop and lat.get("p50") else "n/a"
+            cells += [fmt(lat) if lat else "n/a", str(ratio)]
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
     lines += ["", "## Team transitions (bench/plans/toggle.xml)", "",
               "Measured with nobody else on the team topic. The probe reads the team "
               "topic (message counts, READY send stamps) only during the observed "
@@ -672,11 +688,12 @@ def goals(results: dict) -> List[str]:
     for t in results["team"]:
         p50 = (t.get("decision_latency_ms") or {}).get("p50")
         if t.get("robots") == 8 and p50 is not None:
-            floor = next(((e.get("latency_ms") or {}).get("p50")
-                          for e in results.get("exchange", []) if e.get("robots") == 8), None)
+            floors = {bool(e.get("rounds")): (e.get("latency_ms") or {}).get("p50")
+                      for e in results.get("exchange", []) if e.get("robots") == 8}
             out.append(f"Decision latency p50 within 10 ms for 8 robots "
                        f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}"
-                       f" (the exchange alone: {floor} ms)")
+                       f" (the exchange alone: {floors.get(False)} ms; the whole "
+                       f"architecture: {floors.get(True)} ms)")
     for t in results["team"]:
         p50 = (t.get("start_latency_ms") or {}).get("p50")
         if t.get("prestart") and p50 is not None:
@@ -734,9 +751,12 @@ def main() -> int:
     one_exchange = sub.add_parser("exchange", help="the exchange floor alone, printed")
     one_exchange.add_argument("robots", type=int)
     one_exchange.add_argument("--count", type=int, default=30)
+    one_exchange.add_argument("--rounds", action="store_true",
+                              help="with the rest of the architecture's messages")
     exchange = sub.add_parser("probe-exchange")
     exchange.add_argument("robots", type=int)
     exchange.add_argument("count", type=int)
+    exchange.add_argument("--rounds", action="store_true")
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
@@ -759,10 +779,11 @@ def main() -> int:
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
-                                        str(args.count)), indent=1))
+                                        str(args.count),
+                                        *(["--rounds"] if args.rounds else [])), indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
-        print(json.dumps(probe_exchange(args.robots, args.count)))
+        print(json.dumps(probe_exchange(args.robots, args.count, args.rounds)))
     elif args.command == "probe-team":
         print(json.dumps(probe_team(args.robots, args.observed, args.transitions)))
     elif args.command == "probe-idle":

@@ -11,6 +11,15 @@ bench.py calls probe() (in its `probe-exchange` process, on a private master), w
 starts the peers and vote services as `exchange.py peer|vote` processes, sends the facts
 one at a time, a pause apart, and returns the latencies: from the fact sent to the last
 peer's vote answered.
+
+With `rounds` (probe(..., rounds=True)) each robot also has the other processes a robot
+of the required architecture has, and each does the least a decision asks of it: the
+peer passes the fact to its knowledge base stand-in, tells the running behaviour process
+to stop, and after the vote publishes the DECISION event (read by the probe, as the real
+benchmark reads them), assigns the next entry to a second behaviour process, which
+attaches to the knowledge base (the Attach service), and publishes its new stack to the
+knowledge base. This is the floor of the whole architecture: the figure any
+implementation of it with rospy on the machine pays, before it does any work of its own.
 """
 from __future__ import annotations
 
@@ -24,6 +33,11 @@ import time
 from typing import Dict, List
 
 TOPIC = "/bench/exchange/team"
+EVENTS = "/bench/exchange/events"
+
+
+def _robot_topic(robot: str, name: str) -> str:
+    return f"/bench/exchange/{robot}/{name}"
 
 
 def _message(kind: str, sender: str, barrier: str, team: List[str]) -> object:
@@ -44,8 +58,76 @@ def run_vote(robot: str) -> int:
     return 0
 
 
-def run_peer(robot: str, n: int, marks: str) -> int:
-    """READY to all on each fact; when all READYs are in, vote; then mark the time."""
+def run_kb(robot: str) -> int:
+    """The knowledge base stand-in: takes the relayed facts and stacks, serves Attach."""
+    import rospy
+    from bite.msg import Status, TeamMessage
+    from bite.srv import Attach, AttachResponse
+    rospy.init_node("kb", anonymous=True)
+    rospy.Subscriber(_robot_topic(robot, "kb_team"), TeamMessage, lambda m: None,
+                     queue_size=1000, tcp_nodelay=True)
+    rospy.Subscriber(_robot_topic(robot, "stack"), Status, lambda m: None,
+                     queue_size=10, tcp_nodelay=True)
+    rospy.Service(_robot_topic(robot, "attach"), Attach, lambda req: AttachResponse())
+    rospy.spin()
+    return 0
+
+
+def run_behavior(robot: str, index: str) -> int:
+    """A behaviour process stand-in: stops on "stop", attaches on "assign"."""
+    import rospy
+    from std_msgs.msg import String
+    from bite.srv import Attach
+    rospy.init_node("behavior", anonymous=True)
+    name = _robot_topic(robot, "attach")
+    rospy.wait_for_service(name)
+    attach = rospy.ServiceProxy(name, Attach, persistent=True)
+    attach("")                                       # connected before it is assigned
+    rospy.Subscriber(_robot_topic(robot, f"control{index}"), String,
+                     lambda m: attach("entry") if m.data == "assign" else None,
+                     queue_size=10, tcp_nodelay=True)
+    rospy.spin()
+    return 0
+
+
+class _Rounds:
+    """A peer's part of the architecture floor: what it tells its other processes."""
+
+    def __init__(self, robot: str) -> None:
+        import rospy
+        from bite.msg import Event, Status, TeamMessage
+        from std_msgs.msg import String
+        self.robot = robot
+        self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
+                                  queue_size=1000)
+        self.controls = [rospy.Publisher(_robot_topic(robot, f"control{i}"), String,
+                                         queue_size=10, latch=True) for i in (0, 1)]
+        self.events = rospy.Publisher(EVENTS, Event, queue_size=1000)
+        self.stack = rospy.Publisher(_robot_topic(robot, "stack"), Status, queue_size=10,
+                                     latch=True)
+        self.count = 0
+
+    def on_fact(self, msg: object) -> None:
+        from std_msgs.msg import String
+        self.kb.publish(msg)
+        self.controls[self.count % 2].publish(String(data="stop"))
+
+    def on_decided(self, team: List[str]) -> None:
+        import rospy
+        from bite.msg import Event, Status
+        from std_msgs.msg import String
+        self.events.publish(Event(stamp=rospy.Time.now(), robot=self.robot,
+                                  kind="DECISION", node="b", behavior="Toggler",
+                                  team=team, params="", entry="e", detail="next:e"))
+        self.count += 1
+        self.controls[self.count % 2].publish(String(data="assign"))
+        self.stack.publish(Status(stamp=rospy.Time.now(), robot=self.robot,
+                                  phase="MONITORING"))
+
+
+def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
+    """READY to all on each fact; when all READYs are in, vote; then mark the time.
+    With `rounds`, also the rest of a decision's messages to the robot's own processes."""
     import rospy
     from bite.msg import TeamMessage
     from bite.srv import Vote
@@ -57,6 +139,7 @@ def run_peer(robot: str, n: int, marks: str) -> int:
     name = f"/bench/exchange/{robot}/vote"
     rospy.wait_for_service(name)
     vote = rospy.ServiceProxy(name, Vote, persistent=True)
+    extra = _Rounds(robot) if rounds else None
     readies: Dict[str, set] = {}
     decided: set = set()
 
@@ -68,6 +151,8 @@ def run_peer(robot: str, n: int, marks: str) -> int:
             os.write(fd, line.encode())
         finally:
             os.close(fd)
+        if extra is not None:
+            extra.on_decided(team)
 
     while not rospy.is_shutdown():
         try:
@@ -80,6 +165,8 @@ def run_peer(robot: str, n: int, marks: str) -> int:
         if msg.kind == "FACT":
             pub.publish(_message("READY", robot, barrier, team))
             readies.setdefault(barrier, set()).add(robot)
+            if extra is not None:
+                extra.on_fact(msg)
         elif msg.kind == "READY":
             readies.setdefault(barrier, set()).add(msg.sender)
         if barrier not in decided and len(readies.get(barrier, ())) == n:
@@ -88,21 +175,28 @@ def run_peer(robot: str, n: int, marks: str) -> int:
     return 0
 
 
-def probe(n: int, count: int, pause: float = 0.3) -> dict:
+def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False) -> dict:
     import rospy
-    from bite.msg import TeamMessage
+    from bite.msg import Event, TeamMessage
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
     os.close(handle)
     me = os.path.abspath(__file__)
-    procs = [subprocess.Popen([sys.executable, me, "vote", f"robot{i}"])
-             for i in range(1, n + 1)]
-    procs += [subprocess.Popen([sys.executable, me, "peer", f"robot{i}", str(n), marks])
-              for i in range(1, n + 1)]
+    robots = [f"robot{i}" for i in range(1, n + 1)]
+    commands = [["vote", r] for r in robots]
+    if rounds:
+        commands += [["kb", r] for r in robots]
+        commands += [["behavior", r, str(i)] for r in robots for i in (0, 1)]
+    commands += [["peer", r, str(n), marks] + (["rounds"] if rounds else [])
+                 for r in robots]
+    procs = [subprocess.Popen([sys.executable, me] + c) for c in commands]
     try:
         rospy.init_node("bench_exchange")
         pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=1000)
+        events = rospy.Subscriber(EVENTS, Event, lambda m: None, queue_size=1000) \
+            if rounds else None
         deadline = time.time() + 120
-        while pub.get_num_connections() < n and time.time() < deadline:
+        while time.time() < deadline and (pub.get_num_connections() < n or (
+                events is not None and events.get_num_connections() < n)):
             time.sleep(0.05)
         time.sleep(2.0)                      # the peers' own connections to each other
         sent: Dict[str, float] = {}
@@ -134,7 +228,12 @@ def main() -> int:
     if command == "vote":
         return run_vote(sys.argv[2])
     if command == "peer":
-        return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4])
+        return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4],
+                        sys.argv[5:6] == ["rounds"])
+    if command == "kb":
+        return run_kb(sys.argv[2])
+    if command == "behavior":
+        return run_behavior(sys.argv[2], sys.argv[3])
     raise SystemExit(f"unknown command {command}")
 
 
