@@ -52,7 +52,7 @@ def run_vote(robot: str) -> int:
     import rospy
     from bite.srv import Vote, VoteResponse
     rospy.init_node("vote", anonymous=True)
-    rospy.Service(f"/bench/exchange/{robot}/vote", Vote,
+    rospy.Service(_robot_topic(robot, "vote"), Vote,
                   lambda req: VoteResponse(node=req.nodes[0], params=""))
     rospy.spin()
     return 0
@@ -97,6 +97,8 @@ class _Rounds:
         import rospy
         from bite.msg import Event, Status, TeamMessage
         from std_msgs.msg import String
+        self._now = rospy.Time.now
+        self._event, self._status, self._string = Event, Status, String
         self.robot = robot
         self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
                                   queue_size=1000)
@@ -108,21 +110,17 @@ class _Rounds:
         self.count = 0
 
     def on_fact(self, msg: object) -> None:
-        from std_msgs.msg import String
         self.kb.publish(msg)
-        self.controls[self.count % 2].publish(String(data="stop"))
+        self.controls[self.count % 2].publish(self._string(data="stop"))
 
     def on_decided(self, team: List[str]) -> None:
-        import rospy
-        from bite.msg import Event, Status
-        from std_msgs.msg import String
-        self.events.publish(Event(stamp=rospy.Time.now(), robot=self.robot,
-                                  kind="DECISION", node="b", behavior="Toggler",
-                                  team=team, params="", entry="e", detail="next:e"))
+        self.events.publish(self._event(stamp=self._now(), robot=self.robot,
+                                        kind="DECISION", node="b", behavior="Toggler",
+                                        team=team, params="", entry="e", detail="next:e"))
         self.count += 1
-        self.controls[self.count % 2].publish(String(data="assign"))
-        self.stack.publish(Status(stamp=rospy.Time.now(), robot=self.robot,
-                                  phase="MONITORING"))
+        self.controls[self.count % 2].publish(self._string(data="assign"))
+        self.stack.publish(self._status(stamp=self._now(), robot=self.robot,
+                                        phase="MONITORING"))
 
 
 def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
@@ -136,7 +134,7 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
     inbox: "queue.Queue[object]" = queue.Queue()
     pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=1000)   # as bite.ros.channel
     rospy.Subscriber(TOPIC, TeamMessage, inbox.put, queue_size=1000, tcp_nodelay=True)
-    name = f"/bench/exchange/{robot}/vote"
+    name = _robot_topic(robot, "vote")
     rospy.wait_for_service(name)
     vote = rospy.ServiceProxy(name, Vote, persistent=True)
     extra = _Rounds(robot) if rounds else None

@@ -301,8 +301,9 @@ class Engine:
         """The clock moves to `now`. The shell calls in at least every heartbeat period
         (next_deadline), so a gap of half a failure timeout means this robot itself did
         not run (stopped, swapped out, starved): the teammates' silence in it is its own
-        doing, and their failure and divergence clocks move on by the gap. Otherwise it would declare the
-        whole team failed as it resumes, before it reads what they sent meanwhile."""
+        doing, and their failure and divergence clocks move on by the gap. Otherwise it
+        would declare the whole team failed as it resumes, before it reads what they sent
+        meanwhile."""
         gap = now - self._now
         if gap > self.config.failure_timeout / 2:
             for member in self._last_heard:
