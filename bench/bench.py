@@ -145,13 +145,17 @@ def probe_floor(samples: int) -> dict:
     return {"one_hop_ms": summary(got)}
 
 
-def probe_exchange(n: int, count: int, rounds: bool = False) -> dict:
+def probe_exchange(n: int, count: int, rounds: bool = False,
+                   cheapest: bool = False) -> dict:
     """The decision's message exchange alone (bench/exchange.py) for n robots; with
-    `rounds`, the messages of the rest of the architecture too."""
+    `rounds`, the messages of the rest of the architecture too; `cheapest`: with the
+    cheapest barrier (READYs to one member, its COMMIT to all) instead of BITE's, and
+    every message written without a queue."""
     sys.path.insert(0, HERE)
     import exchange
-    got = exchange.probe(n, count, rounds=rounds)
-    return {"robots": n, "rounds": rounds, "latency_ms": summary(got["samples"])}
+    got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest)
+    return {"robots": n, "rounds": rounds, "cheapest": cheapest,
+            "latency_ms": summary(got["samples"])}
 
 
 def run_echo() -> int:
@@ -542,7 +546,8 @@ def main_all(args: argparse.Namespace) -> int:
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
     results["exchange"] = []
-    for n, rounds in [(n, r) for n in args.team for r in ([], ["--rounds"])]:
+    variants = [[], ["--rounds"], ["--cheapest"], ["--rounds", "--cheapest"]]
+    for n, rounds in [(n, v) for n in args.team for v in variants]:
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
         results["exchange"].append(scenario.probe("probe-exchange", str(n),
@@ -577,6 +582,13 @@ def main_all(args: argparse.Namespace) -> int:
     return 0
 
 
+def exchange_latency(results: dict, n: int, rounds: bool, cheapest: bool) -> dict:
+    """The latency summary of one exchange floor variant ({} if it was not measured)."""
+    return next((e.get("latency_ms") or {} for e in results.get("exchange", [])
+                 if e.get("robots") == n and bool(e.get("rounds")) == rounds and
+                 bool(e.get("cheapest")) == cheapest), {})
+
+
 def render(results: dict) -> str:
     """RESULTS.md from results.json."""
     def fmt(s: dict) -> str:
@@ -605,16 +617,29 @@ def render(results: dict) -> str:
              "attaches to the knowledge base (the Attach service), and the new stack to "
              "the knowledge base. Still no engine, no logs, no work of its own in any "
              "process: what the architecture costs with rospy on this machine.", "",
+             "A robot's own topics are written without a queue, as bite.ros.outbox does; "
+             "the team topic has rospy's queued publisher, as bite.ros.channel.", "",
+             "'Cheapest' is the lowest any implementation of the architecture could reach "
+             "with rospy here: the cheapest barrier there is instead of all to all (every "
+             "robot sends its READY to robot1 on a topic of robot1's own, and robot1, "
+             "holding them all, sends one COMMIT on the team topic, after which every "
+             "robot votes: about 2(n-1) receptions instead of n(n-1)), and every message "
+             "written without a queue. BITE does neither (its READYs go on the one team "
+             "topic, which a recording holds whole, and no stalled teammate can block "
+             "its team messages).", "",
              "| robots | exchange alone | in one-hop floors (p50) | whole architecture "
-             "| in one-hop floors (p50) |", "|---|---|---|---|---|"]
+             "| in one-hop floors (p50) | cheapest: exchange alone | cheapest: "
+             "whole architecture |", "|---|---|---|---|---|---|---|"]
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n in sorted({e.get("robots") for e in results.get("exchange", [])}):
         cells = []
-        for rounds in (False, True):
-            lat = next((e.get("latency_ms") or {} for e in results.get("exchange", [])
-                        if e.get("robots") == n and bool(e.get("rounds")) == rounds), {})
-            ratio = round(lat["p50"] / one_hop, 1) if one_hop and lat.get("p50") else "n/a"
-            cells += [fmt(lat) if lat else "n/a", str(ratio)]
+        for rounds, cheapest in ((False, False), (True, False), (False, True),
+                                 (True, True)):
+            lat = exchange_latency(results, n, rounds, cheapest)
+            cells.append(fmt(lat) if lat else "n/a")
+            if not cheapest:
+                cells.append(str(round(lat["p50"] / one_hop, 1)
+                                 if one_hop and lat.get("p50") else "n/a"))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
     lines += ["", "## Team transitions (bench/plans/toggle.xml)", "",
               "Measured with nobody else on the team topic. The probe reads the team "
@@ -688,12 +713,13 @@ def goals(results: dict) -> List[str]:
     for t in results["team"]:
         p50 = (t.get("decision_latency_ms") or {}).get("p50")
         if t.get("robots") == 8 and p50 is not None:
-            floors = {bool(e.get("rounds")): (e.get("latency_ms") or {}).get("p50")
-                      for e in results.get("exchange", []) if e.get("robots") == 8}
+            def floor(rounds: bool, cheapest: bool) -> object:
+                return exchange_latency(results, 8, rounds, cheapest).get("p50")
             out.append(f"Decision latency p50 within 10 ms for 8 robots "
                        f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}"
-                       f" (the exchange alone: {floors.get(False)} ms; the whole "
-                       f"architecture: {floors.get(True)} ms)")
+                       f" (the exchange alone: {floor(False, False)} ms; the whole "
+                       f"architecture: {floor(True, False)} ms; the cheapest whole "
+                       f"architecture: {floor(True, True)} ms)")
     for t in results["team"]:
         p50 = (t.get("start_latency_ms") or {}).get("p50")
         if t.get("prestart") and p50 is not None:
@@ -753,10 +779,14 @@ def main() -> int:
     one_exchange.add_argument("--count", type=int, default=30)
     one_exchange.add_argument("--rounds", action="store_true",
                               help="with the rest of the architecture's messages")
+    one_exchange.add_argument("--cheapest", action="store_true",
+                              help="READYs to one member, which sends COMMIT to all, and "
+                                   "no publisher queues")
     exchange = sub.add_parser("probe-exchange")
     exchange.add_argument("robots", type=int)
     exchange.add_argument("count", type=int)
     exchange.add_argument("--rounds", action="store_true")
+    exchange.add_argument("--cheapest", action="store_true")
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
@@ -778,12 +808,13 @@ def main() -> int:
     elif args.command == "exchange":
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
+        flags = ["--rounds"] * args.rounds + ["--cheapest"] * args.cheapest
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
-                                        str(args.count),
-                                        *(["--rounds"] if args.rounds else [])), indent=1))
+                                        str(args.count), *flags), indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
-        print(json.dumps(probe_exchange(args.robots, args.count, args.rounds)))
+        print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
+                                        args.cheapest)))
     elif args.command == "probe-team":
         print(json.dumps(probe_team(args.robots, args.observed, args.transitions)))
     elif args.command == "probe-idle":

@@ -20,6 +20,20 @@ benchmark reads them), assigns the next entry to a second behaviour process, whi
 attaches to the knowledge base (the Attach service), and publishes its new stack to the
 knowledge base. This is the floor of the whole architecture: the figure any
 implementation of it with rospy on the machine pays, before it does any work of its own.
+
+The robot's own topics are written without a queue, straight from the sending thread,
+as bite.ros.outbox writes them; the team topic keeps rospy's queued publisher, as
+bite.ros.channel does (a thread per subscriber, so that no stalled teammate holds up the
+rest).
+
+With `cheapest`, the figure is the lowest any implementation of the architecture could
+reach with rospy on the machine: the cheapest barrier there is instead of all to all
+(every robot sends its READY to one member, robot1, on a topic of that member's own, and
+robot1, holding them all, sends one COMMIT on the team topic, which lets every robot
+vote: about 2(n-1) receptions instead of n(n-1), for one more hop), and every message,
+the team's too, written without a queue. BITE does neither: its READYs go on the one
+team topic (the design's team channel, which a recording of /bite/team holds whole),
+and a team message is never written by a thread that a stalled teammate could block.
 """
 from __future__ import annotations
 
@@ -30,10 +44,16 @@ import sys
 import tempfile
 import threading
 import time
-from typing import Dict, List
+import warnings
+from typing import Dict, List, Optional
 
 TOPIC = "/bench/exchange/team"
 EVENTS = "/bench/exchange/events"
+TEAM_QUEUE = 1000            # bite.ros.channel's queue_size for the team topic
+
+# rospy warns about each publisher made without a queue (see bite.ros.outbox)
+warnings.filterwarnings("ignore", message="The publisher should be created with an "
+                        "explicit keyword argument 'queue_size'", category=SyntaxWarning)
 
 
 def _robot_topic(robot: str, name: str) -> str:
@@ -100,13 +120,14 @@ class _Rounds:
         self._now = rospy.Time.now
         self._event, self._status, self._string = Event, Status, String
         self.robot = robot
+        # written without a queue, as bite.ros.outbox writes a robot's own topics
         self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
-                                  queue_size=1000)
+                                  queue_size=None)
         self.controls = [rospy.Publisher(_robot_topic(robot, f"control{i}"), String,
-                                         queue_size=10, latch=True) for i in (0, 1)]
-        self.events = rospy.Publisher(EVENTS, Event, queue_size=1000)
-        self.stack = rospy.Publisher(_robot_topic(robot, "stack"), Status, queue_size=10,
-                                     latch=True)
+                                         queue_size=None, latch=True) for i in (0, 1)]
+        self.events = rospy.Publisher(EVENTS, Event, queue_size=None)
+        self.stack = rospy.Publisher(_robot_topic(robot, "stack"), Status,
+                                     queue_size=None, latch=True)
         self.count = 0
 
     def on_fact(self, msg: object) -> None:
@@ -123,16 +144,20 @@ class _Rounds:
                                         phase="MONITORING"))
 
 
-def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
+def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
+             cheapest: bool = False) -> int:
     """READY to all on each fact; when all READYs are in, vote; then mark the time.
-    With `rounds`, also the rest of a decision's messages to the robot's own processes."""
+    With `rounds`, also the rest of a decision's messages to the robot's own processes.
+    With `cheapest`, READY to robot1 only, which sends COMMIT to all once it has all, and
+    no queue for the team's messages either."""
     import rospy
     from bite.msg import TeamMessage
     from bite.srv import Vote
     team = [f"robot{i}" for i in range(1, n + 1)]
     rospy.init_node("peer", anonymous=True)
     inbox: "queue.Queue[object]" = queue.Queue()
-    pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=1000)   # as bite.ros.channel
+    team_queue: Optional[int] = None if cheapest else TEAM_QUEUE
+    pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=team_queue)
     rospy.Subscriber(TOPIC, TeamMessage, inbox.put, queue_size=1000, tcp_nodelay=True)
     name = _robot_topic(robot, "vote")
     rospy.wait_for_service(name)
@@ -140,6 +165,14 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
     extra = _Rounds(robot) if rounds else None
     readies: Dict[str, set] = {}
     decided: set = set()
+    leader = team[0] if cheapest else ""
+    ready_pub = pub
+    if robot == leader:
+        rospy.Subscriber(_robot_topic(leader, "inbox"), TeamMessage, inbox.put,
+                         queue_size=1000, tcp_nodelay=True)
+    elif leader:
+        ready_pub = rospy.Publisher(_robot_topic(leader, "inbox"), TeamMessage,
+                                    queue_size=team_queue)
 
     def decide(barrier: str) -> None:
         vote(["b"], team)
@@ -161,19 +194,25 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False) -> int:
             continue
         barrier = msg.barrier
         if msg.kind == "FACT":
-            pub.publish(_message("READY", robot, barrier, team))
+            if robot != leader:
+                ready_pub.publish(_message("READY", robot, barrier, team))
             readies.setdefault(barrier, set()).add(robot)
             if extra is not None:
                 extra.on_fact(msg)
         elif msg.kind == "READY":
             readies.setdefault(barrier, set()).add(msg.sender)
+        elif msg.kind == "COMMIT":
+            readies[barrier] = set(team)
         if barrier not in decided and len(readies.get(barrier, ())) == n:
             decided.add(barrier)
+            if robot == leader:
+                pub.publish(_message("COMMIT", robot, barrier, team))
             threading.Thread(target=decide, args=(barrier,), daemon=True).start()
     return 0
 
 
-def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False) -> dict:
+def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
+          cheapest: bool = False) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
@@ -184,8 +223,8 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False) -> dict:
     if rounds:
         commands += [["kb", r] for r in robots]
         commands += [["behavior", r, str(i)] for r in robots for i in (0, 1)]
-    commands += [["peer", r, str(n), marks] + (["rounds"] if rounds else [])
-                 for r in robots]
+    commands += [["peer", r, str(n), marks, "rounds" if rounds else "-",
+                  "cheapest" if cheapest else "-"] for r in robots]
     procs = [subprocess.Popen([sys.executable, me] + c) for c in commands]
     try:
         rospy.init_node("bench_exchange")
@@ -227,7 +266,7 @@ def main() -> int:
         return run_vote(sys.argv[2])
     if command == "peer":
         return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4],
-                        sys.argv[5:6] == ["rounds"])
+                        sys.argv[5] == "rounds", sys.argv[6] == "cheapest")
     if command == "kb":
         return run_kb(sys.argv[2])
     if command == "behavior":
