@@ -32,13 +32,11 @@ from bite.ros.outbox import Outbox
 from bite.ros.relay import STACK_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
-from bite.statusgate import StatusGate
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
-WAITING_SHOWN = 0.1  # a barrier open this long shows on bite/status whom it waits for
 
 
 class LauncherError(Exception):
@@ -130,7 +128,7 @@ class BiteNode:
         self.methods = MethodCaller(self.queue.put, settings.method_timeout)
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
-        self._status_gate = StatusGate(WAITING_SHOWN)
+        self._last_status: Optional[tuple] = None
         self._last_stack: Optional[tuple] = None
         self._next_counters = 0.0
         self._install_signal_handlers()
@@ -145,10 +143,7 @@ class BiteNode:
             now = time.time()
             deadline = self.engine.next_deadline()
             busy = self.spawner.pending() or self.spawner.refilling()
-            wake = min(deadline, next_poll if busy else now + 1.0)
-            if self._status_gate.due is not None:
-                wake = min(wake, self._status_gate.due)
-            wait = max(0.0, wake - now)
+            wait = max(0.0, min(deadline, next_poll if busy else now + 1.0) - now)
             try:
                 item = self.queue.get(timeout=wait)
             except queue.Empty:
@@ -170,8 +165,6 @@ class BiteNode:
                         "its process was killed"))
             if now >= deadline:
                 self._execute(self.engine.on_tick(now))
-            if self._status_gate.due is not None and now >= self._status_gate.due:
-                self._publish_status()
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
                 self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
@@ -282,14 +275,13 @@ class BiteNode:
         self.outbox.call(functools.partial(log, text))
 
     def _publish_status(self) -> None:
-        """bite/status, when the robot's state changed (bite.statusgate: a change of
-        whom the open barrier waits for alone is held back WAITING_SHOWN seconds)."""
         engine = self.engine
         key = (engine.phase, tuple(e.ident for e in engine.stack),
                tuple(sorted(engine.running)), engine.barrier.ident if engine.barrier else "",
                engine.waiting_for(), tuple(sorted(engine.failed)))
-        if not self._status_gate.offer(key[:4] + key[5:], key[4], key[3], time.time()):
+        if key == self._last_status:
             return
+        self._last_status = key
         status = Status(
             stamp=rospy.Time.now(), robot=self.settings.robot, phase=engine.phase,
             stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
