@@ -7,7 +7,8 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
 
   floor      one-hop latency of a small message between two processes (ping-pong / 2)
   exchange N the messages of one decision alone, by processes that do nothing else; with
-             --rounds, those of the whole architecture (bench/exchange.py)
+             --rounds, those of the whole architecture; with --cheapest, at the lowest
+             cost any implementation could reach (bench/exchange.py)
   team N     the toggle plan (bench/plans/toggle.xml) on N robots: decision latency from
              the fact that ends an entry (stamped where made) to every robot's DECISION;
              start latency from each robot's DECISION to its new process in run() (the
@@ -143,6 +144,15 @@ def probe_floor(samples: int) -> dict:
         time.sleep(0.005)
     echo.terminate()
     return {"one_hop_ms": summary(got)}
+
+
+# the exchange floors make bench measures, as (rounds, cheapest), in RESULTS.md's order
+EXCHANGE_VARIANTS = ((False, False), (True, False), (False, True), (True, True))
+
+
+def exchange_flags(rounds: bool, cheapest: bool) -> List[str]:
+    """The probe-exchange options of one variant."""
+    return ["--rounds"] * rounds + ["--cheapest"] * cheapest
 
 
 def probe_exchange(n: int, count: int, rounds: bool = False,
@@ -546,12 +556,12 @@ def main_all(args: argparse.Namespace) -> int:
     floor.close()
     print("floor", json.dumps(results["floor"]), flush=True)
     results["exchange"] = []
-    variants = [[], ["--rounds"], ["--cheapest"], ["--rounds", "--cheapest"]]
-    for n, rounds in [(n, v) for n in args.team for v in variants]:
+    for n, (rounds, cheapest) in [(n, v) for n in args.team for v in EXCHANGE_VARIANTS]:
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
         results["exchange"].append(scenario.probe("probe-exchange", str(n),
-                                                  str(args.transitions), *rounds))
+                                                  str(args.transitions),
+                                                  *exchange_flags(rounds, cheapest)))
         scenario.close()
         print("exchange", json.dumps(results["exchange"][-1]), flush=True)
     results["team"] = []
@@ -633,8 +643,7 @@ def render(results: dict) -> str:
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n in sorted({e.get("robots") for e in results.get("exchange", [])}):
         cells = []
-        for rounds, cheapest in ((False, False), (True, False), (False, True),
-                                 (True, True)):
+        for rounds, cheapest in EXCHANGE_VARIANTS:
             lat = exchange_latency(results, n, rounds, cheapest)
             cells.append(fmt(lat) if lat else "n/a")
             if not cheapest:
@@ -808,9 +817,10 @@ def main() -> int:
     elif args.command == "exchange":
         scenario = Scenario("<launch/>", free_port())
         time.sleep(2.0)
-        flags = ["--rounds"] * args.rounds + ["--cheapest"] * args.cheapest
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
-                                        str(args.count), *flags), indent=1))
+                                        str(args.count),
+                                        *exchange_flags(args.rounds, args.cheapest)),
+                         indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
         print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
