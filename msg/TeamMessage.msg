@@ -14,4 +14,6 @@ Fact[] facts            # READY: sender's condition facts; FACT: the versions se
 string[] recipients     # FACT: robots that should take the versions; NACK: the origin asked
 uint64[] seqs           # FACT: per-recipient channel sequence; NACK/DIGEST: sequences
 string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
+string[] answers        # HEARTBEAT: the sender's answers at its recent decisions, one
+                        # 'barrier@entry@node@member+member' each (bite.answers)
 uint8[] tag             # HMAC-SHA256 over the rest, when a team key is set

@@ -69,9 +69,20 @@ done
 for link in "$PKG"/*; do
   [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
 done
+# The user-style packages the tests run (test/packages/*) are packages of the workspace
+# too, each linked whole: catkin does not look for packages inside another package.
+for pkg in "$ROOT"/test/packages/*/; do
+  [ -f "$pkg/package.xml" ] || continue
+  link="$WS/src/$(basename "$pkg")"
+  [ -L "$link" ] || ln -sfn "${pkg%/}" "$link"
+done
+for link in "$WS"/src/*; do
+  [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
+done
 STAMP="$WS/.built"
 newest="$(find "$ROOT/CMakeLists.txt" "$ROOT/package.xml" "$ROOT/setup.py" "$ROOT/msg" \
-  "$ROOT/srv" "$ROOT/src" "$ROOT/scripts" -newer "$STAMP" -print -quit 2>/dev/null || true)"
+  "$ROOT/srv" "$ROOT/src" "$ROOT/scripts" "$ROOT/test/packages" -newer "$STAMP" -print \
+  -quit 2>/dev/null || true)"
 if [ ! -f "$STAMP" ] || [ ! -f "$WS/devel/setup.bash" ] || [ -n "$newest" ]; then
   say "building the catkin workspace in $WS"
   log="$BUILD/catkin_make.log"

@@ -37,9 +37,10 @@ from __future__ import annotations
 
 import hashlib
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
+from bite.answers import Answer, disagree, parse_answers
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, CallAllocate,
                            CallVote, Counters, EngineEvent, Entry, Halt, Inform, Send,
@@ -70,7 +71,28 @@ class EngineConfig:
     stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
 
 
+RECENT_ANSWERS = 4   # decisions a heartbeat repeats beyond those behind the stack
 DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier (see _diverged)
+
+
+def answer_problem(robot: str, node: str, candidates: Sequence[str],
+                   asked: Sequence[str] = (), new_team: Optional[Sequence[str]] = None
+                   ) -> str:
+    """What is wrong with a method's answer for `robot` ("" when nothing is): the node
+    must be a candidate, and an allocation's newTeam must hold `robot` and come from the
+    team it was asked about."""
+    if not node:
+        return "the node is empty, though there were candidates"
+    if node not in candidates:
+        return f"'{node}' is not one of the candidate nodes"
+    if new_team is None:
+        return ""
+    if robot not in new_team:
+        return f"newTeam leaves out '{robot}', the robot whose service answered"
+    outside = [m for m in new_team if m not in asked]
+    if outside:
+        return f"newTeam names {outside}, who are not in currentTeam"
+    return ""
 
 
 def entry_ident(*parts: object) -> str:
@@ -121,6 +143,10 @@ class Engine:
         self.declared_me: Set[str] = set()   # teammates whose heartbeats leave this robot out
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
+        self._answers: "OrderedDict[str, Answer]" = OrderedDict()   # barrier -> mine
+        self.peer_answers: Dict[str, Dict[str, Answer]] = {}
+        self._peer_answers_heard: Dict[str, Tuple[str, ...]] = {}
+        self._disagreements: Set[Tuple[str, str]] = set()
         self._pending_repairs: Set[str] = set()
         self._repaired: Set[Tuple[str, str]] = set()
         self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
@@ -178,6 +204,8 @@ class Engine:
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
             self._on_view(msg.sender, msg.team)
+            if msg.answers and self.phase != HALTED:   # (_on_view may have halted it)
+                self._on_answers(msg.sender, msg.answers)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -208,18 +236,20 @@ class Engine:
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "expand":
             return self._flush()
-        candidates = barrier.outcome[1] if barrier.outcome else ()
+        asked, candidates, _facts = barrier.outcome or ((), (), ())
         new_team = tuple(sorted(set(team)))
-        if node not in candidates or self.robot not in new_team:
+        problem = answer_problem(self.robot, node, candidates, asked, new_team)
+        if problem:
             return self._method_failed(
-                f"allocation '{self.plan.node(barrier.subject.node).allocate_method}' "
-                f"answered node '{node}' team {list(new_team)}, which is not one of "
-                f"{list(candidates)} with this robot in it")
+                f"allocation service '{self.plan.node(barrier.subject.node).allocate_method}'"
+                f" of robot '{self.robot}', asked nodes {list(candidates)} currentTeam "
+                f"{list(asked)}, answered node '{node}' newTeam {list(new_team)} params "
+                f"'{params}': {problem}; it must answer for the robot it serves: one of the "
+                "nodes, and a newTeam from currentTeam with that robot in it")
         parent = barrier.subject
-        child = Entry(entry_ident(parent.ident, "/", node, new_team, params), node,
-                      new_team, params)
+        child = Entry(entry_ident(parent.ident, "/", node, new_team), node, new_team,
+                      params, barrier.ident)
         self._decided(barrier, child)
-        self._push(child)
         return self._flush()
 
     def on_vote_answer(self, request: int, node: str, params: str,
@@ -230,15 +260,17 @@ class Engine:
         if barrier is None or barrier.request != request or barrier.kind != "next":
             return self._flush()
         team, candidates, _facts = barrier.outcome or ((), (), ())
-        if node not in candidates:
+        problem = answer_problem(self.robot, node, candidates)
+        if problem:
             return self._method_failed(
-                f"vote '{self.plan.node(barrier.subject.node).vote_method}' answered "
-                f"'{node}', which is not one of {list(candidates)}")
+                f"vote service '{self.plan.node(barrier.subject.node).vote_method}' of "
+                f"robot '{self.robot}', asked nodes {list(candidates)} currentTeam "
+                f"{list(team)}, answered node '{node}' params '{params}': {problem}; it "
+                "must answer one of the nodes")
         done = barrier.subject
-        follower = Entry(entry_ident(done.ident, ">", node, team, params), node, team,
-                         params)
+        follower = Entry(entry_ident(done.ident, ">", node, team), node, team, params,
+                         barrier.ident)
         self._decided(barrier, follower)
-        self._push(follower)
         return self._flush()
 
     def on_method_error(self, request: int, message: str, now: float) -> List[object]:
@@ -292,7 +324,7 @@ class Engine:
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
-        watch = [self._last_heard[m] + self.config.failure_timeout
+        watch = [self._last_heard.get(m, self._now) + self.config.failure_timeout
                  for m in self.team if m != self.robot and m not in self.failed
                  and m not in self.departed]
         return min([deadline] + watch)
@@ -474,8 +506,69 @@ class Engine:
             self._halt(Halt(True, "plan finished"))
 
     def _decided(self, barrier: _Barrier, entry: Entry) -> None:
+        """This robot's answer at `barrier` is `entry`: push it (goto 4), then compare
+        the answer with those teammates already announced for the same barrier."""
         self._event("DECISION", entry, barrier.ident)
         self.barrier = None
+        asked = barrier.outcome[0] if barrier.outcome else entry.team
+        mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
+        self._remember(self._answers, barrier.ident, mine)
+        self._push(entry)
+        for peer, answers in list(self.peer_answers.items()):
+            theirs = answers.get(barrier.ident)
+            if theirs is not None:
+                self._compare(mine, peer, theirs)
+
+    # ------------------------------------------------------- disagreements
+    def _on_answers(self, peer: str, items: Sequence[str]) -> None:
+        """A teammate's heartbeat told its recent answers: compare those at barriers
+        where this robot decided too."""
+        if self._peer_answers_heard.get(peer) == items:
+            return                         # repeated since its last decision
+        self._peer_answers_heard[peer] = tuple(items)
+        answers = parse_answers(items) or ()
+        self.peer_answers[peer] = {a.barrier: a for a in answers}
+        for theirs in answers:
+            mine = self._answers.get(theirs.barrier)
+            if mine is not None:
+                self._compare(mine, peer, theirs)
+
+    def _compare(self, mine: Answer, peer: str, theirs: Answer) -> None:
+        """Two answers at one barrier that contradict each other are a disagreement of
+        the methods, never a failure: report it once, and each robot keeps its own
+        answer; the entry this robot pushed goes on without `peer`, who did not join
+        it (nor waits for it: its barriers never come)."""
+        if not disagree(mine, self.robot, theirs, peer) or \
+                (mine.barrier, peer) in self._disagreements:
+            return
+        self._disagreements.add((mine.barrier, peer))
+        kind = "allocation" if mine.barrier.startswith("expand:") else "vote"
+        rule = (f"'{self.robot}' goes on without '{peer}' in '{mine.node}'"
+                if peer in mine.team else f"'{self.robot}' goes on in '{mine.node}'")
+        entry = next((e for e in self.stack if e.ident == mine.ident),
+                     Entry(mine.ident, mine.node, mine.team, origin=mine.barrier))
+        self._event("DISAGREEMENT", entry,
+                    f"the {kind} answers at barrier '{mine.barrier}' disagree: "
+                    f"{mine.describe(self.robot)}; {theirs.describe(peer)}; each robot "
+                    f"keeps its own answer: {rule}")
+        if peer in mine.team:
+            self._leave_out(mine.ident, peer)
+
+    def _leave_out(self, ident: str, member: str) -> None:
+        """Entry `ident` goes on without `member`. Nothing that came of it can name
+        `member` (its barriers count only members that came), so only the entry itself
+        and a barrier it is the subject of (its expansion, or the vote after it) shrink."""
+        for index, entry in enumerate(self.stack):
+            if entry.ident == ident and member in entry.team:
+                kept = replace(entry, team=tuple(m for m in entry.team if m != member))
+                self.stack[index] = kept
+                if ident in self.running:
+                    self.running[ident] = kept
+        barrier = self.barrier
+        if barrier is not None and barrier.subject.ident == ident and \
+                member in barrier.members:
+            barrier.members = tuple(m for m in barrier.members if m != member)
+            self._try_complete(barrier)
 
     def _method_failed(self, message: str) -> List[object]:
         """A method gave no usable answer: report it and halt this robot (non-zero)."""
@@ -564,7 +657,15 @@ class Engine:
         view = tuple(m for m in self.team if m not in self.failed) if self.failed else ()
         self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
                            barrier=self.barrier.ident if self.barrier else "",
-                           nodes=(self.phase,)))
+                           nodes=(self.phase,), answers=self._recent_answers()))
+
+    def _recent_answers(self) -> Tuple[str, ...]:
+        """The answers behind the entries on the stack and the last few decisions, so a
+        teammate that decided at the same barrier can compare within a heartbeat."""
+        origins = {e.origin for e in self.stack if e.origin}
+        recent = list(self._answers)[-RECENT_ANSWERS:]
+        return tuple(a.format() for b, a in self._answers.items()
+                     if b in origins or b in recent)
 
     def _detect_failures(self) -> None:
         timeout = self.config.failure_timeout
@@ -675,7 +776,7 @@ class Engine:
             if above.ident in self.running:
                 self._stop(above, f"re-allocating '{entry.node}' without '{member}'")
         del self.stack[index + 1:]
-        kept = Entry(entry.ident, entry.node, survivors, entry.params)
+        kept = replace(entry, team=survivors)
         self.stack[index] = kept
         if entry.ident in self.running:
             self.running[entry.ident] = kept
@@ -712,7 +813,7 @@ class Engine:
         stamped = TeamMsg(sender=msg.sender, kind=msg.kind, counter=self._counter,
                           barrier=msg.barrier, team=msg.team, nodes=msg.nodes,
                           facts=msg.facts, recipients=msg.recipients, seqs=msg.seqs,
-                          stack=msg.stack, stamp=self._now)
+                          stack=msg.stack, answers=msg.answers, stamp=self._now)
         self.counters.count(self.counters.sent, msg.kind)
         self._out.append(Send(stamped))
 

@@ -36,18 +36,24 @@ class TeamMsg:
     recipients: Tuple[str, ...] = ()
     seqs: Tuple[int, ...] = ()
     stack: Tuple[str, ...] = ()
+    answers: Tuple[str, ...] = ()
     stamp: float = 0.0
     tag: bytes = b""
 
 
 @dataclass(frozen=True)
 class Entry:
-    """A stack entry <node, team, params>, with an identity every teammate computes alike."""
+    """A stack entry <node, team, params>, with an identity every teammate computes alike.
+
+    The identity is what the entry's sub-team shares (the barrier that decided it, the
+    node, the sorted team); params are this robot's own (BITE-SPEC §4: ALLOCATE and VOTE
+    answer for the robot whose service answers), so they never enter it."""
 
     ident: str
     node: str
     team: Tuple[str, ...]
     params: str = ""
+    origin: str = ""     # the barrier whose decision pushed it ("" for the root)
 
 
 @dataclass(frozen=True)

@@ -50,8 +50,8 @@ class TeamView:
             if "no follower" in detail or "no child" in detail:
                 what = detail.split(": ", 1)[-1]
             self.decisions.append(f"{at:8.2f}s {robot:>8} {what}")
-        elif kind == "FAILURE":
-            self.failures.append(f"{at:8.2f}s {robot:>8} {node} {detail}")
+        elif kind in ("FAILURE", "DISAGREEMENT"):
+            self.failures.append(f"{at:8.2f}s {robot:>8} {kind.lower()} {node} {detail}")
 
     def fact(self, stamp: float, key: str, value: str, origin: str) -> None:
         self.facts.append(f"{stamp - self.start:8.2f}s {origin:>8} {key} := {value}")

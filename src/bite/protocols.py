@@ -33,7 +33,8 @@ class ProtocolError(ValueError):
     """A method was asked something it cannot answer (no candidates, robot not in team)."""
 
 
-def _prepare(nodes: Sequence[str], team: Sequence[str], robot: str) -> Tuple[str, ...]:
+def ordered_team(nodes: Sequence[str], team: Sequence[str], robot: str) -> Tuple[str, ...]:
+    """The sorted team, once the request is one a method can answer for `robot`."""
     if not nodes:
         raise ProtocolError("no candidate nodes to allocate")
     ordered = tuple(sorted(set(team)))
@@ -44,13 +45,13 @@ def _prepare(nodes: Sequence[str], team: Sequence[str], robot: str) -> Tuple[str
 
 def allocate_all(nodes: Sequence[str], team: Sequence[str], robot: str) -> Assignment:
     """The whole team runs the first candidate together."""
-    ordered = _prepare(nodes, team, robot)
+    ordered = ordered_team(nodes, team, robot)
     return Assignment(nodes[0], ordered)
 
 
 def allocate_separate(nodes: Sequence[str], team: Sequence[str], robot: str) -> Assignment:
     """The first robot (by name) runs nodes[0] alone; the others run nodes[1] together."""
-    ordered = _prepare(nodes, team, robot)
+    ordered = ordered_team(nodes, team, robot)
     if robot == ordered[0]:
         return Assignment(nodes[0], ordered[:1])
     rest = ordered[1:]
@@ -59,7 +60,7 @@ def allocate_separate(nodes: Sequence[str], team: Sequence[str], robot: str) -> 
 
 def allocate_half(nodes: Sequence[str], team: Sequence[str], robot: str) -> Assignment:
     """Everyone runs nodes[0]: the first half (at least one robot) 'left', the rest 'right'."""
-    ordered = _prepare(nodes, team, robot)
+    ordered = ordered_team(nodes, team, robot)
     half = max(1, len(ordered) // 2)
     left, right = ordered[:half], ordered[half:]
     if robot in left:
@@ -69,7 +70,7 @@ def allocate_half(nodes: Sequence[str], team: Sequence[str], robot: str) -> Assi
 
 def vote(nodes: Sequence[str], team: Sequence[str], robot: str) -> Choice:
     """The team goes on with the first candidate."""
-    _prepare(nodes, team, robot)
+    ordered_team(nodes, team, robot)
     return Choice(nodes[0])
 
 

@@ -125,7 +125,8 @@ def timeline_svg(run: BagRun, width: int = 1200) -> str:
                            f'{html.escape(label)}</text>')
             out.append("</g>")
         for e in run.events:
-            if e.robot != robot or e.kind not in ("DECISION", "FAILURE", "HALT"):
+            if e.robot != robot or e.kind not in ("DECISION", "FAILURE", "DISAGREEMENT",
+                                                  "HALT"):
                 continue
             cx, cy = x(e.stamp), top + lane_h - 8
             tip = html.escape(f"{robot} {e.kind} {e.node} [{', '.join(e.team)}] "
@@ -133,9 +134,10 @@ def timeline_svg(run: BagRun, width: int = 1200) -> str:
             if e.kind == "DECISION":
                 out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
                            f'<title>{tip}</title></path>')
-            elif e.kind == "FAILURE":
-                out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="#d00" font-size="13" '
-                           f'text-anchor="middle">✕<title>{tip}</title></text>')
+            elif e.kind in ("FAILURE", "DISAGREEMENT"):
+                mark, fill = ("✕", "#d00") if e.kind == "FAILURE" else ("≠", "#c60")
+                out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
+                           f'text-anchor="middle">{mark}<title>{tip}</title></text>')
             else:
                 out.append(f'<rect x="{cx - 3:.1f}" y="{cy - 5}" width="6" height="8" '
                            f'fill="#000"><title>{tip}</title></rect>')
@@ -182,8 +184,9 @@ def render(run: BagRun, title: str) -> str:
                   f"<td>{b.start - start:.3f}</td><td>"
                   f"{'' if b.stop is None else f'{b.stop - start:.3f}'}</td></tr>"
                   for b in bars_of(run.events)]
-    failures = [f"<li>{e.stamp - start:.3f} s {esc(e.robot)}: {esc(e.node)} "
-                f"{esc(e.detail)}</li>" for e in run.events if e.kind == "FAILURE"]
+    failures = [f"<li>{e.stamp - start:.3f} s {esc(e.robot)}: {esc(e.kind.lower())} "
+                f"{esc(e.node)} {esc(e.detail)}</li>" for e in run.events
+                if e.kind in ("FAILURE", "DISAGREEMENT")]
     legend = "".join(f'<span style="background:{colour(n)}">{esc(n)}</span> '
                      for n in sorted({b.node for b in bars_of(run.events)}))
     return f"""<!DOCTYPE html>

@@ -27,6 +27,9 @@ from bite.stackinfo import StackItem
 from bite.validate import refusal
 
 
+LINGER = 5.0   # as bite.ros.bite_node: how long a halted robot still answers teammates
+
+
 @dataclass(frozen=True)
 class NetConfig:
     """The network: mean one-way delay, its jitter, and per-copy loss/duplication."""
@@ -52,7 +55,7 @@ class TraceLine:
         text = f"{self.time:9.3f} {self.robot:>8} {self.kind:<8} {self.node}"
         if self.kind in ("START", "STOP", "DECISION"):
             text += f" [{team}]" + (f" ({self.params})" if self.params else "")
-        if self.detail and self.kind in ("FAILURE", "HALT"):
+        if self.detail and self.kind in ("FAILURE", "HALT", "DISAGREEMENT"):
             text += f" {self.detail}"
         return text
 
@@ -64,6 +67,7 @@ class SimRobot:
     kb: KnowledgeBase
     alive: bool = True
     halted: Optional[Halt] = None
+    halted_at: float = 0.0
     behaviors: Dict[str, Tuple[SimBehavior, SimContext]] = field(default_factory=dict)
 
 
@@ -76,7 +80,8 @@ class Simulation:
                  engine_config: EngineConfig = EngineConfig(),
                  policy: Callable[[], Optional[FusePolicy]] = lambda: None,
                  spawn_delay: Tuple[float, float] = (0.05, 0.3),
-                 method_delay: float = 0.001) -> None:
+                 method_delay: float = 0.001,
+                 methods: Optional[Mapping[str, Callable[..., object]]] = None) -> None:
         self.plan = plan
         self.rng = random.Random(seed)
         self.net = net
@@ -84,6 +89,11 @@ class Simulation:
         self.behavior_classes = behaviors
         self.spawn_delay = spawn_delay
         self.method_delay = method_delay
+        # allocation and vote methods by name, as plan.xml names them; by default the
+        # standard ones of Allocate.py and Vote.py
+        self.methods: Dict[str, Callable[..., object]] = dict(
+            methods if methods is not None else
+            {**protocols.ALLOCATE_METHODS, **protocols.VOTE_METHODS})
         self.now = 0.0
         self.trace: List[TraceLine] = []
         self.messages = 0
@@ -101,6 +111,12 @@ class Simulation:
     # ------------------------------------------------------------ running
     def at(self, delay: float, action: Callable[[], None]) -> None:
         heapq.heappush(self._queue, (self.now + max(0.0, delay), next(self._seq), action))
+
+    def write(self, name: str, facts: Sequence[Tuple[str, str]]) -> None:
+        """Robot `name`'s knowledge base takes these updates now, as from a behaviour
+        (before `run`: knowledge the robot has as the mission starts)."""
+        for key, value in facts:
+            self._write(self.robots[name], key, value)
 
     def kill(self, name: str, at: float) -> None:
         """Robot `name` stops dead at virtual time `at` (no goodbye message)."""
@@ -141,8 +157,14 @@ class Simulation:
             events += 1
         return all(r.halted is not None or not r.alive for r in self.robots.values())
 
+    def _lingers(self, robot: SimRobot) -> bool:
+        """A halted robot goes on a while, as BITE.py does (LINGER): heartbeats that say
+        it halted, COMMITs for teammates' late READYs, until its teammates are done."""
+        return robot.halted is not None and not robot.engine.peers_done() and \
+            self.now - robot.halted_at < LINGER
+
     def _schedule_tick(self, robot: SimRobot) -> None:
-        if not robot.alive or robot.halted is not None:
+        if not robot.alive or (robot.halted is not None and not self._lingers(robot)):
             return
         when = max(min(robot.engine.next_deadline(), robot.kb.next_deadline()),
                    self.now + 1e-4)
@@ -151,7 +173,8 @@ class Simulation:
         self._ticks[robot.name] = when
 
         def tick() -> None:
-            if self._ticks.get(robot.name) != when or not robot.alive or robot.halted:
+            if self._ticks.get(robot.name) != when or not robot.alive or \
+                    (robot.halted is not None and not self._lingers(robot)):
                 return
             self._apply(robot, robot.engine.on_tick(self.now))
             self._apply(robot, robot.kb.on_tick(self.now))
@@ -216,6 +239,7 @@ class Simulation:
                             behavior.on_teammate_failed(action.team[0])
             elif isinstance(action, Halt):
                 robot.halted = action
+                robot.halted_at = self.now
         self._schedule_tick(robot)
 
     def _local_stack(self, robot: SimRobot) -> None:
@@ -258,17 +282,14 @@ class Simulation:
                 return
             engine = robot.engine
             try:
+                assert isinstance(call, (CallAllocate, CallVote))
+                got = self.methods[call.method](call.nodes, call.team, robot.name)
                 if isinstance(call, CallAllocate):
-                    fn = protocols.ALLOCATE_METHODS[call.method]
-                    got = fn(call.nodes, call.team, robot.name)
                     actions = engine.on_allocate_answer(call.request, got.node, got.team,
                                                         got.params, self.now)
                 else:
-                    assert isinstance(call, CallVote)
-                    choice = protocols.VOTE_METHODS[call.method](call.nodes, call.team,
-                                                                robot.name)
-                    actions = engine.on_vote_answer(call.request, choice.node,
-                                                    choice.params, self.now)
+                    actions = engine.on_vote_answer(call.request, got.node, got.params,
+                                                    self.now)
             except (KeyError, protocols.ProtocolError) as error:
                 actions = engine.on_method_error(call.request, str(error), self.now)
             self._apply(robot, actions)

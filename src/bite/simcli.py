@@ -2,6 +2,10 @@
 
 Prints each robot's trace and a one-line summary; exits 0 only when every robot halted
 after the sample's story (two attack rounds, each robot in its expected roles).
+With `--mission-seed N` it replays generated mission N (bite.missions) instead, on one
+of the property tests' networks (`--net`), and exits 0 only when every robot's run
+equals the reference interpreter's; `--inconsistent` makes one of its methods disagree,
+and then exits 0 only when the disagreement is reported by both sides and nobody fails.
 """
 from __future__ import annotations
 
@@ -10,6 +14,8 @@ import os
 import time
 from typing import List, Optional
 
+from bite.missions import generate, generate_inconsistent
+from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
 from bite.plan import PlanError, load_plan, package_plan_paths
 from bite.sim import NetConfig, Simulation
 from bite.story import attack_rounds, check_sample
@@ -30,11 +36,43 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--package-dir", default=PACKAGE_ROOT,
                         help="package whose plan.xml/dependencies.xml to run")
     parser.add_argument("--quiet", action="store_true", help="summary line only")
+    parser.add_argument("--mission-seed", type=int, default=None, metavar="N",
+                        help="replay generated mission N against the reference instead")
+    parser.add_argument("--net", type=int, default=0, choices=range(len(NETWORKS)),
+                        help="with --mission-seed: which test network (0 clean, 1 lossy, "
+                             "2 slow); its seed is --seed")
+    parser.add_argument("--inconsistent", action="store_true",
+                        help="with --mission-seed: make one method disagree")
     return parser
+
+
+def replay(args: argparse.Namespace) -> int:
+    """One generated mission, as the property tests run it."""
+    if args.inconsistent:
+        mission, method, traitor = generate_inconsistent(args.mission_seed)
+    else:
+        mission, method, traitor = generate(args.mission_seed), "", ""
+    print(mission.describe())
+    if traitor:
+        print(f"inconsistent: {traitor} answers {method} differently")
+    got = simulate(mission, args.seed, NETWORKS[args.net])
+    if not args.quiet:
+        for line in got.sim.trace:
+            print(line)
+    problems = disagreement_problems(got, traitor) if traitor else \
+        differences(mission, args.seed, NETWORKS[args.net])
+    for problem in problems:
+        print("PROBLEM:", problem)
+    print(f"{'OK' if not problems else 'FAILED'}: mission seed {args.mission_seed}, "
+          f"net {args.net}, seed {args.seed}, {len(mission.robots)} robots, "
+          f"{len(mission.nodes)} plan nodes, {got.sim.now:.1f} s virtual")
+    return 0 if not problems else 1
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.mission_seed is not None:
+        return replay(args)
     if args.robots < 2:
         print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
         return 2

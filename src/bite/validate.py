@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Collection, Optional
 
+from bite.answers import parse_answers
 from bite.messages import (ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
                            TeamMsg)
 
@@ -27,10 +28,10 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
         return "foreign_sender"
     texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients]
     if any(len(t) > MAX_TEXT for t in texts) or \
-            any(len(t) > MAX_STACK_ITEM for t in msg.stack):
+            any(len(t) > MAX_STACK_ITEM for t in (*msg.stack, *msg.answers)):
         return "oversized"
     if any(len(seq) > MAX_ITEMS for seq in (msg.team, msg.nodes, msg.recipients, msg.seqs,
-                                           msg.stack, msg.facts)):
+                                           msg.stack, msg.answers, msg.facts)):
         return "oversized"
     for fact in msg.facts:
         if not fact.key or not fact.origin or len(fact.key) > MAX_TEXT or \
@@ -45,5 +46,7 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
     if msg.kind == FACT and not msg.facts:
         return "bad_fields"
     if msg.kind == HEARTBEAT and msg.facts:
+        return "bad_fields"
+    if msg.answers and (msg.kind != HEARTBEAT or parse_answers(msg.answers) is None):
         return "bad_fields"
     return None

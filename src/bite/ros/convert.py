@@ -28,7 +28,8 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
                        barrier=msg.barrier, team=list(msg.team), nodes=list(msg.nodes),
                        facts=[fact_to_ros(f) for f in msg.facts],
                        recipients=list(msg.recipients), seqs=list(msg.seqs),
-                       stack=list(msg.stack), tag=bytes(msg.tag))
+                       stack=list(msg.stack), answers=list(msg.answers),
+                       tag=bytes(msg.tag))
 
 
 def team_from_ros(msg: TeamMessage) -> TeamMsg:
@@ -36,6 +37,7 @@ def team_from_ros(msg: TeamMessage) -> TeamMsg:
                    barrier=msg.barrier, team=tuple(msg.team), nodes=tuple(msg.nodes),
                    facts=facts_from_ros(msg.facts), recipients=tuple(msg.recipients),
                    seqs=tuple(int(s) for s in msg.seqs), stack=tuple(msg.stack),
+                   answers=tuple(msg.answers),
                    stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
 
 

@@ -1,0 +1,1 @@
+../../../../src/BehaviorBase.py

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""rostest node for the bite_zones user package (zones_5.test, zones_disagree_5.test).
+
+Waits for the mission to end by itself, then reads its bag: every robot ran what the
+package's allocation gave it, with its own params (each picker its zone, the guard its
+gate); no robot was taken for failed; every robot finished the plan. With --inconsistent
+the service's disagreement (the pickers take the guard along, the guard goes alone) is
+named by every robot involved, with both answers, within the failure timeout.
+"""
+import argparse
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+
+from bite.bagtrace import read_bag
+from bite.story import check_balanced, starts_of
+
+ARGS = argparse.Namespace()
+TEAM = ("w1", "w2", "w3", "w4", "w5")
+PICKERS = TEAM[:4]
+FAILURE_TIMEOUT = 2.0
+
+
+def wait_for(path: str, deadline: float) -> bool:
+    while time.time() < deadline:
+        try:
+            with open(path, encoding="utf-8"):
+                return True
+        except OSError:
+            time.sleep(0.2)
+    return False
+
+
+class ZonesCheck(unittest.TestCase):
+    def test_zones(self):
+        self.assertTrue(wait_for(ARGS.result, time.time() + ARGS.timeout),
+                        f"the mission did not end by itself within {ARGS.timeout} s")
+        run = read_bag(ARGS.bag)
+        self.assertEqual(run.robots(), list(TEAM), "the bag holds every robot's events")
+        for index, robot in enumerate(PICKERS):
+            self.assertEqual(starts_of(run.events, robot), [
+                ("mission", TEAM, ""), ("pick", PICKERS, f"zone-{index}"),
+                ("search", PICKERS, "")], f"{robot} picked its own zone with the pickers")
+        self.assertEqual(starts_of(run.events, "w5"), [("mission", TEAM, ""),
+                                                       ("guard", ("w5",), "gate")])
+        self.assertEqual([(e.robot, e.detail) for e in run.events if e.kind == "FAILURE"],
+                         [], "nobody was taken for failed")
+        halts = {e.robot: e.detail for e in run.events if e.kind == "HALT"}
+        self.assertEqual(halts, {r: "plan finished" for r in TEAM})
+        self.assertEqual(check_balanced(run.events), [])
+        reports = [e for e in run.events if e.kind == "DISAGREEMENT"]
+        if not ARGS.inconsistent:
+            self.assertEqual(reports, [])
+            return
+        decided = {e.robot: e.stamp for e in run.events if e.kind == "DECISION" and
+                   e.node in ("pick", "guard")}
+        guard = "robot w5: guard [w5]"
+        for robot in PICKERS:
+            mine = f"robot {robot}: pick [{','.join(TEAM)}]"
+            [named] = [e for e in reports if e.robot == robot]
+            self.assertIn(f"{mine}; {guard}", named.detail)
+            self.assertLessEqual(named.stamp - decided[robot], FAILURE_TIMEOUT)
+            [seen] = [e for e in reports if e.robot == "w5" and mine in e.detail]
+            self.assertIn(f"{guard}; {mine}", seen.detail)
+            self.assertLessEqual(seen.stamp - decided["w5"], FAILURE_TIMEOUT)
+        self.assertEqual(len(reports), 2 * len(PICKERS), "each disagreement named once")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bag", required=True)
+    parser.add_argument("--result", required=True)
+    parser.add_argument("--inconsistent", action="store_true")
+    parser.add_argument("--timeout", type=float, default=180)
+    ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
+    rospy.init_node("zones_check")
+    rostest.rosrun("bite", "zones_check", ZonesCheck, sys.argv[:1])
