@@ -18,6 +18,7 @@ add_message_files(FILES
 add_service_files(FILES
   Allocate.srv
   Attach.srv
+  Broadcast.srv
   GetKnowledge.srv
   Update.srv
   Vote.srv
@@ -34,6 +35,7 @@ catkin_install_python(PROGRAMS
   scripts/bite_create_pkg
   scripts/bite_mission
   scripts/bite_monitor
+  scripts/bite_port
   scripts/bite_report
   scripts/bite_sim
   scripts/mission_result.py

@@ -33,6 +33,7 @@ class BagTeamMessage:
     kind: str
     barrier: str
     facts: Tuple[Tuple[str, str, str, int], ...]
+    recipients: Tuple[str, ...] = ()
 
 
 @dataclass
@@ -80,7 +81,8 @@ def read_bag(path: str) -> BagRun:
             elif kind == "TeamMessage":
                 run.team.append(BagTeamMessage(
                     _stamp(msg.stamp), msg.sender, msg.kind, msg.barrier,
-                    tuple((f.key, f.value, f.origin, int(f.clock)) for f in msg.facts)))
+                    tuple((f.key, f.value, f.origin, int(f.clock)) for f in msg.facts),
+                    tuple(msg.recipients)))
             elif kind == "Counters":
                 run.counters[(msg.robot, msg.node)] = {
                     "sent": dict(zip(msg.sent_kinds, map(int, msg.sent))),

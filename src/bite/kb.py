@@ -95,13 +95,16 @@ class KnowledgeBase:
         return list(self.backlog.get(entry, ()))
 
     # ---------------------------------------------------------------- inputs
-    def local_update(self, key: str, value: str, now: float) -> List[object]:
-        """A behaviour of this robot wrote key := value: a new version, routed."""
+    def local_update(self, key: str, value: str, now: float,
+                     to: Sequence[str] = ()) -> List[object]:
+        """A behaviour of this robot wrote key := value: a new version, routed to the
+        teammates that need it, and to those in `to` too (the original's broadcast)."""
         self._now = now
         fact = self.store.write(self.robot, key, value)
         self._own.append((now, fact))
         self._took(fact, local=True)
-        recipients = self._recipients(key)
+        listed = {m for m in to if m in self.team and m != self.robot}
+        recipients = tuple(sorted(set(self._recipients(key)) | listed))
         if recipients:
             self._send_facts(recipients, (fact,), catchup=False)
         return self._flush()

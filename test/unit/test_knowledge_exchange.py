@@ -207,3 +207,19 @@ def test_only_this_robots_own_condition_facts_are_handed_to_its_engine():
     out = kb.on_message(sent[0], 1.2)
     assert kb.store.has(sent[0].facts[0]), "the knowledge base keeps the teammate's fact"
     assert not [a for a in out if isinstance(a, ToEngine)]
+
+
+def test_a_broadcast_reaches_the_listed_robots_though_nobody_depends_on_its_key():
+    """The original's broadcast(to, key, value): an update the listed robots receive."""
+    team = robots(3)
+    sender = KnowledgeBase("robot1", PLAN, team)
+    quiet = [a.msg for a in sender.local_update("Flank", "left", 0.0) if isinstance(a, Send)]
+    assert quiet == [], "nobody depends on Flank: an update alone goes nowhere"
+    sent = [a.msg for a in sender.local_update("Flank", "right", 0.1, to=["robot3", "x"])
+            if isinstance(a, Send)]
+    assert [(m.kind, m.recipients) for m in sent] == [(FACT, ("robot3",))]
+    receiver = KnowledgeBase("robot3", PLAN, team)
+    receiver.on_local_stack([StackItem("patrol", "e1", tuple(team), 0.0)], 0.2)
+    out = receiver.on_message(sent[0], 0.2)
+    assert receiver.value("Flank") == "right"
+    assert [a.fact.value for a in out if isinstance(a, Deliver)] == ["right"]

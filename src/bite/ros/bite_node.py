@@ -29,7 +29,8 @@ from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
 from bite.ros.outbox import Outbox
-from bite.ros.relay import STACK_TOPIC, KnowledgeRelay
+from bite.ros.names import robot_name
+from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
@@ -102,30 +103,31 @@ class BiteNode:
         # the robot's own topics go out through one sending thread (bite.ros.outbox); the
         # team topic keeps rospy's queued publisher (bite.ros.channel)
         self.outbox = Outbox()
-        self.events_pub = self.outbox.publisher("bite/events", Event)
-        self.status_pub = self.outbox.publisher("bite/status", Status, latch=True)
+        name = functools.partial(robot_name, settings.robot)
+        self.events_pub = self.outbox.publisher(name("bite/events"), Event)
+        self.status_pub = self.outbox.publisher(name("bite/status"), Status, latch=True)
         # The knowledge base needs the running entries only, once settled: bite/status
         # also changes with every READY a barrier collects, and would wake it at each one.
-        self.stack_pub = self.outbox.publisher(STACK_TOPIC, Status, latch=True)
+        self.stack_pub = self.outbox.publisher(name(STACK_TOPIC), Status, latch=True)
         # Those that only need to know when the robot is done (the standard service
         # nodes) listen here, not to every status change of every transition.
-        self.halted_pub = self.outbox.publisher(HALTED_TOPIC, String, latch=True)
-        self.counters_pub = self.outbox.publisher("bite/counters", CountersMsg)
-        self.inform_pub = self.outbox.publisher("knowledge/inform", FactList)
+        self.halted_pub = self.outbox.publisher(name(HALTED_TOPIC), String, latch=True)
+        self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
+        self.inform_pub = self.outbox.publisher(name("knowledge/inform"), FactList)
         self.changes_sub = rospy.Subscriber(
-            "knowledge/changes", FactList,
+            name("knowledge/changes"), FactList,
             lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
             queue_size=1000, tcp_nodelay=True)
         auth = Authenticator(settings.key) if settings.key else None
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
-        self.relay = KnowledgeRelay(self.outbox)
+        self.relay = KnowledgeRelay(self.outbox, name(RELAY_TOPIC))
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
-        self.methods = MethodCaller(self.queue.put, settings.method_timeout)
+        self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout)
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
         self._last_status: Optional[tuple] = None
@@ -264,14 +266,14 @@ class BiteNode:
         text = f"[{self.settings.robot}] {event.kind} {event.node}"
         if event.kind in ("START", "STOP", "DECISION") and event.node:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
-        if event.detail and event.kind in ("FAILURE", "HALT", "STOP"):
+        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "HALT", "STOP"):
             text += f" ({event.detail})"
         # A rospy log line costs about 0.4 ms of CPU (console, log file, /rosout, and the
         # rosout node's share): written by the sending thread, after what was sent before
         # it, not by the engine's thread. A DECISION line only at debug level: the START
         # line of the same entry follows it with the same node, team and params.
-        log = {"FAILURE": rospy.logwarn, "DECISION": rospy.logdebug}.get(event.kind,
-                                                                         rospy.loginfo)
+        log = {"FAILURE": rospy.logwarn, "DISAGREEMENT": rospy.logwarn,
+               "DECISION": rospy.logdebug}.get(event.kind, rospy.loginfo)
         self.outbox.call(functools.partial(log, text))
 
     def _publish_status(self) -> None:

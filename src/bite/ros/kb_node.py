@@ -10,14 +10,15 @@ passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
 """
 from __future__ import annotations
 
+import functools
 import threading
 import time
 from typing import Optional, Sequence
 
 import rospy
 from bite.msg import Counters as CountersMsg, Delivery, FactList, Status, TeamMessage
-from bite.srv import (Attach, AttachResponse, GetKnowledge, GetKnowledgeResponse, Update,
-                      UpdateResponse)
+from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetKnowledge,
+                      GetKnowledgeResponse, Update, UpdateResponse)
 
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
@@ -27,11 +28,13 @@ from bite.ros.channel import TeamChannel
 from bite.ros import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.counters import counters_to_ros
+from bite.ros.names import original_name, robot_name
 from bite.ros.outbox import Outbox
 from bite.ros.settings import RobotSettings
 from bite.stackinfo import StackItem
 
 LINGER = 3.0   # after the robot halted, keep answering NACKs this long
+TEAM_KEY = "Team"
 
 
 class KnowledgeBaseNode:
@@ -44,21 +47,28 @@ class KnowledgeBaseNode:
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
         self.outbox = Outbox()     # one sending thread for the robot's own topics
-        self.deliveries_pub = self.outbox.publisher("knowledge/deliveries", Delivery)
-        self.changes_pub = self.outbox.publisher("knowledge/changes", FactList)
-        self.counters_pub = self.outbox.publisher("bite/counters", CountersMsg)
+        name = functools.partial(robot_name, settings.robot)
+        self.deliveries_pub = self.outbox.publisher(name("knowledge/deliveries"), Delivery)
+        self.changes_pub = self.outbox.publisher(name("knowledge/changes"), FactList)
+        self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    None, self.kb.counters, auth)
-        rospy.Subscriber(relay.TOPIC, TeamMessage, self._on_team, queue_size=10000,
+        rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team, queue_size=10000,
                          tcp_nodelay=True)
-        rospy.Subscriber("knowledge/inform", FactList, self._on_inform, queue_size=1000,
-                         tcp_nodelay=True)
-        rospy.Subscriber(relay.STACK_TOPIC, Status, self._on_status, queue_size=100)
-        rospy.Service("knowledge/get", GetKnowledge, self._get)
-        rospy.Service("knowledge/update", Update, self._update)
-        rospy.Service("knowledge/attach", Attach, self._attach)
+        rospy.Subscriber(name("knowledge/inform"), FactList, self._on_inform,
+                         queue_size=1000, tcp_nodelay=True)
+        rospy.Subscriber(name(relay.STACK_TOPIC), Status, self._on_status, queue_size=100)
+        rospy.Service(name("knowledge/get"), GetKnowledge, self._get)
+        rospy.Service(name("knowledge/update"), Update, self._update)
+        rospy.Service(name("knowledge/broadcast"), Broadcast,
+                      lambda req: BroadcastResponse(clock=self._write(req.key, req.value,
+                                                                      req.to)))
+        rospy.Service(name("knowledge/attach"), Attach, self._attach)
+        # the original's knowledge service, which users' service nodes and tools wait for
+        rospy.Service(original_name(settings.robot, "get_knowledge"), GetKnowledge,
+                      self._get)
 
     # ------------------------------------------------------------ callbacks
     def _on_team(self, ros_msg: TeamMessage) -> None:
@@ -89,17 +99,29 @@ class KnowledgeBaseNode:
         self.wake.set()
 
     def _get(self, req: GetKnowledge) -> GetKnowledgeResponse:
+        """A key's value ('False' when unknown). `Team`, unless something wrote it, is
+        the original knowledge base's: the team of the robot's top running entry,
+        comma-separated (the whole team before any runs)."""
         with self.lock:
+            if req.key == TEAM_KEY and self.kb.store.believed(TEAM_KEY) is None:
+                entries = list(self.kb.local.values())
+                team = entries[-1].team if entries else self.kb.team
+                return GetKnowledgeResponse(value=",".join(team))
             return GetKnowledgeResponse(value=self.kb.value(req.key))
 
     def _update(self, req: Update) -> UpdateResponse:
-        if not req.key:
+        return UpdateResponse(clock=self._write(req.key, req.value, ()))
+
+    def _write(self, key: str, value: str, to: Sequence[str]) -> int:
+        """A behaviour's update, or its broadcast to listed teammates (`to`): the new
+        version's clock."""
+        if not key:
             raise rospy.ServiceException("update needs a non-empty key")
         with self.lock:
-            actions = self.kb.local_update(req.key, req.value, time.time())
+            actions = self.kb.local_update(key, value, time.time(), to)
             clock = self.kb.store.clock
             self._execute(actions)
-        return UpdateResponse(clock=clock)
+        return clock
 
     def _attach(self, req: Attach) -> AttachResponse:
         with self.lock:

@@ -1,22 +1,27 @@
 """ALLOCATE and VOTE as ROS services named in plan.xml, called without blocking the engine.
 
-Each call runs in its own thread and posts its answer back to the node's queue. A service
-that is not there is reported once, by its resolved name, while the call keeps waiting up
-to a deadline; then the engine gets an error instead of a silent hang.
+Each call runs in its own thread and posts its answer back to the node's queue. A method
+is looked up in the robot's namespace (`/robot1/allocate_half`), then where the original
+BITE's service nodes advertise it (`/bite/robot1/allocate_half`). A service that is in
+neither place is reported once, naming both, while the call keeps waiting up to a
+deadline; then the engine gets an error instead of a silent hang.
 """
 from __future__ import annotations
 
 import threading
-from typing import Callable, Dict, Tuple
+import time
+from typing import Callable, Dict, List, Tuple
 
 import rospy
 from bite.srv import Allocate, Vote
 
 from bite.messages import CallAllocate, CallVote
+from bite.ros.names import original_name, robot_name
 
 
 class MethodCaller:
-    def __init__(self, post: Callable[[Tuple], None], timeout: float) -> None:
+    def __init__(self, robot: str, post: Callable[[Tuple], None], timeout: float) -> None:
+        self._robot = robot
         self._post = post
         self._timeout = timeout
         self._proxies: Dict[str, rospy.ServiceProxy] = {}
@@ -26,54 +31,67 @@ class MethodCaller:
         threading.Thread(target=self._run, args=(action,), daemon=True).start()
         # (a thread per call: calls are rare, and a slow service must not block the engine)
 
-    def _proxy(self, name: str, srv_type: type) -> rospy.ServiceProxy:
-        with self._lock:
-            proxy = self._proxies.get(name)
-            if proxy is None:
-                # persistent: a decision must not pay a TCP connection set-up per call
-                proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
-                self._proxies[name] = proxy
-            return proxy
-
     def _forget(self, name: str) -> None:
         with self._lock:
             proxy = self._proxies.pop(name, None)
         if proxy is not None:
             proxy.close()
 
-    def _wait(self, name: str, kind: str) -> None:
-        """Look the service up on the master, saying once what is missing."""
-        try:
-            rospy.wait_for_service(name, timeout=1.0)
-        except rospy.ROSException:
-            rospy.logwarn("bite: waiting for the %s service %s (up to %.0f s); start "
-                          "Allocate.py/Vote.py or your own service node in this robot's "
-                          "namespace", kind, name, self._timeout)
-            rospy.wait_for_service(name, timeout=max(0.1, self._timeout - 1.0))
+    def places(self, method: str) -> List[str]:
+        """Where `method` may be served, in the order they are tried."""
+        here = rospy.resolve_name(robot_name(self._robot, method))
+        original = original_name(self._robot, method)
+        return [here] if here == original else [here, original]
 
-    def _ask(self, name: str, kind: str, srv_type: type, action: object) -> object:
+    def _find(self, method: str, kind: str) -> str:
+        """The name `method` is served at, looked up on the master, saying once what
+        is missing."""
+        places = self.places(method)
+        deadline = time.monotonic() + self._timeout
+        warned = False
+        while True:
+            for name in places:
+                try:
+                    rospy.wait_for_service(name, timeout=0.25)
+                    return name
+                except rospy.ROSException:
+                    pass
+            if time.monotonic() >= deadline:
+                raise rospy.ROSException(f"no {kind} service at {' or '.join(places)} "
+                                         f"after {self._timeout:g} s")
+            if not warned:
+                warned = True
+                rospy.logwarn("bite: waiting for the %s service %s (up to %.0f s); start "
+                              "Allocate.py/Vote.py or your own service node in this "
+                              "robot's namespace", kind, " or ".join(places),
+                              self._timeout)
+
+    def _ask(self, method: str, kind: str, srv_type: type, action: object) -> object:
         """One answer. An open connection is used straight away: asking the master first
         costs two round trips through one busy process at the moment of every decision.
         A connection that broke (the service restarted) is looked up and opened again."""
         assert isinstance(action, (CallAllocate, CallVote))
         args = (list(action.nodes), list(action.team))
         with self._lock:
-            proxy = self._proxies.get(name)
+            proxy = self._proxies.get(method)
         if proxy is not None:
             try:
                 return proxy(*args)
             except rospy.ServiceException:
-                self._forget(name)
-        self._wait(name, kind)
-        return self._proxy(name, srv_type)(*args)
+                self._forget(method)
+        name = self._find(method, kind)
+        proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
+        with self._lock:
+            self._proxies[method] = proxy
+        return proxy(*args)
 
     def _run(self, action: object) -> None:
         kind = "allocate" if isinstance(action, CallAllocate) else "vote"
         srv_type = Allocate if isinstance(action, CallAllocate) else Vote
         assert isinstance(action, (CallAllocate, CallVote))
-        name = rospy.resolve_name(action.method)
+        name = " or ".join(self.places(action.method))
         try:
-            answer = self._ask(name, kind, srv_type, action)
+            answer = self._ask(action.method, kind, srv_type, action)
         except rospy.ROSInterruptException:
             return
         except (rospy.ROSException, rospy.ServiceException) as error:

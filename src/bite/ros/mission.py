@@ -20,6 +20,7 @@ from typing import Dict, List, Optional, Set
 import rospy
 from bite.msg import Event, Status
 
+from bite.ros.names import ORIGINAL_ROOT
 from bite.story import check_sample
 
 FAILED_MARK = "declared failed"
@@ -55,13 +56,13 @@ class Mission:
         if all(r in self.halted for r in live):
             self.done.set()
 
-    def watch_nodes(self, status_subs: Dict[str, rospy.Subscriber]) -> None:
+    def watch_nodes(self, status_subs: Dict[str, List[rospy.Subscriber]]) -> None:
         """A robot whose main node went away (or never came) without halting is gone."""
         with self.lock:
-            for robot, sub in status_subs.items():
+            for robot, subs in status_subs.items():
                 if robot in self.halted or robot in self.gone:
                     continue
-                if sub.get_num_connections() > 0:
+                if any(sub.get_num_connections() > 0 for sub in subs):
                     self.seen.add(robot)
                 elif robot in self.seen or time.time() - self.start > STARTUP:
                     self.gone.add(robot)
@@ -97,17 +98,20 @@ def main(argv: Optional[List[str]] = None) -> int:
         parser.error("give --robots N or --team a,b,c")
     rospy.init_node("mission")
     mission = Mission(robots, args.quiet)
-    subs = [rospy.Subscriber(f"/{r}/bite/events", Event, mission.on_event, queue_size=1000)
-            for r in robots]
+    # each robot's topics in its namespace, or (launched in the root namespace, as the
+    # original's launch files do) under /bite/<robot>/ (bite.ros.names)
+    places = {r: (f"/{r}/", f"{ORIGINAL_ROOT}/{r}/") for r in robots}
+    subs = [rospy.Subscriber(f"{p}bite/events", Event, mission.on_event, queue_size=1000)
+            for r in robots for p in places[r]]
     recorder = None
     if args.record:
-        topics = ["/bite/team"] + [f"/{r}/bite/{t}" for r in robots
+        topics = ["/bite/team"] + [f"{p}bite/{t}" for r in robots for p in places[r]
                                    for t in ("events", "status", "counters")]
         os.makedirs(os.path.dirname(os.path.abspath(args.record)), exist_ok=True)
         recorder = subprocess.Popen(["rosbag", "record", "-q", "-O", args.record] + topics,
                                     stdout=subprocess.DEVNULL)
-    status_subs = {r: rospy.Subscriber(f"/{r}/bite/status", Status, lambda _m: None,
-                                       queue_size=1) for r in robots}
+    status_subs = {r: [rospy.Subscriber(f"{p}bite/status", Status, lambda _m: None,
+                                        queue_size=1) for p in places[r]] for r in robots}
     while not rospy.is_shutdown() and not mission.done.wait(0.2):
         mission.watch_nodes(status_subs)
     time.sleep(0.3)   # the last events and counters of the robots

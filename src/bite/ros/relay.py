@@ -23,8 +23,8 @@ STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled runni
 
 
 class KnowledgeRelay:
-    def __init__(self, outbox: Outbox) -> None:
-        self.publisher = outbox.publisher(TOPIC, TeamMessage)
+    def __init__(self, outbox: Outbox, topic: str = TOPIC) -> None:
+        self.publisher = outbox.publisher(topic, TeamMessage)
         self._lock = threading.Lock()
         self._feed = KnowledgeFeed()
 

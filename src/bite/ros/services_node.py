@@ -14,6 +14,7 @@ from std_msgs.msg import String
 from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
+from bite.ros.names import robot_name
 from bite.ros.rosout import cache_rosout_setting
 
 LINGER = 3.0
@@ -26,11 +27,11 @@ def _robot_name(argv: List[str]) -> str:
     return str(robot) or rospy.get_namespace().strip("/").split("/")[-1]
 
 
-def _serve_until_halt() -> int:
+def _serve_until_halt(robot: str) -> int:
     """Serve until the robot's BITE node says it halted (its latched bite/halted; the
     status topic would wake this node at every transition for nothing)."""
     halted = threading.Event()
-    rospy.Subscriber("bite/halted", String, lambda _msg: halted.set())
+    rospy.Subscriber(robot_name(robot, "bite/halted"), String, lambda _msg: halted.set())
     while not rospy.is_shutdown() and not halted.wait(0.5):
         pass
     if not rospy.is_shutdown():
@@ -54,10 +55,13 @@ def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callab
                 raise rospy.ServiceException(str(error)) from None
         return handle
 
-    services = {name: rospy.Service(name, srv_type, handler(fn))
+    # in the robot's namespace, or (launched in the root namespace, as the original's
+    # launch files do) at the original's /bite/<robot>/<method>
+    services = {name: rospy.Service(robot_name(robot, name), srv_type, handler(fn))
                 for name, fn in methods.items()}
-    rospy.loginfo("bite: %s serves %s", robot, sorted(services))
-    return _serve_until_halt()
+    rospy.loginfo("bite: %s serves %s", robot, sorted(s.resolved_name
+                                                        for s in services.values()))
+    return _serve_until_halt(robot)
 
 
 def serve_allocations(argv: List[str]) -> int:

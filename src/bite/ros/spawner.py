@@ -34,6 +34,7 @@ from std_msgs.msg import String
 
 from bite.messages import Entry
 from bite.ros import pmonpace
+from bite.ros.names import robot_name, robot_namespace
 from bite.ros.outbox import Outbox
 
 
@@ -56,6 +57,7 @@ class _Control:
     def __init__(self, outbox: Outbox, name: str) -> None:
         self.outbox = outbox
         self.publication = outbox.publisher(f"{name}/control", String, latch=True)
+        # (`name` is the launcher's whole name: robot_name(robot, "standby_<n>"))
         self.lines: List[str] = []
 
     def send(self, line: str) -> None:
@@ -94,19 +96,20 @@ class Spawner:
         self._running: Dict[str, _Running] = {}
         self.killed: List[Entry] = []     # stopped entries killed after the grace period
         self._terminated: Deque[str] = deque(maxlen=64)
-        self._terminate_pub = outbox.publisher("bite/terminate", String, latch=True)
+        self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
+                                               latch=True)
         pmonpace.slow_down()
         self._launch = roslaunch.scriptapi.ROSLaunch()
         self._launch.start()
         if self.prestart:
-            self._older_sub = rospy.Subscriber("bite/standby", String,
+            self._older_sub = rospy.Subscriber(robot_name(robot, "bite/standby"), String,
                                                self._on_older_launcher, queue_size=100)
             for _ in range(self.prestart):
                 self._launch_standby()
 
     def _node(self, name: str, args: str) -> roslaunch.core.Node:
         return roslaunch.core.Node(self.package, "BehaviorLauncher.py", name=name,
-                                   namespace=f"/{self.robot}/", args=args,
+                                   namespace=robot_namespace(self.robot), args=args,
                                    output=self.output,
                                    env_args=[("BITE_PARENT_PID", str(os.getpid())),
                                              ("BITE_STOP_GRACE", f"{self.grace:g}")])
@@ -114,7 +117,8 @@ class Spawner:
     def _launch_standby(self) -> None:
         self._counter += 1
         name = f"standby_{self._counter}"
-        control = _Control(self.outbox, name)      # before the launcher subscribes to it
+        # before the launcher subscribes to it, in the namespace it is launched in
+        control = _Control(self.outbox, robot_name(self.robot, name))
         process = self._launch.launch(self._node(name, f"{shlex.quote(self.robot)} "
                                                        f"--standby {name}"))
         with self._lock:

@@ -1,17 +1,24 @@
 #!/usr/bin/env python3
-"""Runs one behaviour process of bite_zones (copied from bite, BEHAVIORS filled in)."""
+"""Runs one behaviour process for BITE: BehaviorLauncher.py <robot> <behavior> <params>.
+
+Copy this file and BehaviorBase.py into your package's src/ (chmod +x this one), then list
+your behaviours in BEHAVIORS: the behaviorName used in plan.xml -> "module:Class", with the
+module found next to this file. BITE.py checks at start (with --list) that every behaviour
+of the plan is registered here. The process itself is bite's (`bite.behavior.launch`).
+"""
 import os
 import sys
 
+# Appended, not prepended: a catkin package named like a folder here stays importable.
 sys.path.append(os.path.dirname(os.path.realpath(__file__)))
 
-from BehaviorBase import launch  # noqa: E402
+from bite.behavior import launch  # noqa: E402
 
 BEHAVIORS = {
     "Mission": "zones:Mission",
     "Pick": "zones:Pick",
-    "Search": "zones:Search",
     "Guard": "zones:Guard",
+    "Search": "zones:Search",
 }
 
 if __name__ == "__main__":

@@ -1,0 +1,442 @@
+"""BehaviorBase, the class a BITE behaviour subclasses, and the process that runs it.
+
+Your package's `src/BehaviorBase.py` is a few lines that import this module, so the
+machinery (the launcher protocol, deliveries, teardown) comes with the bite package and
+an upgrade of bite never asks you to copy a file again.
+
+Lifecycle of one behaviour process (BITE starts one per stack entry ⟨node, team, params⟩):
+
+====================  ===================  =============================================
+callback              thread               when
+====================  ===================  =============================================
+``__init__``          main                 first; ROS and the knowledge base are ready
+                                           once ``BehaviorBase.__init__`` returns, so
+                                           ``update``, ``getKnowledge`` and
+                                           ``rospy.sleep`` work here (as in the original)
+``onReceive(k, v)``   delivery thread      once per fact version this robot took in
+                                           after the entry started (teammates' updates
+                                           and this robot's own, repeats of a value
+                                           included); never twice for one version, never
+                                           two at a time; may run while ``run`` runs
+``run()``             main                 once, after the versions made so far were
+                                           delivered; return when done (the process then
+                                           only listens, until it is stopped)
+``onTerminate()``     terminate thread     once, when BITE stops the entry (or the
+                                           robot's BITE node is gone): stop actuators here
+====================  ===================  =============================================
+
+Framework methods, callable from any callback: ``getKnowledge(key)`` (a string; ``'False'``
+for an unknown key; ``'Team'`` is the entry's sub-team, comma-separated, as the original
+gave it), ``update(key, value)``, ``broadcast(to, key, value)`` (an update that the listed
+robots receive too, whether or not their behaviours depend on the key),
+``sleep(seconds)`` (plan seconds, divided by the global parameter ``/bite/time_scale``;
+returns False at once when the entry is stopped; ``rospy.sleep`` works too, but a stop
+then ends the process up to a second later), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
+``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
+``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later,
+at most a quarter of BITE's stop grace period); one still busy after BITE's grace period
+is killed, so long loops should check ``isStopped()``.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import queue
+import select
+import signal
+import sys
+import threading
+import time
+import traceback
+from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
+
+import rospy
+from std_msgs.msg import String
+
+from bite.msg import Delivery
+from bite.srv import Attach, Broadcast, GetKnowledge, Update
+
+EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
+TEAM_KEY = "Team"
+_CURRENT: List["_Process"] = []   # the process a behaviour being constructed belongs to
+TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
+
+
+def _teardown_delay() -> float:
+    """TEARDOWN_DELAY, but at most a quarter of the stop grace period BITE.py gives this
+    process (it names it in BITE_STOP_GRACE): the delay must never make a stop count as
+    ignored."""
+    try:
+        grace = float(os.environ.get("BITE_STOP_GRACE", "") or "inf")
+    except ValueError:
+        grace = float("inf")
+    return max(0.0, min(TEARDOWN_DELAY, grace / 4))
+
+
+class BehaviorBase:
+    """Subclass me; override run(), onReceive() and/or onTerminate()."""
+
+    def __init__(self, robotName: str, behaviorName: str,
+                 params: Union[Sequence[str], str] = ()) -> None:
+        self.robotName = robotName
+        self.behaviorName = behaviorName
+        if isinstance(params, str):
+            params = [p.strip() for p in params.split(",") if p.strip()]
+        self.params: List[str] = list(params)
+        self.team: List[str] = [robotName]
+        self.node = ""
+        self.entry = ""
+        self._stopped = threading.Event()
+        self._time_scale = 1.0
+        self._get: Optional[rospy.ServiceProxy] = None
+        self._update: Optional[rospy.ServiceProxy] = None
+        self._broadcast: Optional[rospy.ServiceProxy] = None
+        if _CURRENT:       # made by its launcher: connected, and assigned its entry
+            _CURRENT[-1].adopt(self)
+
+    # ------------------------------------------------------ user callbacks
+    def run(self) -> None:
+        """The behaviour's main work (main thread). The default does nothing."""
+
+    def onReceive(self, key: str, value: str) -> None:
+        """A fact version arrived (delivery thread). The default ignores it."""
+
+    def onTerminate(self) -> None:
+        """The entry was stopped (terminate thread): stop what the behaviour drives."""
+
+    # --------------------------------------------------- framework methods
+    def getKnowledge(self, key: str) -> str:
+        """The robot's current belief about `key`, as a string ('False' when unknown);
+        `Team` is this entry's sub-team, comma-separated (the original's key)."""
+        if key == TEAM_KEY:
+            return ",".join(self.team)
+        assert self._get is not None, "getKnowledge needs the process BITE started"
+        return str(self._get(key).value)
+
+    def update(self, key: str, value: object) -> None:
+        """Tell the robot's knowledge base key := value (a new version, even if equal)."""
+        assert self._update is not None, "update needs the process BITE started"
+        self._update(str(key), str(value))
+
+    def broadcast(self, to: Sequence[str], key: str, value: object) -> None:
+        """The original's INFORM to listed robots: an update (as `update`) that the
+        robots in `to` receive as well, even where no behaviour depends on the key;
+        the teammates that do depend on it receive it anyway."""
+        if self._broadcast is None:
+            self._broadcast = rospy.ServiceProxy("knowledge/broadcast", Broadcast,
+                                                 persistent=True)
+        self._broadcast(str(key), str(value), [str(r) for r in to])
+
+    def sleep(self, seconds: float) -> bool:
+        """Wait `seconds` plan seconds; False (at once) if the entry is stopped."""
+        return not self._stopped.wait(max(0.0, seconds) / self._time_scale)
+
+    def isStopped(self) -> bool:
+        return self._stopped.is_set()
+
+    def log(self, text: str) -> None:
+        rospy.loginfo("[%s %s] %s", self.robotName, self.behaviorName, text)
+
+
+
+class _Process:
+    """Everything of one behaviour process that does not depend on its assignment, so a
+    pre-started launcher can have it ready before it knows what it will run."""
+
+    def __init__(self, standby: bool = False) -> None:
+        self.behavior: Optional[BehaviorBase] = None
+        self.assignment: Tuple[str, List[str], str] = ("", [], "")
+        self.time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
+        rospy.wait_for_service("knowledge/update", timeout=30.0)
+        self.get = rospy.ServiceProxy("knowledge/get", GetKnowledge, persistent=True)
+        self.update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
+        rospy.wait_for_service("knowledge/attach", timeout=30.0)
+        self.attach = rospy.ServiceProxy("knowledge/attach", Attach, persistent=True)
+        if standby:
+            self._connect()
+        self.deliveries = _Deliveries(self)
+        self.terminator = _Terminator(self)
+        rospy.Subscriber("knowledge/deliveries", Delivery, self.deliveries.live,
+                         queue_size=10000, tcp_nodelay=True)
+        if not standby:
+            # (a pre-started launcher hears its stop on its own control topic: _standby)
+            rospy.Subscriber("bite/terminate", String, self.terminator.on_message,
+                             queue_size=10)
+        _PARENT_GONE.append(lambda: self.terminator.terminate("the BITE node is gone"))
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_a: threading.Thread(
+                target=self.terminator.terminate, args=("signal",), daemon=True).start())
+
+    def _connect(self) -> None:
+        """Open the three knowledge-base connections now, with calls that change
+        nothing: a persistent proxy otherwise connects at its first call, which asks the
+        master and makes the knowledge base accept a connection, at the very moment the
+        entry starts and the whole team is busy with the transition."""
+        self.attach("")         # the backlog of no entry: empty
+        self.get("")            # the value of no key
+        try:
+            self.update("", "")  # refused (an empty key), after the connection is open
+        except rospy.ServiceException:
+            pass
+
+    def assign(self, entry: str, team: Sequence[str], node: str) -> None:
+        """The entry this process runs, known before its behaviour is constructed."""
+        self.assignment = (entry, list(team), node)
+        _CURRENT.append(self)
+
+    def adopt(self, behavior: BehaviorBase) -> None:
+        """`behavior` is being constructed in this process: give it its entry and the
+        knowledge base's connections, so its own __init__ may use them."""
+        entry, team, node = self.assignment
+        behavior.entry, behavior.node = entry, node
+        behavior.team = list(team) or [behavior.robotName]
+        behavior._time_scale = self.time_scale
+        behavior._get, behavior._update = self.get, self.update
+        self.behavior = behavior
+
+    def run(self, behavior: BehaviorBase) -> int:
+        if self.behavior is not behavior:
+            self.adopt(behavior)
+        self.terminator.check_pending()
+        self.deliveries.start(self.attach(behavior.entry).facts)
+        try:
+            if not behavior.isStopped():
+                behavior.run()
+        except Exception:  # noqa: BLE001 - a crash is reported by exit code
+            if not behavior.isStopped():
+                _crash(behavior, "run")
+        self.terminator.run_returned.set()
+        self.terminator.done.wait()
+        # The entry is over; the process's teardown (unregistering every topic from the
+        # master, the interpreter's exit) waits a moment, for the team is deciding what
+        # comes next right now and that work would take CPU from it (a third of the
+        # 8-robot decision time in bench/). A lower priority is no answer: starved under
+        # load, the teardown overran BITE's grace period and the stop counted as ignored.
+        time.sleep(_teardown_delay())
+        rospy.signal_shutdown("stopped by BITE")
+        return 0
+
+
+def _crash(behavior: BehaviorBase, where: str) -> None:
+    rospy.logerr("[%s %s] crashed in %s():\n%s", behavior.robotName, behavior.behaviorName,
+                 where, traceback.format_exc())
+    sys.stdout.flush()
+    sys.stderr.flush()
+    rospy.signal_shutdown("behaviour crashed")
+    os._exit(1)
+
+
+class _Deliveries:
+    """Feeds onReceive in order, each fact version once: backlog first, then live ones."""
+
+    def __init__(self, process: _Process) -> None:
+        self.process = process
+        self.queue: "queue.Queue[Optional[Tuple[str, str, str, int]]]" = queue.Queue()
+        self.early: List[Tuple[str, str, str, int]] = []
+        self.attached = False
+        self.lock = threading.Lock()
+        self.seen: Set[Tuple[str, int]] = set()
+
+    def live(self, msg: Delivery) -> None:
+        behavior = self.process.behavior
+        if behavior is None or behavior.entry not in msg.entries:
+            return
+        item = (msg.fact.key, msg.fact.value, msg.fact.origin, int(msg.fact.clock))
+        with self.lock:
+            if not self.attached:
+                self.early.append(item)
+                return
+        self.queue.put(item)
+
+    def start(self, backlog: Sequence[object]) -> None:
+        with self.lock:
+            for fact in backlog:
+                self.queue.put((fact.key, fact.value, fact.origin, int(fact.clock)))
+            for item in self.early:
+                self.queue.put(item)
+            self.early.clear()
+            self.attached = True
+        threading.Thread(target=self._loop, daemon=True).start()
+
+    def _loop(self) -> None:
+        behavior = self.process.behavior
+        assert behavior is not None
+        while not behavior.isStopped():
+            item = self.queue.get()           # the terminator puts None to wake us
+            if item is None or behavior.isStopped():
+                continue
+            key, value, origin, clock = item
+            if (origin, clock) in self.seen:
+                continue
+            self.seen.add((origin, clock))
+            try:
+                behavior.onReceive(key, value)
+            except Exception:  # noqa: BLE001 - a crash is reported by exit code
+                if not behavior.isStopped():
+                    _crash(behavior, "onReceive")
+
+
+class _Terminator:
+    """Ends the process once: on the terminate message, a signal, or the BITE node gone."""
+
+    def __init__(self, process: _Process) -> None:
+        self.process = process
+        self.run_returned = threading.Event()
+        self.done = threading.Event()
+        self.lock = threading.Lock()
+        self.stopped_entries: Set[str] = set()
+        self.unassigned_stop = False
+
+    def on_message(self, msg: String) -> None:
+        with self.lock:
+            self.stopped_entries = set(msg.data.split())
+        behavior = self.process.behavior
+        if behavior is not None and behavior.entry in self.stopped_entries:
+            self.terminate("stopped by BITE")
+
+    def check_pending(self) -> None:
+        """A stop that came while the process was being assigned still counts."""
+        behavior = self.process.behavior
+        if self.unassigned_stop or (behavior is not None and
+                                    behavior.entry in self.stopped_entries):
+            self.terminate("stopped by BITE")
+
+    def terminate(self, why: str) -> None:
+        behavior = self.process.behavior
+        if behavior is None:
+            # not assigned yet (a pre-started launcher): nothing to stop but ourselves
+            self.unassigned_stop = True
+            if why != "stopped by BITE":
+                rospy.signal_shutdown(why)
+                os._exit(0)
+            return
+        with self.lock:
+            if behavior._stopped.is_set():
+                return
+            behavior._stopped.set()
+        self.process.deliveries.queue.put(None)
+        try:
+            behavior.onTerminate()
+        except Exception:  # noqa: BLE001 - still end the process
+            rospy.logerr("[%s %s] onTerminate() failed:\n%s", behavior.robotName,
+                         behavior.behaviorName, traceback.format_exc())
+        self.done.set()
+        if not self.run_returned.wait(EXIT_GRACE):
+            rospy.signal_shutdown(why)
+            sys.stdout.flush()
+            os._exit(0)
+
+
+_PARENT_GONE: List = []   # what to do when the BITE node that started us is gone
+
+
+def _watch_parent() -> None:
+    """A behaviour never outlives its robot's BITE node, even one killed with SIGKILL:
+    when the parent process changes, terminate (or, before that is possible, just end)."""
+    # The spawner names itself: a parent that died before we got here is noticed too.
+    parent = int(os.environ.get("BITE_PARENT_PID", "0") or 0) or os.getppid()
+    try:
+        handle = os.pidfd_open(parent)      # readable once the parent has ended
+        if os.getppid() == parent:
+            select.select([handle], [], [])
+    except ProcessLookupError:
+        pass                                # already gone
+    except (AttributeError, OSError):       # no pidfd here (old kernel): look 4 times a second
+        while os.getppid() == parent:
+            time.sleep(0.25)
+    if _PARENT_GONE:
+        _PARENT_GONE[-1]()
+    os._exit(0)
+
+
+def _load(registry: Dict[str, str], name: str) -> type:
+    module_name, _, class_name = registry[name].partition(":")
+    return getattr(importlib.import_module(module_name), class_name)
+
+
+def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
+    """A pre-started launcher: connect everything, then subscribe to our own
+    `<name>/control` topic, which BITE.py takes as our readiness. It brings the
+    assignment, later the stop (one line each, the latched message holding them all)."""
+    for behavior_name in registry:
+        _load(registry, behavior_name)          # import every behaviour's module now
+    rospy.init_node("behavior", disable_signals=True)
+    process = _Process(standby=True)
+    assigned: Dict[str, List[str]] = {}
+    ready = threading.Event()
+
+    def on_control(msg: String) -> None:
+        for line in msg.data.splitlines():
+            fields = line.split("\t")
+            if fields[0] == "assign" and len(fields) == 6 and not ready.is_set():
+                assigned["fields"] = fields
+                ready.set()
+            elif fields[0] == "terminate":
+                process.terminator.terminate("stopped by BITE")
+    rospy.Subscriber(f"{name}/control", String, on_control, queue_size=10)   # ready
+    while not ready.wait(0.5):
+        if rospy.is_shutdown() or process.terminator.unassigned_stop:
+            return 0
+    _name, entry, behavior_name, params, team, node = assigned["fields"]
+    if behavior_name not in registry:
+        print(f"BehaviorLauncher.py: behaviour '{behavior_name}' is not registered",
+              file=sys.stderr)
+        return 2
+    process.assign(entry, [t for t in team.split(",") if t], node)
+    return process.run(_construct(registry, behavior_name, robot, params))
+
+
+def _construct(registry: Dict[str, str], name: str, robot: str, params: str
+               ) -> BehaviorBase:
+    """The behaviour object; a crash in the user's __init__ is reported like one in
+    run() (traceback in the log, exit code 1), so BITE restarts it per its policy."""
+    cls = _load(registry, name)
+    try:
+        return cls(robot, name, params)
+    except Exception:  # noqa: BLE001 - a crash is reported by exit code
+        rospy.logerr("[%s %s] crashed in __init__():\n%s", robot, name,
+                     traceback.format_exc())
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(1)
+
+
+def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
+    """BehaviorLauncher.py's work: pick the class from `registry` and run it.
+
+    `registry` maps behaviorName (as in plan.xml) to "module:Class"; modules are imported
+    from the launcher's folder only when their behaviour is run, and nothing is eval'ed.
+    """
+    parser = argparse.ArgumentParser(prog="BehaviorLauncher.py",
+                                     description="Run one BITE behaviour process.")
+    parser.add_argument("robot", nargs="?")
+    parser.add_argument("behavior", nargs="?")
+    parser.add_argument("params", nargs="?", default="")
+    parser.add_argument("--entry", default="")
+    parser.add_argument("--team", default="")
+    parser.add_argument("--node", default="")
+    parser.add_argument("--standby", metavar="NAME",
+                        help="start ready and wait for an assignment on NAME/control")
+    parser.add_argument("--list", action="store_true", help="print registered behaviours")
+    args = parser.parse_args(rospy.myargv(list(argv))[1:])
+    if args.list:
+        print("\n".join(sorted(registry)))
+        return 0
+    if args.robot and args.standby:
+        threading.Thread(target=_watch_parent, daemon=True).start()
+        return _standby(registry, args.robot, args.standby)
+    if not args.robot or not args.behavior:
+        parser.print_usage(sys.stderr)
+        return 2
+    if args.behavior not in registry:
+        print(f"BehaviorLauncher.py: behaviour '{args.behavior}' is not registered; known: "
+              f"{sorted(registry)}. Add it to BEHAVIORS in BehaviorLauncher.py.",
+              file=sys.stderr)
+        return 2
+    threading.Thread(target=_watch_parent, daemon=True).start()
+    _load(registry, args.behavior)
+    rospy.init_node("behavior", disable_signals=True)
+    process = _Process()
+    process.assign(args.entry, [t for t in args.team.split(",") if t], args.node)
+    return process.run(_construct(registry, args.behavior, args.robot, args.params))

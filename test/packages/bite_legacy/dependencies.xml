@@ -1,0 +1,3 @@
+<data>
+  <behavior name="Count"><dependency>Hello</dependency></behavior>
+</data>
