@@ -18,6 +18,11 @@ How teammates stay in agreement:
 - a member that already decided answers a late READY with a COMMIT holding its basis, which
   the late member adopts: retransmission plus COMMIT make loss delay a decision, never block
   it, and a robot silent past the failure timeout is no longer waited for.
+- params never enter an identity: ALLOCATE and VOTE answer for each robot alone, and only
+  the node and team are the sub-team's. Heartbeats carry each robot's recent answers
+  (bite.answers); answers to the same question that contradict each other are named
+  (DISAGREEMENT), each robot keeps its own, and the entry goes on without the robot that
+  did not join it, so a method's bug is never taken for a failure.
 
 How the team stays live when robots disagree about who failed: a robot declared failed is
 never heard again by the one that declared it (its messages are dropped), and teammates

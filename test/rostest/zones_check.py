@@ -55,16 +55,20 @@ class ZonesCheck(unittest.TestCase):
         if not ARGS.inconsistent:
             self.assertEqual(reports, [])
             return
-        decided = {e.robot: e.stamp for e in run.events if e.kind == "DECISION" and
-                   e.node in ("pick", "guard")}
+        decided = {}          # when each robot took its answer at the root's allocation
+        for event in run.events:
+            if event.kind == "DECISION" and event.node in ("pick", "guard"):
+                decided.setdefault(event.robot, event.stamp)
         guard = "robot w5: guard [w5]"
         for robot in PICKERS:
             mine = f"robot {robot}: pick [{','.join(TEAM)}]"
             [named] = [e for e in reports if e.robot == robot]
             self.assertIn(f"{mine}; {guard}", named.detail)
+            self.assertLessEqual(0, named.stamp - decided[robot])
             self.assertLessEqual(named.stamp - decided[robot], FAILURE_TIMEOUT)
             [seen] = [e for e in reports if e.robot == "w5" and mine in e.detail]
             self.assertIn(f"{guard}; {mine}", seen.detail)
+            self.assertLessEqual(0, seen.stamp - decided["w5"])
             self.assertLessEqual(seen.stamp - decided["w5"], FAILURE_TIMEOUT)
         self.assertEqual(len(reports), 2 * len(PICKERS), "each disagreement named once")
 

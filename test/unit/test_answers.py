@@ -157,3 +157,31 @@ def test_a_heartbeat_carries_the_answers_behind_its_stack():
     assert answer.split("@")[2:] == ["pick", "w1+w2+w3+w4", "w1+w2+w3+w4+w5"]
     assert "zone" not in answer, "params are each robot's own: never in an identity"
     assert of(w1.on_tick(0.3), StartEntry) == []
+
+
+def test_malformed_answers_are_refused_by_the_channel_and_ignored_by_the_engine():
+    from bite.validate import refusal
+    w2, call = at_root_decision("w2")
+    w2.on_allocate_answer(call.request, "pick", ROBOTS[:4], "zone-1", 0.02)
+    good = heartbeat_of(w2, 0.3)
+    assert good.answers and refusal(good, ROBOTS) is None
+    for answers in [("no-separators",), ("expand:x@id@node@@w1",), ("@@@@",),
+                    ("expand:x@id@@w1@w1",)]:
+        bad = TeamMsg(sender="w2", kind=HEARTBEAT, nodes=good.nodes, answers=answers)
+        assert refusal(bad, ROBOTS) == "bad_fields"
+        engine, _call = at_root_decision("w1")
+        assert not [e for e in of(engine.on_message(bad, 0.3), EngineEvent)
+                    if e.kind == "DISAGREEMENT"]
+    ready_with_answers = TeamMsg(sender="w2", kind=READY, barrier="expand:abc",
+                                 team=ROBOTS, answers=good.answers)
+    assert refusal(ready_with_answers, ROBOTS) == "bad_fields"
+
+
+def test_the_reference_interpreter_is_written_apart_from_the_engine():
+    import ast
+    import bite.reference
+    tree = ast.parse(open(bite.reference.__file__, encoding="utf-8").read())
+    imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    imported |= {alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                 for alias in node.names}
+    assert not {m for m in imported if m and m.startswith("bite.")} - {"bite.missions"}

@@ -51,6 +51,7 @@ def replay(path: str, speed: float, rate: float) -> int:
 def live(robots: List[str], rate: float, duration: float) -> int:
     import rospy
     from bite.msg import Event, Status, TeamMessage
+    from bite.ros.names import ORIGINAL_ROOT
     rospy.init_node("bite_monitor", anonymous=True)
     view = TeamView(start=time.time())
     lock = threading.Lock()
@@ -77,14 +78,17 @@ def live(robots: List[str], rate: float, duration: float) -> int:
     subs = [rospy.Subscriber(str(rospy.get_param("/bite/team_topic", "/bite/team")),
                              TeamMessage, on_team, queue_size=1000)]
 
-    def watch(robot: str) -> None:
-        if robot not in watched:
-            watched.add(robot)
-            subs.append(rospy.Subscriber(f"/{robot}/bite/status", Status, on_status))
-            subs.append(rospy.Subscriber(f"/{robot}/bite/events", Event, on_event))
+    def watch(namespace: str) -> None:
+        """Follow the robot whose topics are under `namespace` (`/robot1`)."""
+        if namespace not in watched:
+            watched.add(namespace)
+            subs.append(rospy.Subscriber(f"{namespace}/bite/status", Status, on_status))
+            subs.append(rospy.Subscriber(f"{namespace}/bite/events", Event, on_event))
 
     for robot in robots:
-        watch(robot)
+        # in its namespace, or in the root namespace under /bite/<robot> (bite.ros.names)
+        watch(f"/{robot}")
+        watch(f"{ORIGINAL_ROOT}/{robot}")
     end = time.time() + duration if duration else float("inf")
     next_scan = 0.0
     while not rospy.is_shutdown() and time.time() < end:
@@ -92,7 +96,7 @@ def live(robots: List[str], rate: float, duration: float) -> int:
             next_scan = time.time() + 2.0
             for topic, _type in rospy.get_published_topics():
                 if topic.endswith("/bite/status"):
-                    watch(topic[1:].split("/bite/status")[0])
+                    watch(topic[:-len("/bite/status")])
         with lock:
             draw(view, time.time())
         time.sleep(1.0 / rate)
