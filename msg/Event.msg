@@ -1,5 +1,5 @@
 # One stack event of one robot, published on <robot>/bite/events.
-# kind: START, STOP, DECISION, FAILURE, DISAGREEMENT, HALT.
+# kind: START, STOP, DECISION, FAILURE, DISAGREEMENT, HALT, MASTER_LOST, MASTER_BACK.
 time stamp
 string robot
 string kind

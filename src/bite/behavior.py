@@ -402,6 +402,14 @@ def _construct(registry: Dict[str, str], name: str, robot: str, params: str
         os._exit(1)
 
 
+def _quiet_interrupts() -> None:
+    """Until _Process installs its own handlers, SIGINT or SIGTERM end the process at
+    once and quietly: rospy waits in init_node until the master registers it, forever if
+    the master is gone, and the run's end must not leave a traceback in every log."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_a: os._exit(0))
+
+
 def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     """BehaviorLauncher.py's work: pick the class from `registry` and run it.
 
@@ -423,6 +431,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     if args.list:
         print("\n".join(sorted(registry)))
         return 0
+    _quiet_interrupts()
     if args.robot and args.standby:
         threading.Thread(target=_watch_parent, daemon=True).start()
         return _standby(registry, args.robot, args.standby)

@@ -307,6 +307,14 @@ class Engine:
                         f"after {tries} restarts")
         return self._flush()
 
+    def on_abandon(self, reason: str, now: float) -> List[object]:
+        """The shell cannot go on (the ROS master is gone for good): halt, not ok,
+        stopping every running entry."""
+        self._advance(now)
+        if self.phase != HALTED:
+            self._halt(Halt(False, reason))
+        return self._flush()
+
     def on_tick(self, now: float) -> List[object]:
         """Time passed: heartbeats, retransmissions, failure detection."""
         self._advance(now)

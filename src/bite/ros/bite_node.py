@@ -29,6 +29,7 @@ from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
 from bite.ros.outbox import Outbox
+from bite.ros.master_watch import MasterWatch
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
@@ -128,6 +129,9 @@ class BiteNode:
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout)
+        self.master = MasterWatch(rospy.get_name(), self.queue.put)
+        self._master_lost_at: Optional[float] = None
+        self._held_starts: List[StartEntry] = []   # behaviour starts while it is lost
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
         self._last_status: Optional[tuple] = None
@@ -165,6 +169,10 @@ class BiteNode:
                         entry.params, entry.ident,
                         f"behaviour ignored the stop message for {self.settings.grace:g} s; "
                         "its process was killed"))
+            if self._master_lost_at is not None and self.halt is None and \
+                    now - self._master_lost_at > self.settings.master_timeout:
+                self._held_starts.clear()
+                self._execute(self.engine.on_abandon("ROS master lost", now))
             if now >= deadline:
                 self._execute(self.engine.on_tick(now))
             if now >= self._next_counters:
@@ -227,6 +235,35 @@ class BiteNode:
             self._execute(self.engine.on_vote_answer(request, node, params, now))
         elif kind == "method_error":
             self._execute(self.engine.on_method_error(item[1], item[2], now))
+        elif kind == "master":
+            self._on_master(item[1], item[2])
+
+    def _on_master(self, up: bool, when: float) -> None:
+        """The master went away or came back (bite.ros.master_watch)."""
+        uri = self.master.uri
+        if not up:
+            self._master_lost_at = when
+            self._publish_event(EngineEvent(
+                "MASTER_LOST", team=(self.settings.robot,),
+                detail=f"the ROS master at {uri} does not answer; what is connected goes "
+                       f"on, behaviour starts wait; the robot halts if it is not back "
+                       f"within {self.settings.master_timeout:g} s"))
+            return
+        if not self.master.knows_us():
+            # A new master: nothing registered before is known to it, and rospy does not
+            # register again, so no behaviour could start. Still lost, for this robot.
+            self._publish_event(EngineEvent(
+                "MASTER_BACK", team=(self.settings.robot,),
+                detail=f"a new ROS master answers at {uri}, but it does not know this "
+                       "robot's nodes (registering again is not supported yet): the robot "
+                       "halts when the master timeout ends"))
+            return
+        self._master_lost_at = None
+        self._publish_event(EngineEvent("MASTER_BACK", team=(self.settings.robot,),
+                                        detail=f"the ROS master at {uri} answers again"))
+        held, self._held_starts = self._held_starts, []
+        for action in held:
+            self._start(action)
 
     def _execute(self, actions: Sequence[object]) -> None:
         actions = sorted(actions, key=urgency)
@@ -236,6 +273,8 @@ class BiteNode:
             elif isinstance(action, StartEntry):
                 self._start(action)
             elif isinstance(action, StopEntry):
+                self._held_starts = [s for s in self._held_starts
+                                     if s.entry.ident != action.entry.ident]
                 self.spawner.stop(action.entry)
             elif isinstance(action, (CallAllocate, CallVote)):
                 self.methods.call(action)
@@ -251,6 +290,10 @@ class BiteNode:
         self._publish_status()
 
     def _start(self, action: StartEntry) -> None:
+        if self._master_lost_at is not None:
+            # a new process could not register: it would hang, and count as a crash
+            self._held_starts.append(action)
+            return
         # the knowledge base first hears of the entry, then its behaviour attaches to it
         self._publish_status()
         try:
@@ -266,13 +309,15 @@ class BiteNode:
         text = f"[{self.settings.robot}] {event.kind} {event.node}"
         if event.kind in ("START", "STOP", "DECISION") and event.node:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
-        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "HALT", "STOP"):
+        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "HALT", "STOP",
+                                           "MASTER_LOST", "MASTER_BACK"):
             text += f" ({event.detail})"
         # A rospy log line costs about 0.4 ms of CPU (console, log file, /rosout, and the
         # rosout node's share): written by the sending thread, after what was sent before
         # it, not by the engine's thread. A DECISION line only at debug level: the START
         # line of the same entry follows it with the same node, team and params.
         log = {"FAILURE": rospy.logwarn, "DISAGREEMENT": rospy.logwarn,
+               "MASTER_LOST": rospy.logwarn,
                "DECISION": rospy.logdebug}.get(event.kind, rospy.loginfo)
         self.outbox.call(functools.partial(log, text))
 

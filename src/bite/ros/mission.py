@@ -78,7 +78,7 @@ class Mission:
             if "no follower" in msg.detail or "no child" in msg.detail:
                 what = msg.detail.split(": ", 1)[-1]
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
-        elif msg.kind in ("FAILURE", "DISAGREEMENT", "HALT"):
+        elif msg.kind in ("FAILURE", "DISAGREEMENT", "HALT", "MASTER_LOST", "MASTER_BACK"):
             print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
 
 

@@ -43,6 +43,7 @@ class RobotSettings:
     prestart: int
     plan_file: str
     dependencies_file: str
+    master_timeout: float = 30.0
 
     def policy(self) -> FusePolicy:
         """A fresh FUSE policy as set (checked by read_settings): the main node's engine
@@ -123,7 +124,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         behavior_output=str(param("behavior_output", "log")),
         prestart=int(param("prestart", 0)),
         plan_file=str(param("plan_file", "")),
-        dependencies_file=str(param("dependencies_file", "")))
+        dependencies_file=str(param("dependencies_file", "")),
+        master_timeout=float(param("master_timeout", 30.0)))
 
 
 def plan_paths(settings: RobotSettings) -> Tuple[str, Optional[str]]:

@@ -1,0 +1,71 @@
+"""Is the ROS master there? A robot's main node asks once a second and says when not.
+
+In ROS 1 the master is the one piece every robot shares: connections already made
+between nodes work without it, new ones (a behaviour process that starts, a service
+looked up for the first time) cannot be made. The watch posts ("master", up, when) to the
+node's queue at every change, so the node can say so (MASTER_LOST, MASTER_BACK), hold
+the behaviour starts that would hang, and halt the robot if the master stays away.
+The question has a timeout of its own: a master whose machine vanished must not hang it.
+"""
+from __future__ import annotations
+
+import threading
+import time
+import xmlrpc.client
+from typing import Callable, Tuple
+
+import rosgraph
+
+PERIOD = 1.0       # seconds between two questions, no more often
+TIMEOUT = 2.0      # how long one question may take
+LOST_AFTER = 3     # questions in a row unanswered: a master busy with 32 robots is not lost
+
+
+class _Transport(xmlrpc.client.Transport):
+    def make_connection(self, host):  # type: ignore[no-untyped-def]
+        connection = super().make_connection(host)
+        connection.timeout = TIMEOUT
+        return connection
+
+
+class MasterWatch:
+    def __init__(self, caller_id: str, post: Callable[[Tuple], None]) -> None:
+        self.uri = rosgraph.get_master_uri()
+        self.up = True
+        self._caller_id = caller_id
+        self._post = post
+        self._stop = threading.Event()
+        threading.Thread(target=self._loop, name="master-watch", daemon=True).start()
+
+    def _proxy(self) -> xmlrpc.client.ServerProxy:
+        return xmlrpc.client.ServerProxy(self.uri, transport=_Transport())
+
+    def answers(self) -> bool:
+        """One question to the master (getPid), answered in time."""
+        try:
+            code, _message, _pid = self._proxy().getPid(self._caller_id)
+            return code == 1
+        except (OSError, xmlrpc.client.Error, ValueError):
+            return False
+
+    def knows_us(self) -> bool:
+        """Whether the master that answers is the one this node registered with: a
+        master restarted on the same URI knows nothing of what was registered before."""
+        try:
+            code, _message, _uri = self._proxy().lookupNode(self._caller_id,
+                                                            self._caller_id)
+            return code == 1
+        except (OSError, xmlrpc.client.Error, ValueError):
+            return False
+
+    def _loop(self) -> None:
+        unanswered = 0
+        while not self._stop.wait(PERIOD):
+            unanswered = 0 if self.answers() else unanswered + 1
+            up = unanswered < LOST_AFTER if self.up else unanswered == 0
+            if up != self.up:
+                self.up = up
+                self._post(("master", up, time.time()))
+
+    def stop(self) -> None:
+        self._stop.set()
