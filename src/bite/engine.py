@@ -41,6 +41,7 @@ instead of waiting for each other forever.
 from __future__ import annotations
 
 import hashlib
+import itertools
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
@@ -675,10 +676,10 @@ class Engine:
     def _recent_answers(self) -> Tuple[str, ...]:
         """The answers behind the entries on the stack and the last few decisions, so a
         teammate that decided at the same barrier can compare within a heartbeat."""
-        origins = {e.origin for e in self.stack if e.origin}
-        recent = list(self._answers)[-RECENT_ANSWERS:]
-        return tuple(a.format() for b, a in self._answers.items()
-                     if b in origins or b in recent)
+        barriers = [e.origin for e in self.stack if e.origin in self._answers]
+        barriers += [b for b in itertools.islice(reversed(self._answers), RECENT_ANSWERS)
+                     if b not in barriers]
+        return tuple(self._answers[b].format() for b in barriers)
 
     def _detect_failures(self) -> None:
         timeout = self.config.failure_timeout

@@ -47,22 +47,23 @@ def plan_behaviors(plan_path: str) -> List[Tuple[str, int]]:
     return names
 
 
-def _classes(path: str) -> List[str]:
+def _text(path: str) -> Optional[str]:
+    """A file's text (undecodable bytes replaced), or None when it cannot be read."""
     try:
         with open(path, encoding="utf-8", errors="replace") as handle:
-            text = handle.read()
+            return handle.read()
     except OSError:
-        return []
+        return None
+
+
+def _classes(path: str) -> List[str]:
+    text = _text(path) or ""
     return re.findall(r"^class\s+(\w+)\s*[(:]", text, flags=re.MULTILINE)
 
 
 def _imported_modules(launcher: str) -> List[str]:
     """The modules an old launcher imports (`from m import ...`, `import m`)."""
-    try:
-        with open(launcher, encoding="utf-8", errors="replace") as handle:
-            text = handle.read()
-    except OSError:
-        return []
+    text = _text(launcher) or ""
     found = re.findall(r"^\s*from\s+([\w.]+)\s+import", text, flags=re.MULTILINE)
     found += re.findall(r"^\s*import\s+([\w.]+)", text, flags=re.MULTILINE)
     return [m for m in dict.fromkeys(found) if m != "BehaviorBase"]
@@ -148,8 +149,7 @@ def findings_in(package: str) -> List[Problem]:
                     os.path.basename(folder) == "src":
                 continue
             path = os.path.join(folder, name)
-            with open(path, encoding="utf-8", errors="replace") as handle:
-                text = handle.read()
+            text = _text(path) or ""
             rel = os.path.relpath(path, package)
             old = _python2(rel, text)
             if old is not None:
@@ -183,14 +183,12 @@ def port(package: str, check: bool) -> int:
               "fix it, then run bite_port again", file=sys.stderr)
         return 2
     table, findings = registry(package, behaviors)
-    wanted = {"BehaviorBase.py": open(os.path.join(SRC, "BehaviorBase.py"),
-                                      encoding="utf-8").read(),
+    wanted = {"BehaviorBase.py": _text(os.path.join(SRC, "BehaviorBase.py")) or "",
               "BehaviorLauncher.py": launcher_text(table)}
     changes = []
     for name, text in wanted.items():
         path = os.path.join(package, "src", name)
-        current = open(path, encoding="utf-8", errors="replace").read() \
-            if os.path.exists(path) else None
+        current = _text(path)
         if current == text:
             continue
         changes.append(f"src/{name}")
