@@ -16,4 +16,7 @@ uint64[] seqs           # FACT: per-recipient channel sequence; NACK/DIGEST: seq
 string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
 string[] answers        # HEARTBEAT: the sender's answers at its recent decisions, one
                         # 'barrier@entry@node@member+member' each (bite.answers)
+string[] heard          # HEARTBEAT: the teammates the sender heard within the failure
+                        # timeout, itself first (empty: it hears the whole team)
+uint64 incarnation      # which start of the sender's node this is (grows at every start)
 uint8[] tag             # HMAC-SHA256 over the rest, when a team key is set

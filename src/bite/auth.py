@@ -45,7 +45,7 @@ def canonical(msg: TeamMsg) -> bytes:
     body = [msg.sender, msg.kind, msg.counter, msg.barrier, list(msg.team),
             list(msg.nodes), [[f.key, f.value, f.origin, f.clock] for f in msg.facts],
             list(msg.recipients), list(msg.seqs), list(msg.stack), list(msg.answers),
-            round(msg.stamp, 6)]
+            list(msg.heard), msg.incarnation, round(msg.stamp, 6)]
     return json.dumps(body, separators=(",", ":"), ensure_ascii=True).encode("ascii")
 
 

@@ -24,19 +24,21 @@ How teammates stay in agreement:
   (DISAGREEMENT), each robot keeps its own, and the entry goes on without the robot that
   did not join it, so a method's bug is never taken for a failure.
 
-How the team stays live when robots disagree about who failed: a robot declared failed is
-never heard again by the one that declared it (its messages are dropped), and teammates
-that still count it may wait at barriers for READYs that will never come.
+How the team stays live when robots disagree about who failed, and heals:
+- a robot silent for the failure timeout is declared failed; barriers stop waiting for it
+  and the level where it ran a child alone is re-allocated among the others;
 - a member that is heard but has been at another barrier, not one this robot decided, for
-  two failure timeouts has diverged (a decision taken with different members, while a
-  failure was being declared) and is declared failed like a silent one;
-- a heartbeat names the barrier its sender is at and, once it declared anyone failed, the
-  members it still counts (`team`); a robot that at least half of the team has declared
-  failed halts (not ok): the team has re-allocated its work, so it behaves as the failed
-  robot it was taken for. One overloaded robot that takes its teammates for silent does
-  not make them halt: it is the one that diverges from the rest, and the rest declare it.
-Each declaration is final, so this ends: the robots that go on agree on their members,
-instead of waiting for each other forever.
+  two failure timeouts has diverged (it cannot hear us) and is declared failed likewise;
+- a declaration is withdrawn (READMIT) once the robot is heard again and its heartbeat
+  says it hears this robot, so a one-way link never makes anyone wait for a robot that
+  cannot hear it; a robot declared failed never halts for it, it waits to be readmitted;
+- readmitted, the two compare stacks and merge (MERGE): at the shallowest entry both run
+  where one left the other out, everyone stops what runs above it and expands it again
+  together under a barrier named after the entry and a generation; with no entry in
+  common, they vote again on the root chain's node. A robot that arrives at a barrier its
+  teammates decided without it (their COMMIT leaves it out) merges at that barrier's
+  entry; a READY names whom its sender waits for, so members that count different
+  teammates at one barrier still count the same READYs and decide alike.
 """
 from __future__ import annotations
 
@@ -77,6 +79,7 @@ class EngineConfig:
     stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
 
 
+ROOT = "root"        # merges at the root level are named after it
 RECENT_ANSWERS = 4   # decisions a heartbeat repeats beyond those behind the stack
 DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier (see _diverged)
 
@@ -101,6 +104,15 @@ def answer_problem(robot: str, node: str, candidates: Sequence[str],
     return ""
 
 
+def _root_chain(plan: Plan) -> Tuple[str, ...]:
+    """The nodes the bottom of the stack can hold: the root and, in order, whatever its
+    sequential edges lead to. A merge at the root chooses among them."""
+    chain = [plan.root]
+    for node in chain:
+        chain += [f for f in plan.followers.get(node, ()) if f not in chain]
+    return tuple(chain)
+
+
 def entry_ident(*parts: object) -> str:
     """A short identity that every robot computes alike from the same decision."""
     text = "\x1f".join(str(p) for p in parts)
@@ -116,6 +128,15 @@ class _Barrier:
     subject: Entry               # the entry expanded, or the entry that terminated
     members: Tuple[str, ...]
     mine: TeamMsg
+    options: Tuple[str, ...] = ()   # the nodes it chooses among (children or followers)
+    listed: Set[str] = field(default_factory=set)   # members the READYs received name
+    counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)  # each READY's team
+    merge: bool = False
+    # members failed at some time while this robot was here: a readmission does not
+    # bring them back into this decision (teammates may have decided it without them
+    # already); the next decision of the level, a merge, does
+    excluded: Set[str] = field(default_factory=set)
+    left_out_by: Set[str] = field(default_factory=set)   # READYs here without this robot
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
     last_sent: float = 0.0
     entered: float = 0.0
@@ -123,13 +144,23 @@ class _Barrier:
     request: int = 0
 
 
+@dataclass
+class _Early:
+    """READYs for a barrier this robot has not come to yet."""
+
+    readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
+    listed: Set[str] = field(default_factory=set)
+    counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
+
+
 class Engine:
     """BITE for one robot. Public methods return the actions to carry out, in order."""
 
     def __init__(self, robot: str, plan: Plan, team: Iterable[str],
                  config: EngineConfig = EngineConfig(),
-                 policy: Optional[FusePolicy] = None) -> None:
+                 policy: Optional[FusePolicy] = None, incarnation: int = 1) -> None:
         self.robot = robot
+        self.incarnation = incarnation
         self.plan = plan
         self.team: Tuple[str, ...] = tuple(sorted(set(team)))
         if robot not in self.team:
@@ -137,11 +168,15 @@ class Engine:
         self.config = config
         self.facts = KnowledgeStore(policy)
         self.condition_keys = plan.condition_keys()
+        self.root_chain = _root_chain(plan)
         self.stack: List[Entry] = []
         self.running: Dict[str, Entry] = {}
         self.phase = IDLE
         self.barrier: Optional[_Barrier] = None
         self.failed: Set[str] = set()
+        self.readmitted = 0                 # declarations withdrawn (robots heard again)
+        self._incarnations: Dict[str, int] = {}   # the latest start heard of each teammate
+        self._merges: Dict[str, int] = {}   # entry -> the latest merge generation joined
         self.counters = Counters()
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
         # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
@@ -153,10 +188,11 @@ class Engine:
         self.peer_answers: Dict[str, Dict[str, Answer]] = {}
         self._peer_answers_heard: Dict[str, Tuple[str, ...]] = {}
         self._disagreements: Set[Tuple[str, str]] = set()
+        self._unsettled: Set[str] = set()   # readmitted: compare stacks at its heartbeat
         self._pending_repairs: Set[str] = set()
         self._repaired: Set[Tuple[str, str]] = set()
         self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
-        self._early: "OrderedDict[str, Dict[str, Tuple[Fact, ...]]]" = OrderedDict()
+        self._early: "OrderedDict[str, _Early]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
         self._commit_sent: Dict[Tuple[str, str], float] = {}
         self._last_heard: Dict[str, float] = {}
@@ -191,16 +227,29 @@ class Engine:
         if msg.kind == FACT:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
-        if msg.sender in self.failed:
-            return self._drop("from_failed")
         self._last_heard[msg.sender] = now
-        if msg.kind not in ENGINE_KINDS:
-            return self._flush()
-        self.counters.count(self.counters.received, msg.kind)
+        known_start = self._incarnations.get(msg.sender, 0)
+        restarted = 0 < known_start < msg.incarnation     # (0: a sender that does not say)
+        self._incarnations[msg.sender] = max(msg.incarnation, known_start)
         if self.phase == HALTED:
+            # finished: it only answers late READYs, also of a robot it had as failed
+            if msg.kind in ENGINE_KINDS:
+                self.counters.count(self.counters.received, msg.kind)
             if msg.kind == READY:
                 self._answer_late_ready(msg)
             return self._flush()
+        if msg.sender in self.failed:
+            if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
+                return self._drop("from_failed")
+            self._readmit(msg.sender, msg.incarnation)
+        elif restarted and msg.kind == HEARTBEAT:
+            self._event("READMIT", Entry("", "", (msg.sender,)),
+                        f"robot '{msg.sender}' started again (incarnation "
+                        f"{msg.incarnation}): it rejoins")
+            self._unsettled.add(msg.sender)
+        if msg.kind not in ENGINE_KINDS:
+            return self._flush()
+        self.counters.count(self.counters.received, msg.kind)
         if msg.kind == HEARTBEAT:
             self.peer_stacks[msg.sender] = tuple(msg.stack)
             known = self.peer_barriers.get(msg.sender)
@@ -210,8 +259,13 @@ class Engine:
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
             self._on_view(msg.sender, msg.team)
-            if msg.answers and self.phase != HALTED:   # (_on_view may have halted it)
+            if msg.answers:
                 self._on_answers(msg.sender, msg.answers)
+            if msg.sender in self._unsettled and msg.sender in self.halted_peers:
+                self._unsettled.discard(msg.sender)
+                self._finish_with(msg.sender)
+            elif msg.sender in self._unsettled and self._reconcile(msg.sender):
+                self._unsettled.discard(msg.sender)
         elif msg.kind == READY:
             self._on_ready(msg)
         elif msg.kind == COMMIT:
@@ -420,16 +474,24 @@ class Engine:
         return True
 
     def _enter_barrier(self, kind: str, subject: Entry, options: Sequence[str],
-                       members: Tuple[str, ...]) -> None:
+                       members: Tuple[str, ...], merge: bool = False) -> None:
         """waitForTeam with INFORM: announce candidates and condition facts, then wait."""
         ident = f"{kind}:{subject.ident}"
         # The READY is a snapshot, fixed once made: retransmissions repeat it exactly, so
         # every member counts the same facts from this robot.
-        mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident, team=members,
+        excluded = set() if merge else set(self.failed) & set(members)
+        # the READY names the members this robot waits for: one left out learns it
+        mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident,
+                       team=tuple(m for m in members if m not in excluded),
                        nodes=self._qualifying(options, self.facts.holds),
                        facts=self._my_facts())
-        barrier = _Barrier(ident, kind, subject, members, mine, entered=self._now)
-        barrier.readies.update(self._early.pop(ident, {}))
+        barrier = _Barrier(ident, kind, subject, members, mine, tuple(options),
+                           entered=self._now, merge=merge, excluded=excluded)
+        early = self._early.pop(ident, None)
+        if early is not None:
+            barrier.readies.update(early.readies)
+            barrier.listed |= early.listed
+            barrier.counts.update(early.counts)
         barrier.readies[self.robot] = mine.facts
         self.barrier = barrier
         if len(members) > 1:
@@ -454,11 +516,24 @@ class Engine:
         self._send(barrier.mine)
 
     def _try_complete(self, barrier: _Barrier) -> None:
-        if barrier.outcome is not None:
-            return
-        if all(m in barrier.readies or m in self.failed or m in self.departed
+        if barrier.outcome is not None or barrier.left_out_by - self.failed:
+            return    # (a teammate decides this without us: its COMMIT tells how)
+        if all(m in barrier.readies or not self._awaited(m, barrier)
                for m in barrier.members):
             self._decide(barrier, self._outcome(barrier))
+
+    def _awaited(self, member: str, barrier: _Barrier) -> bool:
+        """Whether `barrier` waits for `member`'s READY: not once it departed, nor once
+        it failed, except at a merge whose READYs name it, for one failure timeout:
+        the teammate that started the merge has just readmitted it, and this robot is
+        about to (deciding without it would split the merge); if it failed indeed,
+        the wait ends."""
+        if member in self.departed or (member in barrier.excluded and not barrier.merge):
+            return False
+        if member not in self.failed:
+            return True
+        return barrier.merge and member in barrier.listed and \
+            self._now - barrier.entered < self.config.failure_timeout
 
     def _outcome(self, barrier: _Barrier) -> Outcome:
         """C computed from what the barrier collected, alike on every member.
@@ -468,18 +543,22 @@ class Engine:
         options whose preconditions hold in that merged view are the candidates.
         """
         merged: Dict[str, Fact] = {}
-        team = tuple(m for m in barrier.members if m in barrier.readies)
+        # READYs name whom their senders wait for. One that leaves this robot out is
+        # from a teammate deciding without it: not counted. A member another counted
+        # READY leaves out is left out here too: that teammate decides without it, and
+        # both must decide alike (the one left out merges later).
+        counts = dict(barrier.counts, **{self.robot: barrier.mine.team})
+        with_me = [m for m in barrier.members if m in barrier.readies and
+                   self.robot in counts.get(m, (self.robot,))]
+        team = tuple(m for m in with_me if all(m in counts.get(r, (m,))
+                                               for r in with_me if r != m))
         for member in team:
             for fact in barrier.readies[member]:
                 held = merged.get(fact.key)
                 if held is None or (fact.clock, fact.origin) > (held.clock, held.origin):
                     merged[fact.key] = fact
-        if barrier.kind == "expand":
-            options = self.plan.children.get(barrier.subject.node, ())
-        else:
-            options = self.plan.followers.get(barrier.subject.node, ())
         candidates = self._qualifying(
-            options, lambda key: key in merged and merged[key].value == TRUE)
+            barrier.options, lambda key: key in merged and merged[key].value == TRUE)
         return team, candidates, tuple(merged[k] for k in sorted(merged))
 
     def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
@@ -501,9 +580,15 @@ class Engine:
         if barrier.kind == "expand":
             self._out.append(CallAllocate(barrier.request, subject.allocate_method,
                                           candidates, team))
-        else:
-            self._out.append(CallVote(barrier.request, subject.vote_method, candidates,
-                                      team))
+            return
+        method = subject.vote_method or next(
+            (self.plan.node(n).vote_method for n in barrier.options
+             if self.plan.node(n).vote_method), "")
+        if method:
+            self._out.append(CallVote(barrier.request, method, candidates, team))
+        else:     # a merge at a root without followers: its one node is the answer
+            self._out.extend(self.on_vote_answer(barrier.request, candidates[0], "",
+                                                 self._now))
 
     def _no_candidates(self, barrier: _Barrier) -> None:
         """No child qualifies: the entry runs as a leaf. No follower: line 42 or Halt."""
@@ -574,10 +659,7 @@ class Engine:
         and a barrier it is the subject of (its expansion, or the vote after it) shrink."""
         for index, entry in enumerate(self.stack):
             if entry.ident == ident and member in entry.team:
-                kept = replace(entry, team=tuple(m for m in entry.team if m != member))
-                self.stack[index] = kept
-                if ident in self.running:
-                    self.running[ident] = kept
+                self._set_team(index, tuple(m for m in entry.team if m != member))
         barrier = self.barrier
         if barrier is not None and barrier.subject.ident == ident and \
                 member in barrier.members:
@@ -611,17 +693,25 @@ class Engine:
             self._answer_late_ready(msg)
         elif self.barrier is not None and self.barrier.ident == msg.barrier:
             if msg.sender in self.barrier.members:
-                if self.barrier.outcome is None:
+                if self.barrier.outcome is None and (self.barrier.merge or msg.sender
+                                                     not in self.barrier.excluded):
                     self.barrier.readies.setdefault(msg.sender, facts)
+                    if self.robot not in msg.team and not self.barrier.merge:
+                        self.barrier.left_out_by.add(msg.sender)
+                    self.barrier.listed.update(msg.team)
+                    self.barrier.counts.setdefault(msg.sender, tuple(msg.team))
             else:
                 self._drop("not_a_member")
         else:
             early = self._early.get(msg.barrier)
             if early is None:
-                early = {}
+                early = _Early()
                 self._remember(self._early, msg.barrier, early)
-            early.setdefault(msg.sender, facts)
-            if self._repair_from_ready(msg.barrier):
+            early.readies.setdefault(msg.sender, facts)
+            early.listed.update(msg.team)
+            early.counts.setdefault(msg.sender, tuple(msg.team))
+            if self._repair_from_ready(msg.barrier) or \
+                    self._join_merge(msg.barrier, msg.team):
                 return
         if new:
             self._react()
@@ -640,12 +730,31 @@ class Engine:
                            team=outcome[0], nodes=outcome[1], facts=outcome[2]))
 
     def _on_commit(self, msg: TeamMsg) -> None:
+        barrier = self.barrier
+        if msg.team and self.robot not in msg.team and barrier is not None and \
+                barrier.ident == msg.barrier and barrier.outcome is None:
+            live = [m for m in barrier.members if m != self.robot and
+                    m not in self.halted_peers and self._awaited(m, barrier)]
+            if msg.sender in self.halted_peers and not msg.nodes and not live:
+                # the team found nothing to go on with while this robot was out, and
+                # has finished: so does this robot (it ends the plan, or runs the
+                # entry as a leaf)
+                facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
+                self._decide(barrier, (tuple(msg.team), (), facts))
+            elif msg.sender in self.halted_peers:
+                # it went on without this robot and has finished since: nothing to
+                # merge with, nor wait for
+                self.departed.add(msg.sender)
+                barrier.left_out_by.discard(msg.sender)
+                self._try_complete(barrier)
+            else:
+                self._left_out(msg)
+            return
         if not msg.team or self.robot not in msg.team:
             self._drop("bad_commit")
             return
         facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
         outcome: Outcome = (tuple(msg.team), tuple(msg.nodes), facts)
-        barrier = self.barrier
         if barrier is not None and barrier.ident == msg.barrier:
             if barrier.outcome is None:
                 self._decide(barrier, outcome)
@@ -671,7 +780,20 @@ class Engine:
         view = tuple(m for m in self.team if m not in self.failed) if self.failed else ()
         self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
                            barrier=self.barrier.ident if self.barrier else "",
-                           nodes=(self.phase,), answers=self._recent_answers()))
+                           nodes=(self.phase,), answers=self._recent_answers(),
+                           heard=self._heard()))
+
+    def _heard(self) -> Tuple[str, ...]:
+        """The teammates this robot heard within the failure timeout, itself first;
+        empty when it hears everyone (the usual case, so heartbeats stay short). A robot
+        declared failed is readmitted only once it hears its declarer again: a one-way
+        link must not make a robot count a teammate that cannot hear it."""
+        limit = self._now - self.config.failure_timeout
+        heard = [m for m in self.team if m != self.robot and
+                 self._last_heard.get(m, self._now) >= limit]
+        if len(heard) == len(self.team) - 1:
+            return ()
+        return (self.robot, *heard)
 
     def _recent_answers(self) -> Tuple[str, ...]:
         """The answers behind the entries on the stack and the last few decisions, so a
@@ -723,22 +845,25 @@ class Engine:
         return theirs
 
     def _on_view(self, sender: str, view: Sequence[str]) -> None:
-        """`sender` counts the members in `view` (empty: the whole team). Halt once at
-        least half of the team has left this robot out: they drop all it sends, and have
-        re-allocated its work; going on alone would do it twice."""
+        """`sender` counts the members in `view` (empty: the whole team). A teammate
+        that left this robot out readmits it once they hear each other again (its
+        heartbeats say whom it hears), so this robot goes on and waits to be merged."""
         if not view or self.robot in view:
             self.declared_me.discard(sender)
-            return
-        self.declared_me.add(sender)
-        if 2 * len(self.declared_me) >= len(self.team):
-            names = ", ".join(f"'{m}'" for m in sorted(self.declared_me))
-            self._halt(Halt(False, f"robots {names} (half the team or more) declared this "
-                                   "robot failed; the team goes on without it"))
+        else:
+            self.declared_me.add(sender)
 
     def _declare_failed(self, member: str, detail: str) -> None:
-        """`member` is out of the team for good: report, repair, and tell the team at
-        once by a heartbeat (teammates may be waiting for it at a barrier)."""
+        """`member` is out of the team until it is heard again (_readmit): report,
+        repair, and tell the team at once by a heartbeat (teammates may be waiting for
+        it at a barrier)."""
         self.failed.add(member)
+        barrier = self.barrier
+        if barrier is not None and not barrier.merge and barrier.outcome is None:
+            barrier.excluded.add(member)
+            barrier.left_out_by.discard(member)
+            barrier.mine = replace(barrier.mine, team=tuple(
+                m for m in barrier.mine.team if m != member))
         self._event("FAILURE", Entry("", "", (member,)), detail)
         self._next_heartbeat = min(self._next_heartbeat, self._now)
         self._repair(member)
@@ -786,14 +911,8 @@ class Engine:
         if self.robot not in survivors:
             return
         self._repaired.add((entry.ident, member))
-        for above in reversed(self.stack[index + 1:]):
-            if above.ident in self.running:
-                self._stop(above, f"re-allocating '{entry.node}' without '{member}'")
-        del self.stack[index + 1:]
-        kept = replace(entry, team=survivors)
-        self.stack[index] = kept
-        if entry.ident in self.running:
-            self.running[entry.ident] = kept
+        self._cut_above(index, f"re-allocating '{entry.node}' without '{member}'")
+        self._set_team(index, survivors)
         self.phase = EXPANDING
         subject = Entry(self._repair_ident(entry, member).split(":", 1)[1], entry.node,
                         survivors, entry.params)
@@ -809,7 +928,180 @@ class Engine:
                     return True
         return False
 
+    # ------------------------------------------------------------- healing
+    def _readmit(self, member: str, incarnation: int) -> None:
+        """`member`, declared failed, is heard again and hears this robot: the
+        declaration is withdrawn, and its stack is compared with ours at its heartbeat
+        (_reconcile). Its later failures are judged afresh."""
+        self.failed.discard(member)
+        self.departed.discard(member)
+        self._pending_repairs.discard(member)
+        self._repaired = {(e, m) for e, m in self._repaired if m != member}
+        self.readmitted += 1
+        self._unsettled.add(member)
+        self._event("READMIT", Entry("", "", (member,)),
+                    f"robot '{member}' is heard again (incarnation {incarnation}) and "
+                    "hears this robot: readmitted")
+        self._next_heartbeat = min(self._next_heartbeat, self._now)
+
+    def _reconcile(self, member: str) -> bool:
+        """A readmitted `member` told its stack: merge with it at the shallowest entry
+        both run where one of the two left the other out (the level repaired without
+        it, or where a split went apart). Where nothing left anyone out, the two are in
+        step already, or one is behind and is merged when a COMMIT leaves it out.
+        False when it cannot tell yet (either stack is still empty)."""
+        if self.phase in (HALTED, IDLE):
+            return True
+        known = self.peer_barriers.get(member)
+        if known is not None and self._join_merge(known[0], ()):
+            return True
+        items = parse_stack(self.peer_stacks.get(member, ())) or []
+        if not self.stack:
+            return False                   # judged once this robot runs something
+        if not items:
+            if known is None or known[0] == "" or known[0] in self._completed or \
+                    (self.barrier is not None and self.barrier.ident == known[0]):
+                return False
+            # it decides at a barrier this robot never came to, with nothing below it
+            self._start_root_merge(self._merges.get(ROOT, 0) + 1, ())
+            return True
+        theirs = {item.ident: item for item in items}
+        for index, entry in enumerate(self.stack):
+            item = theirs.get(entry.ident)
+            if item is None:
+                if index == 0:             # not even the bottom: merge at the root
+                    self._start_root_merge(self._merges.get(ROOT, 0) + 1, items[0].team)
+                return True
+            if set(entry.team) != set(item.team) and \
+                    (member not in entry.team or self.robot not in item.team):
+                self._start_merge(index, self._merges.get(entry.ident, 0) + 1, item.team)
+                return True
+            above = self.stack[index + 1] if index + 1 < len(self.stack) else None
+            answer = self._answers.get(above.origin) if above is not None else None
+            if answer is not None and above.ident not in theirs and \
+                    member in entry.team and member not in answer.asked:
+                # the level's last decision was taken without it
+                self._start_merge(index, self._merges.get(entry.ident, 0) + 1, item.team)
+                return True
+        return True
+
+    def _join_merge(self, barrier: str, team: Sequence[str]) -> bool:
+        """`barrier` is a merge of an entry on this robot's stack, newer than any it
+        joined: join it (True), with the members its READY names."""
+        kind, _colon, rest = barrier.partition(":")
+        ident, dot, generation = rest.rpartition(".")
+        if not dot or not generation.isdigit() or (kind, ident == ROOT) not in \
+                (("expand", False), ("next", True)):
+            return False
+        if ident == ROOT:
+            if int(generation) <= self._merges.get(ROOT, 0) or \
+                    (team and self.robot not in team):
+                return False
+            self._start_root_merge(int(generation), team)
+            return True
+        index = next((i for i, e in enumerate(self.stack) if e.ident == ident), None)
+        if index is None or int(generation) <= self._merges.get(ident, 0) or \
+                (team and self.robot not in team):
+            return False
+        self._start_merge(index, int(generation), team)
+        return True
+
+    def _start_merge(self, index: int, generation: int, others: Sequence[str]) -> None:
+        """Merge at `self.stack[index]`: stop what runs above it, and expand it again
+        with the members both sides count, under a barrier every member names alike
+        (the entry and how many merges it had). Entries only one side ran are stopped
+        either way; the new allocation decides from the knowledge both bring."""
+        entry = self.stack[index]
+        # a member this robot has as failed stays in when the merge's starter names it
+        members = tuple(sorted(set(others) | (set(entry.team) - self.failed)))
+        if self.robot not in members:
+            return
+        if self._widen_merge(f"expand:{entry.ident}.", members):
+            self._set_team(index, self.barrier.members if self.barrier else members)
+            return
+        self._merges[entry.ident] = generation
+        self._cut_above(index, f"merging the team at '{entry.node}'")
+        kept = self._set_team(index, members)
+        barrier = f"expand:{entry.ident}.{generation}"
+        self._event("MERGE", kept, f"{barrier}: the team expands '{entry.node}' again "
+                    f"as one, with {list(members)}")
+        self.phase = EXPANDING
+        subject = Entry(barrier.split(":", 1)[1], entry.node, members, entry.params)
+        self._enter_barrier("expand", subject, self.plan.children.get(entry.node, ()),
+                            members, merge=True)
+
+    def _start_root_merge(self, generation: int, others: Sequence[str]) -> None:
+        """The two sides share no entry (each chose the next node at the root level
+        without the other): stop everything, and vote together on the root chain's
+        node to go on with, as after a terminated root entry."""
+        members = tuple(sorted(set(others) | {
+            m for m in self.team if m not in self.failed and m not in self.halted_peers
+            and m not in self.departed}))
+        if self._widen_merge(f"next:{ROOT}.", members):
+            return
+        self._merges[ROOT] = generation
+        for entry in reversed(self.stack):
+            if entry.ident in self.running:
+                self._stop(entry, "merging the team at the root")
+        self.stack.clear()
+        self._event("MERGE", Entry("", self.plan.root, members),
+                    f"next:{ROOT}.{generation}: the team chooses the root's node again "
+                    f"as one, with {list(members)}")
+        self.phase = VOTING
+        subject = Entry(f"{ROOT}.{generation}", self.plan.root, members)
+        self._enter_barrier("next", subject, self.root_chain, members, merge=True)
+
+    def _finish_with(self, peer: str) -> None:
+        """`peer`, heard again, has halted meanwhile. Once every teammate has, the team
+        finished the plan while this robot was apart (nobody is left to run it with):
+        it finishes too."""
+        if self.phase == HALTED or not all(m == self.robot or m in self.halted_peers
+                                           for m in self.team):
+            return
+        self._event("MERGE", Entry("", "", self.team), f"robot '{peer}' and every other "
+                    "teammate finished the plan while this robot was apart: so does it")
+        self._halt(Halt(True, "plan finished"))
+
+    def _widen_merge(self, prefix: str, members: Sequence[str]) -> bool:
+        """This robot already waits at an undecided merge of the same entry: the new
+        members join that one (True) instead of a newer merge that would stop it."""
+        barrier = self.barrier
+        if barrier is None or not barrier.merge or barrier.outcome is not None or \
+                not barrier.ident.startswith(prefix):
+            return False
+        wider = tuple(sorted(set(barrier.members) | set(members)))
+        if wider != barrier.members:
+            barrier.members = wider
+            barrier.mine = replace(barrier.mine, team=wider)
+            self._send_ready(barrier)
+        return True
+
+    def _left_out(self, msg: TeamMsg) -> None:
+        """The barrier this robot waits at was decided without it (its teammates took
+        it for failed meanwhile): merge at the entry the barrier is about."""
+        if not self.stack:
+            self._start_root_merge(self._merges.get(ROOT, 0) + 1, msg.team)
+            return
+        top = self.stack[-1]
+        self._start_merge(len(self.stack) - 1, self._merges.get(top.ident, 0) + 1,
+                          msg.team)
+
     # ------------------------------------------------------------- helpers
+    def _cut_above(self, index: int, reason: str) -> None:
+        """Stop and pop every entry above `self.stack[index]`."""
+        for above in reversed(self.stack[index + 1:]):
+            if above.ident in self.running:
+                self._stop(above, reason)
+        del self.stack[index + 1:]
+
+    def _set_team(self, index: int, team: Tuple[str, ...]) -> Entry:
+        """`self.stack[index]` goes on with `team` (running or not)."""
+        kept = replace(self.stack[index], team=team)
+        self.stack[index] = kept
+        if kept.ident in self.running:
+            self.running[kept.ident] = kept
+        return kept
+
     def _stop(self, entry: Entry, reason: str) -> None:
         if self.running.pop(entry.ident, None) is None:
             return
@@ -824,10 +1116,8 @@ class Engine:
 
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1
-        stamped = TeamMsg(sender=msg.sender, kind=msg.kind, counter=self._counter,
-                          barrier=msg.barrier, team=msg.team, nodes=msg.nodes,
-                          facts=msg.facts, recipients=msg.recipients, seqs=msg.seqs,
-                          stack=msg.stack, answers=msg.answers, stamp=self._now)
+        stamped = replace(msg, counter=self._counter, incarnation=self.incarnation,
+                          stamp=self._now)
         self.counters.count(self.counters.sent, msg.kind)
         self._out.append(Send(stamped))
 
@@ -847,8 +1137,11 @@ class Engine:
 
     # ------------------------------------------------------------- views
     def peers_done(self) -> bool:
-        """Every teammate has halted or failed: nobody can still need our COMMITs."""
-        return all(m == self.robot or m in self.failed or m in self.halted_peers
+        """Every teammate has halted, or failed and is silent: nobody can still need
+        our COMMITs (a robot declared failed that is heard again may)."""
+        quiet = self._now - self.config.failure_timeout
+        return all(m == self.robot or m in self.halted_peers or
+                   (m in self.failed and self._last_heard.get(m, quiet) <= quiet)
                    for m in self.team)
 
     def waiting_for(self) -> Tuple[str, ...]:
@@ -857,4 +1150,4 @@ class Engine:
         if barrier is None or barrier.outcome is not None:
             return ()
         return tuple(m for m in barrier.members
-                     if m not in barrier.readies and m not in self.failed)
+                     if m not in barrier.readies and self._awaited(m, barrier))

@@ -37,6 +37,8 @@ class TeamMsg:
     seqs: Tuple[int, ...] = ()
     stack: Tuple[str, ...] = ()
     answers: Tuple[str, ...] = ()
+    heard: Tuple[str, ...] = ()
+    incarnation: int = 0
     stamp: float = 0.0
     tag: bytes = b""
 

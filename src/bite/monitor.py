@@ -50,7 +50,8 @@ class TeamView:
             if "no follower" in detail or "no child" in detail:
                 what = detail.split(": ", 1)[-1]
             self.decisions.append(f"{at:8.2f}s {robot:>8} {what}")
-        elif kind in ("FAILURE", "DISAGREEMENT", "MASTER_LOST", "MASTER_BACK"):
+        elif kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "MASTER_LOST",
+                      "MASTER_BACK"):
             self.failures.append(f"{at:8.2f}s {robot:>8} {kind.lower()} {node} {detail}")
 
     def fact(self, stamp: float, key: str, value: str, origin: str) -> None:

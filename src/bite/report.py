@@ -126,7 +126,7 @@ def timeline_svg(run: BagRun, width: int = 1200) -> str:
             out.append("</g>")
         for e in run.events:
             if e.robot != robot or e.kind not in ("DECISION", "FAILURE", "DISAGREEMENT",
-                                                  "HALT"):
+                                                  "READMIT", "MERGE", "HALT"):
                 continue
             cx, cy = x(e.stamp), top + lane_h - 8
             tip = html.escape(f"{robot} {e.kind} {e.node} [{', '.join(e.team)}] "
@@ -134,8 +134,9 @@ def timeline_svg(run: BagRun, width: int = 1200) -> str:
             if e.kind == "DECISION":
                 out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
                            f'<title>{tip}</title></path>')
-            elif e.kind in ("FAILURE", "DISAGREEMENT"):
-                mark, fill = ("✕", "#d00") if e.kind == "FAILURE" else ("≠", "#c60")
+            elif e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE"):
+                mark, fill = {"FAILURE": ("✕", "#d00"), "DISAGREEMENT": ("≠", "#c60"),
+                              "READMIT": ("↺", "#080"), "MERGE": ("⋈", "#080")}[e.kind]
                 out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
                            f'text-anchor="middle">{mark}<title>{tip}</title></text>')
             else:
@@ -186,7 +187,7 @@ def render(run: BagRun, title: str) -> str:
                   for b in bars_of(run.events)]
     failures = [f"<li>{e.stamp - start:.3f} s {esc(e.robot)}: {esc(e.kind.lower())} "
                 f"{esc(e.node)} {esc(e.detail)}</li>" for e in run.events
-                if e.kind in ("FAILURE", "DISAGREEMENT")]
+                if e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE")]
     legend = "".join(f'<span style="background:{colour(n)}">{esc(n)}</span> '
                      for n in sorted({b.node for b in bars_of(run.events)}))
     return f"""<!DOCTYPE html>

@@ -55,7 +55,8 @@ class TraceLine:
         text = f"{self.time:9.3f} {self.robot:>8} {self.kind:<8} {self.node}"
         if self.kind in ("START", "STOP", "DECISION"):
             text += f" [{team}]" + (f" ({self.params})" if self.params else "")
-        if self.detail and self.kind in ("FAILURE", "HALT", "DISAGREEMENT"):
+        if self.detail and self.kind in ("FAILURE", "HALT", "DISAGREEMENT", "READMIT",
+                                                "MERGE"):
             text += f" {self.detail}"
         return text
 
@@ -102,6 +103,7 @@ class Simulation:
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
         self._cuts: List[Tuple[str, str, float, float]] = []
+        self._pauses: List[Tuple[str, float, float]] = []
         team = tuple(sorted(robots))
         self.robots: Dict[str, SimRobot] = {
             name: SimRobot(name, Engine(name, plan, team, engine_config, policy()),
@@ -135,6 +137,27 @@ class Simulation:
         (one direction of one link: an overloaded robot, a flaky radio), while both go
         on hearing everyone else."""
         self._cuts.append((sender, receiver, start, end))
+
+    def pause(self, name: str, start: float, end: float) -> None:
+        """Robot `name` is frozen between virtual times `start` and `end` (SIGSTOP, an
+        overloaded machine): it does nothing, and what is sent to it waits, as in its
+        socket buffers, until it runs on."""
+        self._pauses.append((name, start, end))
+
+    def _paused_until(self, name: str) -> Optional[float]:
+        ends = [end for n, start, end in self._pauses if n == name and start <= self.now < end]
+        return max(ends) if ends else None
+
+    def _when_running(self, robot: SimRobot, action: Callable[[], None]
+                      ) -> Callable[[], None]:
+        """`action`, put off while `robot` is frozen."""
+        def run() -> None:
+            end = self._paused_until(robot.name)
+            if end is not None:
+                heapq.heappush(self._queue, (end, next(self._seq), run))
+                return
+            action()
+        return run
 
     def _is_cut(self, sender: str, receiver: str) -> bool:
         return any(s == sender and r == receiver and start <= self.now < end
@@ -179,7 +202,7 @@ class Simulation:
             self._apply(robot, robot.engine.on_tick(self.now))
             self._apply(robot, robot.kb.on_tick(self.now))
             self._schedule_tick(robot)
-        heapq.heappush(self._queue, (when, next(self._seq), tick))
+        heapq.heappush(self._queue, (when, next(self._seq), self._when_running(robot, tick)))
 
     # ------------------------------------------------------------ network
     def _broadcast(self, sender: str, msg: TeamMsg) -> None:
@@ -192,7 +215,8 @@ class Simulation:
                 copies = 2
             for _ in range(copies):
                 delay = max(0.0, self.rng.gauss(self.net.delay, self.net.jitter))
-                self.at(delay, lambda r=robot, m=msg: self._receive(r, m))
+                self.at(delay, self._when_running(
+                    robot, lambda r=robot, m=msg: self._receive(r, m)))
 
     def _receive(self, robot: SimRobot, msg: TeamMsg) -> None:
         if not robot.alive:
@@ -252,7 +276,8 @@ class Simulation:
         ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
                          read=robot.kb.value,
                          write=lambda k, v, r=robot: self._write(r, k, v),
-                         schedule=self.at, rng=self.rng, time_scale=self.time_scale,
+                         schedule=lambda d, a, r=robot: self.at(d, self._when_running(r, a)),
+                         rng=self.rng, time_scale=self.time_scale,
                          failed=lambda r=robot: set(r.engine.failed))
         instance = cls(ctx)
         old = robot.behaviors.get(entry.ident)
@@ -270,7 +295,7 @@ class Simulation:
                     return
                 instance.on_receive(fact.key, fact.value)
             instance.run()
-        self.at(self.rng.uniform(*self.spawn_delay), spawned)
+        self.at(self.rng.uniform(*self.spawn_delay), self._when_running(robot, spawned))
 
     def _write(self, robot: SimRobot, key: str, value: str) -> None:
         if robot.alive and robot.halted is None:
@@ -293,7 +318,7 @@ class Simulation:
             except (KeyError, protocols.ProtocolError) as error:
                 actions = engine.on_method_error(call.request, str(error), self.now)
             self._apply(robot, actions)
-        self.at(self.method_delay, answer)
+        self.at(self.method_delay, self._when_running(robot, answer))
 
     # ------------------------------------------------------------ results
     def lines(self, robot: Optional[str] = None, kind: Optional[str] = None

@@ -6,6 +6,8 @@ With `--mission-seed N` it replays generated mission N (bite.missions) instead, 
 of the property tests' networks (`--net`), and exits 0 only when every robot's run
 equals the reference interpreter's; `--inconsistent` makes one of its methods disagree,
 and then exits 0 only when the disagreement is reported by both sides and nobody fails.
+With `--faults-seed N` the sample meets the partitions and pauses the healing tests draw
+for seed N (bite.faults), and exits 0 only when the team finished it as one team.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ import os
 import time
 from typing import List, Optional
 
+from bite.faults import draw, healed_problems
 from bite.missions import generate, generate_inconsistent
 from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
 from bite.plan import PlanError, load_plan, package_plan_paths
@@ -43,6 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
                              "2 slow); its seed is --seed")
     parser.add_argument("--inconsistent", action="store_true",
                         help="with --mission-seed: make one method disagree")
+    parser.add_argument("--faults-seed", type=int, default=None, metavar="N",
+                        help="partitions and pauses drawn for seed N, as the healing "
+                             "tests do (the team must finish as one team)")
     return parser
 
 
@@ -91,6 +97,10 @@ def main(argv: Optional[List[str]] = None) -> int:
             print(f"bite_sim: --kill {item}: no robot '{name}' (robots are {robots})")
             return 2
         sim.kill(name, float(when or 0))
+    faults = draw(args.faults_seed, robots) if args.faults_seed is not None else []
+    for fault in faults:
+        print("fault:", fault)
+        fault.apply(sim)
     began = time.perf_counter()
     finished = sim.run()
     wall = time.perf_counter() - began
@@ -100,7 +110,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             for line in sim.lines(robot):
                 print(line)
     survivors = sim.survivors()
-    if args.kill:
+    if faults:
+        problems = healed_problems(sim, faults)
+    elif args.kill:
         problems = [f"{r}: {attack_rounds(sim.trace, r)} attack rounds, expected 2"
                     for r in survivors if attack_rounds(sim.trace, r) != 2]
     else:

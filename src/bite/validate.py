@@ -26,12 +26,12 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
         return "unknown_kind"
     if msg.sender not in team:
         return "foreign_sender"
-    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients]
+    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients, *msg.heard]
     if any(len(t) > MAX_TEXT for t in texts) or \
             any(len(t) > MAX_STACK_ITEM for t in (*msg.stack, *msg.answers)):
         return "oversized"
     if any(len(seq) > MAX_ITEMS for seq in (msg.team, msg.nodes, msg.recipients, msg.seqs,
-                                           msg.stack, msg.answers, msg.facts)):
+                                           msg.stack, msg.answers, msg.facts, msg.heard)):
         return "oversized"
     for fact in msg.facts:
         if not fact.key or not fact.origin or len(fact.key) > MAX_TEXT or \
@@ -46,6 +46,8 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
     if msg.kind == FACT and not msg.facts:
         return "bad_fields"
     if msg.kind == HEARTBEAT and msg.facts:
+        return "bad_fields"
+    if msg.heard and (msg.kind != HEARTBEAT or msg.heard[0] != msg.sender):
         return "bad_fields"
     if msg.answers and (msg.kind != HEARTBEAT or parse_answers(msg.answers) is None):
         return "bad_fields"

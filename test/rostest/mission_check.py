@@ -148,12 +148,24 @@ class MissionCheck(unittest.TestCase):
             self.assertEqual(check_agreement([e for e in run.events
                                               if e.robot != ARGS.killed]), [])
             if ARGS.pause:
-                # it ran on after the pause: the team had left it, and it stopped
+                # it ran on after the pause: heard again, it was readmitted, and the
+                # three finished the plan as one team
                 halts = [e.detail for e in run.events
                          if e.robot == ARGS.killed and e.kind == "HALT"]
-                self.assertEqual(len(halts), 1, f"{ARGS.killed} halted once: {halts}")
-                self.assertIn("declared this robot failed; the team goes on without it",
-                              halts[0])
+                self.assertEqual(halts, ["plan finished"], f"{ARGS.killed} finished")
+                for robot in survivors:
+                    readmitted = [e for e in run.events if e.robot == robot and
+                                  e.kind == "READMIT" and tuple(e.team) == (ARGS.killed,)]
+                    self.assertTrue(readmitted, f"{robot} readmitted {ARGS.killed}")
+                last = {}
+                for e in run.events:
+                    if e.kind == "DECISION":
+                        last[e.robot] = (barrier_of(e), tuple(e.team))
+                self.assertEqual(len(set(last.values())), 1,
+                                 f"the last decision is the same for all: {last}")
+                self.assertEqual(next(iter(last.values()))[1], tuple(robots),
+                                 "and the whole team's")
+                self.assertEqual(check_agreement(run.events), [])
                 declared = [e for e in run.events if e.robot == ARGS.killed and
                             e.kind == "FAILURE" and "declared failed" in e.detail]
                 self.assertEqual(declared, [], f"{ARGS.killed} did not take its own "

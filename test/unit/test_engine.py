@@ -152,25 +152,44 @@ def test_a_robot_that_was_itself_stopped_does_not_declare_its_team_failed():
     assert [a.team for a in of(out, EngineEvent) if a.kind == "FAILURE"] == [("r2",)]
 
 
-def test_a_robot_half_its_team_declared_failed_halts_when_it_hears_so():
+def test_a_robot_its_teammates_declared_failed_goes_on_and_waits_to_be_readmitted():
     engine = Engine("r1", PLAN, TEAM, EngineConfig(failure_timeout=2.0))
     started(engine)
     out = engine.on_message(heartbeat("r2", ("r2",), 3.0), 3.0)
-    halts = of(out, Halt)
-    assert halts and not halts[0].ok
-    assert halts[0].reason == "robots 'r2' (half the team or more) declared this robot " \
-                              "failed; the team goes on without it"
-    assert of(out, StopEntry), "its behaviours are stopped"
+    assert not of(out, Halt) and not of(out, StopEntry)
+    assert engine.declared_me == {"r2"} and engine.phase == "MONITORING"
+    engine.on_message(heartbeat("r2", (), 3.2), 3.2)
+    assert engine.declared_me == set()
 
 
-def test_one_teammate_alone_cannot_make_a_robot_of_three_halt():
-    team = ("r1", "r2", "r3")
-    engine = Engine("r1", PLAN, team, EngineConfig(failure_timeout=2.0))
-    engine.start(0.0)
-    out = engine.on_message(heartbeat("r2", ("r2", "r3"), 1.0), 1.0)
-    assert not of(out, Halt), "an overloaded r2 may take everyone for silent"
-    out = engine.on_message(heartbeat("r3", ("r2", "r3"), 1.1), 1.1)
-    assert of(out, Halt)
+def silent_then_heard(heard):
+    """r1 declares r2 failed for silence, then hears a heartbeat of r2 that says whom
+    r2 hears."""
+    config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
+    engine = Engine("r1", PLAN, TEAM, config)
+    started(engine)
+    engine.on_message(heartbeat("r2", (), 0.5), 0.5)
+    out = []
+    for step in range(6, 40):
+        out += engine.on_tick(step / 10)
+    assert [a.team for a in of(out, EngineEvent) if a.kind == "FAILURE"] == [("r2",)]
+    beat = TeamMsg(sender="r2", kind="HEARTBEAT", nodes=("MONITORING",), counter=4000,
+                   heard=heard, incarnation=1, stack=())
+    return engine, engine.on_message(beat, 4.0)
+
+
+def test_a_robot_declared_failed_is_readmitted_when_it_is_heard_and_hears_again():
+    engine, out = silent_then_heard(())
+    [readmit] = [e for e in of(out, EngineEvent) if e.kind == "READMIT"]
+    assert readmit.team == ("r2",) and engine.failed == set() and engine.readmitted == 1
+
+
+def test_a_robot_heard_that_does_not_hear_its_declarer_stays_out():
+    """A one-way link: r1 hears r2, r2 does not hear r1. Counting r2 again would make r1
+    wait at barriers for a robot that never gets its READYs."""
+    engine, out = silent_then_heard(("r2",))
+    assert [e for e in of(out, EngineEvent) if e.kind == "READMIT"] == []
+    assert engine.failed == {"r2"} and engine.counters.dropped["from_failed"] == 1
 
 
 def test_foreign_senders_are_counted_and_ignored():

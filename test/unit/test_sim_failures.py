@@ -4,6 +4,7 @@ import random
 import pytest
 
 from bite.engine import EngineConfig
+from bite.faults import Fault, healed_problems
 from bite.sim import NetConfig, Simulation
 from bite.story import attack_rounds, check_agreement, check_sample
 from helpers import sample_plan
@@ -77,21 +78,20 @@ def one_way_cut(seed, sender, receiver, start):
     return sim, sim.run(until=3000)
 
 
-def test_a_one_way_cut_splits_the_team_along_it_and_each_part_finishes():
-    # robot1 stops hearing robot2: it takes robot2 for failed and decides without it,
-    # robot2 and robot3 decide with robot1; each side sees the other stay at barriers it
-    # never comes to, and declares it failed (neither is half the team's declaration)
+def test_a_one_way_cut_is_declared_then_healed_into_one_team():
+    # robot1 stops hearing robot2 for 6 s: it takes robot2 for failed and decides
+    # without it; once it hears robot2 again (and robot2 hears it), it readmits it and
+    # the three finish the plan as one team
     sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
     assert finished and sim.halted_ok()
-    failed = {name: robot.engine.failed for name, robot in sim.robots.items()}
-    assert failed == {"robot1": {"robot2", "robot3"}, "robot2": {"robot1"},
-                      "robot3": {"robot1"}}
     assert [t.detail for t in sim.lines("robot1", "FAILURE")][0] == \
         "robot 'robot2' silent for more than 2 s: declared failed"
-    for robot in ("robot2", "robot3"):
-        [declared] = sim.lines(robot, "FAILURE")
-        assert declared.detail.startswith("robot 'robot1' is heard but has been at barrier")
-        assert attack_rounds(sim.trace, robot) == 2
+    readmits = [t for t in sim.lines("robot1", "READMIT") if t.team == ("robot2",)]
+    assert readmits and readmits[0].time >= 26.0
+    assert {name: robot.engine.failed for name, robot in sim.robots.items()} == \
+        {"robot1": set(), "robot2": set(), "robot3": set()}
+    cut = Fault("one-way", ("robot2",), 20.0, 26.0)
+    assert healed_problems(sim, [cut]) == []
 
 
 @pytest.mark.parametrize("sender,receiver", [("robot2", "robot1"), ("robot1", "robot2"),

@@ -98,7 +98,10 @@ class BiteNode:
                               failure_timeout=settings.failure_timeout,
                               startup_grace=settings.startup_grace,
                               max_restarts=settings.max_restarts)
-        self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy())
+        # each start of this node has a larger incarnation than the one before, so
+        # teammates tell a restarted robot from one heard again (bite.engine)
+        self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy(),
+                             incarnation=time.time_ns() // 1_000_000)
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
         # the robot's own topics go out through one sending thread (bite.ros.outbox); the
@@ -309,8 +312,8 @@ class BiteNode:
         text = f"[{self.settings.robot}] {event.kind} {event.node}"
         if event.kind in ("START", "STOP", "DECISION") and event.node:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
-        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "HALT", "STOP",
-                                           "MASTER_LOST", "MASTER_BACK"):
+        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE",
+                                           "HALT", "STOP", "MASTER_LOST", "MASTER_BACK"):
             text += f" ({event.detail})"
         # A rospy log line costs about 0.4 ms of CPU (console, log file, /rosout, and the
         # rosout node's share): written by the sending thread, after what was sent before

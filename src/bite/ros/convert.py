@@ -29,6 +29,7 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
                        facts=[fact_to_ros(f) for f in msg.facts],
                        recipients=list(msg.recipients), seqs=list(msg.seqs),
                        stack=list(msg.stack), answers=list(msg.answers),
+                       heard=list(msg.heard), incarnation=msg.incarnation,
                        tag=bytes(msg.tag))
 
 
@@ -37,8 +38,8 @@ def team_from_ros(msg: TeamMessage) -> TeamMsg:
                    barrier=msg.barrier, team=tuple(msg.team), nodes=tuple(msg.nodes),
                    facts=facts_from_ros(msg.facts), recipients=tuple(msg.recipients),
                    seqs=tuple(int(s) for s in msg.seqs), stack=tuple(msg.stack),
-                   answers=tuple(msg.answers),
-                   stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
+                   answers=tuple(msg.answers), heard=tuple(msg.heard),
+                   incarnation=int(msg.incarnation), stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
 
 
 def event_to_ros(robot: str, event: EngineEvent) -> Event:

@@ -47,6 +47,8 @@ class Mission:
                 self.halted[msg.robot] = msg.detail == "plan finished"
             elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
                 self.failed.add(msg.team[0])
+            elif msg.kind == "READMIT" and msg.team:
+                self.failed.discard(msg.team[0])   # heard again: waited for again
             if not self.quiet:
                 self._print(msg)
             self._check_done()
@@ -78,7 +80,8 @@ class Mission:
             if "no follower" in msg.detail or "no child" in msg.detail:
                 what = msg.detail.split(": ", 1)[-1]
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
-        elif msg.kind in ("FAILURE", "DISAGREEMENT", "HALT", "MASTER_LOST", "MASTER_BACK"):
+        elif msg.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT",
+                          "MASTER_LOST", "MASTER_BACK"):
             print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
 
 
