@@ -61,6 +61,7 @@ VOTING = "VOTING"
 MONITORING = "MONITORING"
 HALTED = "HALTED"
 IDLE = "IDLE"
+JOINING = "JOINING"   # restarted: waiting for the team to take it back (Engine.start)
 
 # (members whose READY counted, C, the merged condition facts C was computed from)
 Outcome = Tuple[Tuple[str, ...], Tuple[str, ...], Tuple[Fact, ...]]
@@ -202,20 +203,35 @@ class Engine:
         self._counter = 0
         self._now = 0.0
         self._next_heartbeat = 0.0
+        self._join_by = 0.0
+        self._restarted: Set[str] = set()   # teammates heard with a new incarnation
         self._out: List[object] = []
 
     # ----------------------------------------------------------------- inputs
-    def start(self, now: float) -> List[object]:
-        """Lines 0-4: the whole team runs the root; expand it."""
+    def start(self, now: float, rejoin: bool = False) -> List[object]:
+        """Lines 0-4: the whole team runs the root; expand it.
+
+        With `rejoin` (this robot's node was restarted while the team runs) it first
+        listens: teammates that hear its new incarnation merge with it at the deepest
+        entry they ran with it, and it takes the stack below that entry from their
+        heartbeats. Heard by nobody within the startup grace, it starts at the root."""
         self._now = now
         for member in self.team:
             self._last_heard[member] = now + max(0.0, self.config.startup_grace -
                                                  self.config.failure_timeout)
+        if rejoin:
+            self.phase = JOINING
+            self._join_by = now + self.config.startup_grace
+            self._heartbeat()
+        else:
+            self._start_root()
+        return self._flush()
+
+    def _start_root(self) -> None:
         root = Entry(entry_ident("root", self.plan.root, self.team), self.plan.root,
                      self.team)
         self._push(root)
         self._heartbeat()
-        return self._flush()
 
     def on_message(self, msg: TeamMsg, now: float) -> List[object]:
         """A message from the team channel (any kind; the engine keeps its own)."""
@@ -242,11 +258,14 @@ class Engine:
             if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
                 return self._drop("from_failed")
             self._readmit(msg.sender, msg.incarnation)
+            if restarted:
+                self._restarted.add(msg.sender)
         elif restarted and msg.kind == HEARTBEAT:
             self._event("READMIT", Entry("", "", (msg.sender,)),
                         f"robot '{msg.sender}' started again (incarnation "
                         f"{msg.incarnation}): it rejoins")
             self._unsettled.add(msg.sender)
+            self._restarted.add(msg.sender)
         if msg.kind not in ENGINE_KINDS:
             return self._flush()
         self.counters.count(self.counters.received, msg.kind)
@@ -261,7 +280,9 @@ class Engine:
             self._on_view(msg.sender, msg.team)
             if msg.answers:
                 self._on_answers(msg.sender, msg.answers)
-            if msg.sender in self._unsettled and msg.sender in self.halted_peers:
+            if msg.sender in self.halted_peers and (msg.sender in self._unsettled or
+                                                    msg.sender in self.declared_me):
+                # it finished apart from this robot (heard again, or it left us out)
                 self._unsettled.discard(msg.sender)
                 self._finish_with(msg.sender)
             elif msg.sender in self._unsettled and self._reconcile(msg.sender):
@@ -377,6 +398,8 @@ class Engine:
             self._heartbeat()
         if self.phase == HALTED:
             return self._flush()
+        if self.phase == JOINING and now >= self._join_by:
+            self._start_root()             # nobody took it back: the team is new
         self._detect_failures()
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None and \
@@ -449,7 +472,7 @@ class Engine:
 
     def _react(self) -> None:
         """A condition fact changed: it may end an entry (barriers re-check on READYs)."""
-        if self.phase in (HALTED, IDLE):
+        if self.phase in (HALTED, IDLE, JOINING):
             return
         self._check_termination()
 
@@ -692,6 +715,10 @@ class Engine:
         if msg.barrier in self._completed:
             self._answer_late_ready(msg)
         elif self.barrier is not None and self.barrier.ident == msg.barrier:
+            if self.barrier.merge and self.barrier.outcome is None and \
+                    self.robot in msg.team:
+                # a merge its starters named with more members: wait for them too
+                self._widen_merge(msg.barrier, msg.team)
             if msg.sender in self.barrier.members:
                 if self.barrier.outcome is None and (self.barrier.merge or msg.sender
                                                      not in self.barrier.excluded):
@@ -699,7 +726,7 @@ class Engine:
                     if self.robot not in msg.team and not self.barrier.merge:
                         self.barrier.left_out_by.add(msg.sender)
                     self.barrier.listed.update(msg.team)
-                    self.barrier.counts.setdefault(msg.sender, tuple(msg.team))
+                    self.barrier.counts[msg.sender] = tuple(msg.team)   # (merges widen)
             else:
                 self._drop("not_a_member")
         else:
@@ -709,7 +736,7 @@ class Engine:
                 self._remember(self._early, msg.barrier, early)
             early.readies.setdefault(msg.sender, facts)
             early.listed.update(msg.team)
-            early.counts.setdefault(msg.sender, tuple(msg.team))
+            early.counts[msg.sender] = tuple(msg.team)
             if self._repair_from_ready(msg.barrier) or \
                     self._join_merge(msg.barrier, msg.team):
                 return
@@ -901,6 +928,17 @@ class Engine:
             self._start_repair(index, member)
             return
 
+    def _take_back(self, member: str) -> bool:
+        """`member` started again and remembers nothing: merge with it at the deepest
+        entry it ran with us (the bottom one if it was left out of all)."""
+        if not self.stack:
+            return False
+        self._restarted.discard(member)
+        index = max((i for i, e in enumerate(self.stack) if member in e.team), default=0)
+        self._start_merge(index, self._merges.get(self.stack[index].ident, 0) + 1,
+                          (member,))
+        return True
+
     @staticmethod
     def _repair_ident(entry: Entry, member: str) -> str:
         return "expand:" + entry_ident(entry.ident, "repair", member)
@@ -950,8 +988,10 @@ class Engine:
         it, or where a split went apart). Where nothing left anyone out, the two are in
         step already, or one is behind and is merged when a COMMIT leaves it out.
         False when it cannot tell yet (either stack is still empty)."""
-        if self.phase in (HALTED, IDLE):
-            return True
+        if self.phase in (HALTED, IDLE, JOINING):
+            return self.phase != JOINING
+        if member in self._restarted:
+            return self._take_back(member)
         known = self.peer_barriers.get(member)
         if known is not None and self._join_merge(known[0], ()):
             return True
@@ -999,12 +1039,25 @@ class Engine:
                 return False
             self._start_root_merge(int(generation), team)
             return True
+        if self.phase == JOINING:
+            self._adopt_stack(ident)
         index = next((i for i, e in enumerate(self.stack) if e.ident == ident), None)
         if index is None or int(generation) <= self._merges.get(ident, 0) or \
                 (team and self.robot not in team):
             return False
         self._start_merge(index, int(generation), team)
         return True
+
+    def _adopt_stack(self, ident: str) -> None:
+        """Restarted, this robot is merged back at entry `ident`: the entries up to it
+        are those a teammate's heartbeat shows (their params, its own, are lost)."""
+        for stack in self.peer_stacks.values():
+            items = parse_stack(stack) or []
+            idents = [item.ident for item in items]
+            if ident in idents:
+                self.stack = [Entry(item.ident, item.node, item.team)
+                              for item in items[:idents.index(ident) + 1]]
+                return
 
     def _start_merge(self, index: int, generation: int, others: Sequence[str]) -> None:
         """Merge at `self.stack[index]`: stop what runs above it, and expand it again
@@ -1017,7 +1070,6 @@ class Engine:
         if self.robot not in members:
             return
         if self._widen_merge(f"expand:{entry.ident}.", members):
-            self._set_team(index, self.barrier.members if self.barrier else members)
             return
         self._merges[entry.ident] = generation
         self._cut_above(index, f"merging the team at '{entry.node}'")
@@ -1052,14 +1104,13 @@ class Engine:
         self._enter_barrier("next", subject, self.root_chain, members, merge=True)
 
     def _finish_with(self, peer: str) -> None:
-        """`peer`, heard again, has halted meanwhile. Once every teammate has, the team
-        finished the plan while this robot was apart (nobody is left to run it with):
-        it finishes too."""
-        if self.phase == HALTED or not all(m == self.robot or m in self.halted_peers
-                                           for m in self.team):
+        """`peer`, heard again, has halted meanwhile. Once most of the team has, the
+        team finished the plan while this robot was apart (the few still running were
+        apart with it, and finish alike): it finishes too."""
+        if self.phase == HALTED or 2 * len(self.halted_peers) <= len(self.team):
             return
-        self._event("MERGE", Entry("", "", self.team), f"robot '{peer}' and every other "
-                    "teammate finished the plan while this robot was apart: so does it")
+        self._event("MERGE", Entry("", "", self.team), f"robot '{peer}' and most of the "
+                    "team finished the plan while this robot was apart: so does it")
         self._halt(Halt(True, "plan finished"))
 
     def _widen_merge(self, prefix: str, members: Sequence[str]) -> bool:
@@ -1074,6 +1125,10 @@ class Engine:
             barrier.members = wider
             barrier.mine = replace(barrier.mine, team=wider)
             self._send_ready(barrier)
+            merged = barrier.subject.ident.rpartition(".")[0]
+            for index, entry in enumerate(self.stack):
+                if entry.ident == merged:
+                    self._set_team(index, wider)
         return True
 
     def _left_out(self, msg: TeamMsg) -> None:

@@ -2,7 +2,8 @@
 
 A partition cuts the links between one part of the team and the rest, both ways or one
 way only (a robot that still hears the others but is not heard: a flaky radio, an
-overloaded machine); a pause freezes one robot (SIGSTOP, a swapped-out machine). Every
+overloaded machine); a pause freezes one robot (SIGSTOP, a swapped-out machine); a
+restart kills one robot's main node and starts it again (roslaunch's respawn). Every
 fault ends, and once the last one has, the team must finish the plan as one team. The
 simulation tests and `bite_sim --faults-seed` draw them here, so a failing seed can be
 replayed and watched.
@@ -16,14 +17,15 @@ from typing import List, Sequence, Tuple
 from bite.sim import Simulation
 from bite.story import check_agreement
 
-KINDS = ("two-way", "one-way", "pause")
+KINDS = ("two-way", "one-way", "pause", "restart")
 SETTLE = 5.0   # seconds after the last fault ends from which decisions must agree
 
 
 @dataclass(frozen=True)
 class Fault:
     """One fault between virtual times `start` and `end`: `robots` are the part cut
-    off (partitions) or the robot frozen (pause)."""
+    off (partitions), the robot frozen (pause), or the robot whose main node dies at
+    `start` and is started again at `end` (restart)."""
 
     kind: str
     robots: Tuple[str, ...]
@@ -33,6 +35,9 @@ class Fault:
     def apply(self, sim: Simulation) -> None:
         if self.kind == "pause":
             sim.pause(self.robots[0], self.start, self.end)
+            return
+        if self.kind == "restart":
+            sim.restart(self.robots[0], self.start, self.end)
             return
         rest = [r for r in sim.robots if r not in self.robots]
         for inside in self.robots:
@@ -56,7 +61,7 @@ def draw(seed: int, robots: Sequence[str], earliest: float = 2.0, latest: float 
         kind = rng.choice(KINDS)
         start = rng.uniform(earliest, latest)
         end = start + rng.uniform(shortest, longest)
-        if kind == "pause":
+        if kind in ("pause", "restart"):
             part: Tuple[str, ...] = (rng.choice(list(robots)),)
         else:
             part = tuple(sorted(rng.sample(list(robots), rng.randint(1, len(robots) - 1))))
@@ -68,8 +73,9 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
                     timeout: float = 2.0) -> List[str]:
     """What is wrong with a finished run after `faults` (empty when the team healed):
     every robot halted ok; the robots that finished after the last fault (plus a failure
-    timeout: a part may end the plan alone before it hears the rest again) took their
-    last decision together, as one team holding all of them; and after the last fault (plus
+    timeout: a part may end the plan alone before it hears the rest again), except those
+    that finished because most of the team had, took their last decision together, as
+    one team holding all of them; and after the last fault (plus
     SETTLE) every barrier agrees."""
     problems = []
     for name, robot in sim.robots.items():
@@ -78,8 +84,12 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
         elif not robot.halted.ok:
             problems.append(f"{name} halted not ok: {robot.halted.reason}")
     ended = max(f.end for f in faults)
+    # a robot that finished because most of the team had while it was apart (a MERGE
+    # event without a node) ends with them, not with a decision of its own
+    joined = {t.robot for t in sim.trace if t.kind == "MERGE" and not t.node}
     late = tuple(sorted(name for name, robot in sim.robots.items()
-                        if robot.halted is not None and robot.halted_at > ended + timeout))
+                        if robot.halted is not None and robot.halted_at > ended + timeout
+                        and name not in joined))
     last = {}
     for line in sim.trace:
         if line.kind == "DECISION" and line.robot in late:

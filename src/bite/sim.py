@@ -84,6 +84,7 @@ class Simulation:
                  method_delay: float = 0.001,
                  methods: Optional[Mapping[str, Callable[..., object]]] = None) -> None:
         self.plan = plan
+        self._policy = policy
         self.rng = random.Random(seed)
         self.net = net
         self.time_scale = time_scale
@@ -126,11 +127,33 @@ class Simulation:
             robot = self.robots[name]
             if robot.alive and robot.halted is None:
                 robot.alive = False
-                for _behavior, ctx in robot.behaviors.values():
-                    ctx.stopped = True
-                robot.behaviors.clear()
+                self._end_behaviors(robot)
                 self.trace.append(TraceLine(self.now, name, "KILLED"))
         heapq.heappush(self._queue, (at, next(self._seq), die))
+
+    def restart(self, name: str, down: float, up: float) -> None:
+        """Robot `name`'s main node dies at `down` (its behaviours are ended, no goodbye)
+        and is started again at `up` with a new incarnation, as roslaunch's respawn
+        does; its knowledge base lives on. It rejoins the team where the team is."""
+        self.kill(name, down)
+
+        def start_again() -> None:
+            robot = self.robots[name]
+            if robot.alive or robot.halted is not None:
+                return
+            old = robot.engine
+            robot.engine = Engine(name, self.plan, old.team, old.config, self._policy(),
+                                  incarnation=old.incarnation + 1)
+            robot.alive = True
+            self.trace.append(TraceLine(self.now, name, "RESTARTED"))
+            self._apply(robot, robot.engine.start(self.now, rejoin=True))
+            self._schedule_tick(robot)
+        heapq.heappush(self._queue, (up, next(self._seq), start_again))
+
+    def _end_behaviors(self, robot: SimRobot) -> None:
+        for _behavior, ctx in robot.behaviors.values():
+            ctx.stopped = True
+        robot.behaviors.clear()
 
     def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
         """`receiver` hears nothing from `sender` between virtual times `start` and `end`

@@ -1,5 +1,6 @@
-"""A team that heals, in the simulation: partitions both ways and one way, and pauses,
-at random moments; once the last has ended the team finishes the plan as one team."""
+"""A team that heals, in the simulation: partitions both ways and one way, pauses and
+restarts, at random moments; once the last has ended the team finishes the plan as one
+team."""
 import pytest
 
 from bite.faults import Fault, draw, healed_problems
@@ -61,3 +62,19 @@ def test_a_two_way_split_runs_in_two_parts_then_merges():
     assert any(t.team == ("robot1",) for t in apart), "robot1 went on alone meanwhile"
     assert sim.lines(kind="MERGE"), "the parts merged"
     assert sum(r.engine.readmitted for r in sim.robots.values()) >= 5
+
+
+def test_a_restarted_robot_rejoins_where_the_team_is_not_at_the_root():
+    restart = Fault("restart", ("robot2",), 20.0, 21.0)
+    sim = run(1, 3, [restart])
+    assert healed_problems(sim, [restart]) == []
+    back = [t for t in sim.trace if t.robot == "robot2" and t.time >= 21.0]
+    assert back[0].kind == "RESTARTED"
+    [first] = [t for t in back if t.kind == "DECISION"][:1]
+    assert first.node == "search_enemy", "it is allocated a child of patrol, as the team"
+    assert "root" not in first.detail and first.detail.startswith("expand:")
+    starts = [t.node for t in back if t.kind == "START"][:3]
+    assert starts == ["initialize", "patrol", "search_enemy"], "it took the team's stack"
+    for robot in ("robot1", "robot3"):
+        [told] = sim.lines(robot, "READMIT")
+        assert told.team == ("robot2",)
