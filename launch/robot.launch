@@ -6,6 +6,8 @@
   <arg name="time_scale" default="1" doc="plan seconds per wall second (global /bite/time_scale)"/>
   <arg name="services" default="true" doc="start the standard Allocate.py and Vote.py"/>
   <arg name="output" default="screen"/>
+  <arg name="respawn" default="false"
+       doc="start BITE.py again when it dies: it rejoins the team where the team is"/>
 
   <param name="/bite/time_scale" value="$(arg time_scale)"/>
 
@@ -16,7 +18,7 @@
           args="$(arg robot)" output="log"/>
     <node name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
           args="$(arg package) $(arg robot) $(arg team)" output="log"/>
-    <node name="bite" pkg="bite" type="BITE.py"
+    <node name="bite" pkg="bite" type="BITE.py" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)"/>
   </group>
 </launch>

@@ -8,6 +8,7 @@ moment its last READY or fact arrives.
 from __future__ import annotations
 
 import functools
+import os
 import queue
 import signal
 import subprocess
@@ -143,10 +144,23 @@ class BiteNode:
         self._install_signal_handlers()
 
     # ------------------------------------------------------------- running
+    def _started_before(self) -> bool:
+        """Whether this node is a restart within the same launch (roslaunch's respawn):
+        the launch process that started it marks the robot's parameter; a new launch
+        against the same master is a new mission, not a restart."""
+        key = robot_name(self.settings.robot, "bite/launched_by")
+        mark = str(os.getppid())
+        before = str(rospy.get_param(key, ""))
+        rospy.set_param(key, mark)
+        if before == mark:
+            rospy.logwarn(f"[{self.settings.robot}] started again in the same launch "
+                          "(respawn): rejoining the team where it is")
+        return before == mark
+
     def run(self) -> int:
         self._wait_for_knowledge_base(10.0)
         self._wait_for_listeners(int(param("wait_for_listeners", 0)), 15.0)
-        self._execute(self.engine.start(time.time()))
+        self._execute(self.engine.start(time.time(), rejoin=self._started_before()))
         next_poll = 0.0
         while not rospy.is_shutdown():
             now = time.time()
