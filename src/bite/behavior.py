@@ -56,6 +56,7 @@ from std_msgs.msg import String
 
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
+from bite.ros.reregister import keep_registered
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
 TEAM_KEY = "Team"
@@ -362,6 +363,7 @@ def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
     for behavior_name in registry:
         _load(registry, behavior_name)          # import every behaviour's module now
     rospy.init_node("behavior", disable_signals=True)
+    keep_registered()
     process = _Process(standby=True)
     assigned: Dict[str, List[str]] = {}
     ready = threading.Event()
@@ -446,6 +448,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     threading.Thread(target=_watch_parent, daemon=True).start()
     _load(registry, args.behavior)
     rospy.init_node("behavior", disable_signals=True)
+    keep_registered()
     process = _Process()
     process.assign(args.entry, [t for t in args.team.split(",") if t], args.node)
     return process.run(_construct(registry, args.behavior, args.robot, args.params))

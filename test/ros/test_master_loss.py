@@ -1,16 +1,19 @@
-"""The ROS master dies mid-mission and does not come back (script-driven: rostest owns
-its master, this test must kill one).
+"""The ROS master dies mid-mission (script-driven: rostest owns its master, these tests
+must kill one).
 
-A roscore of the test's own, the 3-robot sample started against it, the roscore killed
+A roscore of the test's own and the 3-robot sample started against it. Killed for good
 once the team has decided a few times: every robot says MASTER_LOST, halts not ok with
 `ROS master lost` within /bite/master_timeout plus 5 s, every process of the run ends,
-and no log holds a traceback.
+and no log holds a traceback. Killed and started again 3 s later on the same port: every
+process registers again with the new master, the story is exact and every robot halts
+with `plan finished`.
 """
 import os
 import signal
 import socket
 import subprocess
 import time
+from contextlib import contextmanager
 
 import rosgraph
 
@@ -46,52 +49,106 @@ def kill_master(core, port, home):
     core.wait(timeout=10)
 
 
-def test_the_team_halts_cleanly_when_the_master_does_not_come_back(tmp_path):
-    port = free_port()
-    home = tmp_path / "ros_home"
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(home))
+def start_core(port, env):
     core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
-    launch = None
-    try:
-        master = rosgraph.Master("/test_master_loss", master_uri=env["ROS_MASTER_URI"])
-        assert wait_until(master.is_online, time.time() + 30), "roscore did not start"
-        subprocess.run(["rosparam", "set", "/bite/master_timeout", str(TIMEOUT)], env=env,
-                       check=True, timeout=30)
-        log = open(tmp_path / "launch.log", "w+")
-        launch = subprocess.Popen(["roslaunch", "bite", "sample.launch", "robots:=3",
-                                   "time_scale:=2", "output:=screen"], env=env, stdout=log,
-                                  stderr=subprocess.STDOUT, start_new_session=True)
+    master = rosgraph.Master("/test_master_loss", master_uri=env["ROS_MASTER_URI"])
+    assert wait_until(master.is_online, time.time() + 30), "roscore did not start"
+    return core
 
-        def text():
-            log.flush()
-            return (tmp_path / "launch.log").read_text()
-        assert wait_until(lambda: text().count("decided") >= 6, time.time() + 90), text()
-        kill_master(core, port, home)
+
+class Run:
+    """A roscore of the test's own on a free port and the 3-robot sample against it."""
+
+    def __init__(self, tmp_path):
+        self.port = free_port()
+        self.home = tmp_path / "ros_home"
+        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{self.port}",
+                        ROS_HOME=str(self.home))
+        self.path = tmp_path / "launch.log"
+        self.log = open(self.path, "w+")
+        self.core = start_core(self.port, self.env)
+        self.launch = None
+
+    def start(self):
+        self.launch = subprocess.Popen(
+            ["roslaunch", "bite", "sample.launch", "robots:=3", "time_scale:=2",
+             "output:=screen"], env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
+            start_new_session=True)
+        assert wait_until(lambda: self.text().count("decided") >= 6, time.time() + 90), \
+            self.text()
+
+    def text(self):
+        self.log.flush()
+        return self.path.read_text()
+
+    def kill_master(self):
+        kill_master(self.core, self.port, self.home)
+
+    def ended(self, seconds):
+        return wait_until(lambda: self.launch.poll() is not None, time.time() + seconds)
+
+    def tracebacks(self):
+        # (a master that lives to the end may log its own tracebacks of nodes that
+        # ended before it told them of a publisher: rosmaster's, not the run's)
+        return [str(path) for path in self.home.rglob("*.log") if path.name != "master.log"
+                and "Traceback" in path.read_text(errors="replace")]
+
+    def clean_up(self):
+        if self.launch is not None and self.launch.poll() is None:
+            os.killpg(self.launch.pid, signal.SIGKILL)
+        if self.core.poll() is None:
+            self.kill_master()
+        for line in run_processes(str(self.home)):
+            os.kill(int(line.split()[0]), signal.SIGKILL)
+
+
+@contextmanager
+def sample_run(tmp_path):
+    run = Run(tmp_path)
+    try:
+        yield run
+    finally:
+        run.clean_up()
+
+
+def test_the_team_halts_cleanly_when_the_master_does_not_come_back(tmp_path):
+    with sample_run(tmp_path) as run:
+        subprocess.run(["rosparam", "set", "/bite/master_timeout", str(TIMEOUT)],
+                       env=run.env, check=True, timeout=30)
+        run.start()
+        run.kill_master()
         killed = time.time()
 
         def halted():
             return sum("ROS master lost" in line and " halt " in line
-                       for line in text().splitlines()) == 3
+                       for line in run.text().splitlines()) == 3
         assert wait_until(halted, killed + TIMEOUT + 5), \
-            "every robot halts within the master timeout plus 5 s\n" + text()
-        assert wait_until(lambda: launch.poll() is not None, time.time() + 60), \
-            "the launch did not end by itself\n" + text()
-        out = text()
+            "every robot halts within the master timeout plus 5 s\n" + run.text()
+        assert run.ended(60), "the launch did not end by itself\n" + run.text()
+        out = run.text()
         halts = [line for line in out.splitlines() if " halt " in line]
         for robot in ("robot1", "robot2", "robot3"):
             assert any(robot in line and "master_lost" in line for line in
                        out.splitlines()), f"{robot} said MASTER_LOST\n{out}"
             assert any(robot in line and "ROS master lost" in line for line in halts), out
-        assert wait_until(lambda: not run_processes(str(home)), time.time() + 20), \
-            run_processes(str(home))
-        tracebacks = [str(path) for path in home.rglob("*.log")
-                      if "Traceback" in path.read_text(errors="replace")]
-        assert "Traceback" not in out and tracebacks == [], tracebacks or out
-    finally:
-        if launch is not None and launch.poll() is None:
-            os.killpg(launch.pid, signal.SIGKILL)
-        if core.poll() is None:
-            kill_master(core, port, home)
-        for line in run_processes(str(home)):
-            os.kill(int(line.split()[0]), signal.SIGKILL)
+        assert wait_until(lambda: not run_processes(str(run.home)), time.time() + 20), \
+            run_processes(str(run.home))
+        assert "Traceback" not in out and run.tracebacks() == [], run.tracebacks() or out
+
+
+def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path):
+    with sample_run(tmp_path) as run:
+        run.start()
+        run.kill_master()
+        time.sleep(3.0)          # the outage itself: the scenario is "back 3 s later"
+        run.core = start_core(run.port, run.env)
+        assert run.ended(240), "the launch did not end by itself\n" + run.text()
+        out = run.text()
+        halts = [line for line in out.splitlines() if " halt " in line]
+        for robot in ("robot1", "robot2", "robot3"):
+            assert any(robot in line and "plan finished" in line for line in halts), out
+            assert any(robot in line and "a new ROS master answers" in line
+                       for line in out.splitlines()), f"{robot} registered again\n{out}"
+        assert "mission OK" in out, out
+        assert "Traceback" not in out and run.tracebacks() == [], run.tracebacks() or out

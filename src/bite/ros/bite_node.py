@@ -13,6 +13,7 @@ import queue
 import signal
 import subprocess
 import time
+import xmlrpc.client
 from typing import List, Optional, Sequence, Tuple
 
 import roslib.packages
@@ -31,6 +32,7 @@ from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
 from bite.ros.outbox import Outbox
 from bite.ros.master_watch import MasterWatch
+from bite.ros.reregister import register_again
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
@@ -134,6 +136,7 @@ class BiteNode:
                                settings.behavior_output, settings.prestart)
         self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout)
         self.master = MasterWatch(rospy.get_name(), self.queue.put)
+        self._params = self._own_parameters()
         self._master_lost_at: Optional[float] = None
         self._held_starts: List[StartEntry] = []   # behaviour starts while it is lost
         self.halt: Optional[Halt] = None
@@ -144,6 +147,16 @@ class BiteNode:
         self._install_signal_handlers()
 
     # ------------------------------------------------------------- running
+    @staticmethod
+    def _own_parameters() -> dict:
+        """BITE's parameters and the robot's own, as the launch set them: what a new
+        master must be told for behaviours started later to read them."""
+        trees = {}
+        for name in ("/bite", rospy.get_namespace().rstrip("/")):
+            if name and rospy.has_param(name):
+                trees[name] = rospy.get_param(name)
+        return trees
+
     def _started_before(self) -> bool:
         """Whether this node is a restart within the same launch (roslaunch's respawn):
         the launch process that started it marks the robot's parameter; a new launch
@@ -266,18 +279,22 @@ class BiteNode:
                        f"on, behaviour starts wait; the robot halts if it is not back "
                        f"within {self.settings.master_timeout:g} s"))
             return
+        detail = f"the ROS master at {uri} answers again"
+        if self.halt is not None:
+            return        # halted: it unregisters as it ends, nothing to tell anyone
         if not self.master.knows_us():
-            # A new master: nothing registered before is known to it, and rospy does not
-            # register again, so no behaviour could start. Still lost, for this robot.
-            self._publish_event(EngineEvent(
-                "MASTER_BACK", team=(self.settings.robot,),
-                detail=f"a new ROS master answers at {uri}, but it does not know this "
-                       "robot's nodes (registering again is not supported yet): the robot "
-                       "halts when the master timeout ends"))
-            return
+            # A new master knows nothing registered before, nor the parameters: tell it
+            # again (the robot's other processes do the same, bite.ros.reregister)
+            try:
+                count = register_again(self._params)
+            except (OSError, xmlrpc.client.Error, ValueError) as error:
+                rospy.logwarn(f"bite: cannot register with the new ROS master: {error}")
+                return          # still lost; the watch says when it answers again
+            detail = (f"a new ROS master answers at {uri}: registered {count} topics and "
+                      f"services and {len(self._params)} parameter trees again")
         self._master_lost_at = None
         self._publish_event(EngineEvent("MASTER_BACK", team=(self.settings.robot,),
-                                        detail=f"the ROS master at {uri} answers again"))
+                                        detail=detail))
         held, self._held_starts = self._held_starts, []
         for action in held:
             self._start(action)

@@ -25,6 +25,7 @@ from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.messages import Send
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
+from bite.ros.reregister import keep_registered
 from bite.ros import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.counters import counters_to_ros
@@ -141,6 +142,8 @@ class KnowledgeBaseNode:
 
     def run(self) -> int:
         """Tick the core at its deadlines until the robot halted (plus a linger)."""
+        keep_registered(lambda count: rospy.logwarn(
+            f"bite: a new ROS master; registered {count} topics and services again"))
         next_counters = 0.0
         while not rospy.is_shutdown():
             now = time.time()

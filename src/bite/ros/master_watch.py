@@ -3,8 +3,10 @@
 In ROS 1 the master is the one piece every robot shares: connections already made
 between nodes work without it, new ones (a behaviour process that starts, a service
 looked up for the first time) cannot be made. The watch posts ("master", up, when) to the
-node's queue at every change, so the node can say so (MASTER_LOST, MASTER_BACK), hold
-the behaviour starts that would hang, and halt the robot if the master stays away.
+node's queue at every change, and when a master answers that does not know this node (a
+new one on the same URI), so the node can say so (MASTER_LOST, MASTER_BACK), hold the
+behaviour starts that would hang, register again, and halt the robot if the master stays
+away.
 The question has a timeout of its own: a master whose machine vanished must not hang it.
 """
 from __future__ import annotations
@@ -12,7 +14,7 @@ from __future__ import annotations
 import threading
 import time
 import xmlrpc.client
-from typing import Callable, Tuple
+from typing import Callable, Optional, Tuple
 
 import rosgraph
 
@@ -28,6 +30,22 @@ class _Transport(xmlrpc.client.Transport):
         return connection
 
 
+def master_proxy() -> xmlrpc.client.ServerProxy:
+    """The master's API, with questions that give up after TIMEOUT."""
+    return xmlrpc.client.ServerProxy(rosgraph.get_master_uri(), transport=_Transport())
+
+
+def knows_node(caller_id: str) -> Optional[bool]:
+    """Whether the master that answers is one `caller_id` registered with (a master
+    restarted on the same URI knows nothing of what was registered before); None when
+    no master answers."""
+    try:
+        code, _message, _uri = master_proxy().lookupNode(caller_id, caller_id)
+    except (OSError, xmlrpc.client.Error, ValueError):
+        return None
+    return code == 1
+
+
 class MasterWatch:
     def __init__(self, caller_id: str, post: Callable[[Tuple], None]) -> None:
         self.uri = rosgraph.get_master_uri()
@@ -37,35 +55,23 @@ class MasterWatch:
         self._stop = threading.Event()
         threading.Thread(target=self._loop, name="master-watch", daemon=True).start()
 
-    def _proxy(self) -> xmlrpc.client.ServerProxy:
-        return xmlrpc.client.ServerProxy(self.uri, transport=_Transport())
-
-    def answers(self) -> bool:
-        """One question to the master (getPid), answered in time."""
-        try:
-            code, _message, _pid = self._proxy().getPid(self._caller_id)
-            return code == 1
-        except (OSError, xmlrpc.client.Error, ValueError):
-            return False
-
     def knows_us(self) -> bool:
-        """Whether the master that answers is the one this node registered with: a
-        master restarted on the same URI knows nothing of what was registered before."""
-        try:
-            code, _message, _uri = self._proxy().lookupNode(self._caller_id,
-                                                            self._caller_id)
-            return code == 1
-        except (OSError, xmlrpc.client.Error, ValueError):
-            return False
+        """Whether the master that answers is the one this node registered with."""
+        return knows_node(self._caller_id) is True
 
     def _loop(self) -> None:
+        """One question a second (lookupNode of this node): no answer, a master that
+        knows us, or one that does not (restarted, perhaps within LOST_AFTER)."""
         unanswered = 0
         while not self._stop.wait(PERIOD):
-            unanswered = 0 if self.answers() else unanswered + 1
+            known = knows_node(self._caller_id)
+            unanswered = unanswered + 1 if known is None else 0
             up = unanswered < LOST_AFTER if self.up else unanswered == 0
             if up != self.up:
                 self.up = up
                 self._post(("master", up, time.time()))
+            elif up and known is False:
+                self._post(("master", True, time.time()))   # a new one: register again
 
     def stop(self) -> None:
         self._stop.set()

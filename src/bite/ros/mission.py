@@ -21,6 +21,7 @@ import rospy
 from bite.msg import Event, Status
 
 from bite.ros.names import ORIGINAL_ROOT
+from bite.ros.reregister import keep_registered
 from bite.story import check_sample
 
 FAILED_MARK = "declared failed"
@@ -100,6 +101,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not robots:
         parser.error("give --robots N or --team a,b,c")
     rospy.init_node("mission")
+    keep_registered()
     mission = Mission(robots, args.quiet)
     # each robot's topics in its namespace, or (launched in the root namespace, as the
     # original's launch files do) under /bite/<robot>/ (bite.ros.names)

@@ -15,6 +15,7 @@ from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
 from bite.ros.names import robot_name
+from bite.ros.reregister import keep_registered
 from bite.ros.rosout import cache_rosout_setting
 
 LINGER = 3.0
@@ -61,6 +62,7 @@ def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callab
                 for name, fn in methods.items()}
     rospy.loginfo("bite: %s serves %s", robot, sorted(s.resolved_name
                                                         for s in services.values()))
+    keep_registered()
     return _serve_until_halt(robot)
 
 
