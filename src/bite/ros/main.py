@@ -33,8 +33,10 @@ def run_robot_node(argv: List[str], script: str, default_name: str, need_team: b
     except PlanError as error:
         return _fail(f"{script}: the plan has errors; nothing was started:\n{error}", 1)
     except Exception as error:  # noqa: BLE001 - the launcher check raises its own kind
+        from roslaunch.core import RLException
+
         from bite.ros.bite_node import LauncherError
-        if isinstance(error, LauncherError):
+        if isinstance(error, (LauncherError, RLException)):
             return _fail(f"{script}: {error}", 1)
         raise
     return int(node.run())

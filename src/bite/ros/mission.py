@@ -26,6 +26,8 @@ from bite.story import check_sample
 
 FAILED_MARK = "declared failed"
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
+QUIET = 10.0     # a robot declared failed that sent no event for this long is out
+GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
 
 
 class Mission:
@@ -37,6 +39,8 @@ class Mission:
         self.failed: Set[str] = set()
         self.gone: Set[str] = set()
         self.seen: Set[str] = set()
+        self.heard: Dict[str, float] = {}      # when each robot's last event came
+        self.unconnected: Dict[str, float] = {}   # since when nothing connects us to it
         self.lock = threading.Lock()
         self.done = threading.Event()
         self.start = time.time()
@@ -44,6 +48,7 @@ class Mission:
     def on_event(self, msg: Event) -> None:
         with self.lock:
             self.events.append(msg)
+            self.heard[msg.robot] = time.time()
             if msg.kind == "HALT":
                 self.halted[msg.robot] = msg.detail == "plan finished"
             elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
@@ -55,19 +60,31 @@ class Mission:
             self._check_done()
 
     def _check_done(self) -> None:
-        live = [r for r in self.robots if r not in self.failed and r not in self.gone]
+        """Done once every robot still running has halted. A robot declared failed is
+        out only once it is quiet too: after a split every robot may be declared failed
+        by some teammate, and be readmitted when the link is back."""
+        quiet = time.time() - QUIET
+        out = {r for r in self.failed if self.heard.get(r, 0.0) < quiet} | self.gone
+        live = [r for r in self.robots if r not in out]
         if all(r in self.halted for r in live):
             self.done.set()
 
     def watch_nodes(self, status_subs: Dict[str, List[rospy.Subscriber]]) -> None:
-        """A robot whose main node went away (or never came) without halting is gone."""
+        """A robot whose main node went away (or never came) without halting is gone.
+        Away means unconnected for GONE_AFTER: on a lossy link between hosts a
+        connection can drop and be made again."""
         with self.lock:
+            now = time.time()
             for robot, subs in status_subs.items():
                 if robot in self.halted or robot in self.gone:
                     continue
                 if any(sub.get_num_connections() > 0 for sub in subs):
                     self.seen.add(robot)
-                elif robot in self.seen or time.time() - self.start > STARTUP:
+                    self.unconnected.pop(robot, None)
+                    continue
+                since = self.unconnected.setdefault(robot, now)
+                if (robot in self.seen and now - since > GONE_AFTER) or \
+                        (robot not in self.seen and now - self.start > STARTUP):
                     self.gone.add(robot)
                     print(f"{time.time() - self.start:7.2f}s {robot:>10}  gone     its BITE "
                           "node ended without halting", flush=True)

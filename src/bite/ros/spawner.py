@@ -37,7 +37,7 @@ from bite.ros import pmonpace
 from bite.ros.names import robot_name, robot_namespace
 from bite.ros.outbox import Outbox
 
-
+LAUNCHER_PATIENCE = 30.0   # seconds roslaunch's launcher may take to reach the master
 REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
@@ -99,13 +99,30 @@ class Spawner:
         self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
         pmonpace.slow_down()
-        self._launch = roslaunch.scriptapi.ROSLaunch()
-        self._launch.start()
+        self._launch = self._start_launcher()
         if self.prestart:
             self._older_sub = rospy.Subscriber(robot_name(robot, "bite/standby"), String,
                                                self._on_older_launcher, queue_size=100)
             for _ in range(self.prestart):
                 self._launch_standby()
+
+    @staticmethod
+    def _start_launcher() -> "roslaunch.scriptapi.ROSLaunch":
+        """roslaunch's in-process launcher. Its start asks the master once, with a short
+        timeout of its own, and gives up: on a lossy link between hosts that question
+        can time out while the master is there, so it is asked again for a while."""
+        deadline = time.time() + LAUNCHER_PATIENCE
+        while True:
+            launch = roslaunch.scriptapi.ROSLaunch()
+            try:
+                launch.start()
+                return launch
+            except roslaunch.core.RLException as error:
+                if time.time() >= deadline or rospy.is_shutdown():
+                    raise
+                rospy.logwarn(f"bite: the behaviour launcher cannot start yet ({error}); "
+                              "trying again")
+                time.sleep(1.0)
 
     def _node(self, name: str, args: str) -> roslaunch.core.Node:
         return roslaunch.core.Node(self.package, "BehaviorLauncher.py", name=name,

@@ -1,0 +1,215 @@
+"""Real links between hosts: two network namespaces on this machine, joined by a veth pair.
+
+Host a holds the ROS master and robots 1 and 2, host b robots 3 and 4; every node gets
+its host's ROS_IP, so team traffic crosses the veth link as it would cross a network.
+The 4-robot sample runs across them three times: on a clean link (the story is exact),
+and, where the four must finish as one team, with 20 % of the packets that cross the link dropped on the way into each host
+(nftables: this kernel has no netem), and with the link down for 5 s mid-mission (the team splits, heals and
+finishes as one team). Everything runs inside the namespaces the test makes, and the
+test removes them at the end, also when it fails. Where namespaces cannot be made (not
+root, no `ip netns`), the test is skipped with the reason.
+"""
+import os
+import shutil
+import signal
+import subprocess
+import time
+from contextlib import contextmanager
+
+import pytest
+
+from bite.bagtrace import read_bag
+
+NET = "10.213.0"
+HOSTS = {"a": f"{NET}.1", "b": f"{NET}.2"}
+ROBOTS = ["robot1", "robot2", "robot3", "robot4"]
+ON_HOST = {"a": ROBOTS[:2], "b": ROBOTS[2:]}
+PORT = 11311
+
+
+def ip(*args, check=True):
+    return subprocess.run(["ip", *args], capture_output=True, text=True, check=check,
+                          timeout=30)
+
+
+def why_not() -> str:
+    """Why namespaces cannot be made here ("" when they can)."""
+    if os.geteuid() != 0:
+        return "making network namespaces needs root"
+    if shutil.which("ip") is None:
+        return "no 'ip' command (iproute2)"
+    probe = f"bite_probe_{os.getpid()}"
+    made = ip("netns", "add", probe, check=False)
+    if made.returncode != 0:
+        return f"'ip netns add' fails: {made.stderr.strip()}"
+    ip("netns", "del", probe, check=False)
+    return ""
+
+
+pytestmark = pytest.mark.skipif(bool(why_not()), reason=why_not() or "namespaces work")
+
+
+class Hosts:
+    """Two namespaces, a veth pair between them, and what runs inside."""
+
+    def __init__(self) -> None:
+        tag = os.getpid()
+        self.ns = {h: f"bite_{h}_{tag}" for h in HOSTS}
+        self.dev = {h: f"bv{h}{tag % 100000}" for h in HOSTS}
+        self.procs = []
+        for host in HOSTS:
+            ip("netns", "add", self.ns[host])
+        ip("link", "add", self.dev["a"], "type", "veth", "peer", "name", self.dev["b"])
+        for host, addr in HOSTS.items():
+            ip("link", "set", self.dev[host], "netns", self.ns[host])
+            ip("-n", self.ns[host], "addr", "add", f"{addr}/24", "dev", self.dev[host])
+            ip("-n", self.ns[host], "link", "set", self.dev[host], "up")
+            ip("-n", self.ns[host], "link", "set", "lo", "up")
+
+    def env(self, host, home):
+        return dict(os.environ, ROS_IP=HOSTS[host], ROS_HOSTNAME=HOSTS[host],
+                    ROS_MASTER_URI=f"http://{HOSTS['a']}:{PORT}", ROS_HOME=str(home))
+
+    def run(self, host, args, home, log):
+        proc = subprocess.Popen(["ip", "netns", "exec", self.ns[host], *args],
+                                env=self.env(host, home), stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs.append(proc)
+        return proc
+
+    def link(self, up):
+        ip("-n", self.ns["a"], "link", "set", self.dev["a"], "up" if up else "down")
+
+    def lossy(self, percent):
+        """Drop `percent` % of the packets coming into each host over the link (not
+        those between a host's own nodes)."""
+        for host, ns in self.ns.items():
+            for rule in ("add table inet bite",
+                         "add chain inet bite in { type filter hook input priority 0; }",
+                         f"add rule inet bite in iifname {self.dev[host]} "
+                         f"numgen random mod 100 < {percent} drop"):
+                subprocess.run(["ip", "netns", "exec", ns, "nft", *rule.split()],
+                               check=True, timeout=30)
+
+    def stop_all(self):
+        for proc in self.procs:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+        for ns in self.ns.values():
+            pids = ip("netns", "pids", ns, check=False).stdout.split()
+            for pid in pids:
+                try:
+                    os.kill(int(pid), signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        self.procs = []
+
+    def remove(self):
+        self.stop_all()
+        for ns in self.ns.values():
+            ip("netns", "del", ns, check=False)
+
+
+@contextmanager
+def two_hosts():
+    hosts = Hosts()
+    try:
+        yield hosts
+    finally:
+        hosts.remove()
+    assert not any(ns in ip("netns", "list").stdout for ns in hosts.ns.values())
+
+
+def launch_file(path, host, bag, result):
+    """The robots of `host` (and, on host a, the mission node recording the run)."""
+    parts = ['<launch>', '  <param name="/bite/seed" value="2"/>',
+             '  <param name="/bite/wait_for_listeners" value="2"/>']
+    for robot in ON_HOST[host]:
+        parts += ['  <include file="$(find bite)/launch/robot.launch">',
+                  f'    <arg name="robot" value="{robot}"/>',
+                  f'    <arg name="team" value="{",".join(ROBOTS)}"/>',
+                  '    <arg name="time_scale" value="3"/>',
+                  '    <arg name="output" value="log"/>', '  </include>']
+    if host == "a":
+        parts += ['  <node name="mission" pkg="bite" type="bite_mission" output="screen" '
+                  f'required="true" args="--robots 4 --sample --record {bag} '
+                  f'--result {result}"/>']
+    path.write_text("\n".join(parts + ["</launch>", ""]))
+    return path
+
+
+def wait_until(what, seconds, step=0.2):
+    end = time.time() + seconds
+    while time.time() < end:
+        if what():
+            return True
+        time.sleep(step)
+    return False
+
+
+def mission(hosts, tmp_path, name, during=None):
+    """One run of the sample across the two hosts; `during(text)` acts mid-mission.
+    Returns (verdict, the recorded run, the mission's output)."""
+    home = tmp_path / name
+    home.mkdir()
+    bag, result = home / "run.bag", home / "result"
+    logs = {h: open(home / f"launch-{h}.log", "w+") for h in HOSTS}
+    hosts.run("a", ["roscore", "-p", str(PORT)], home, logs["a"])
+    assert wait_until(lambda: subprocess.run(
+        ["ip", "netns", "exec", hosts.ns["a"], "rostopic", "list"],
+        env=hosts.env("a", home), capture_output=True, timeout=30).returncode == 0, 30), \
+        "the master did not start on host a"
+    for host in ("b", "a"):
+        hosts.run(host, ["roslaunch", str(launch_file(home / f"{host}.launch", host, bag,
+                                                      result))], home, logs[host])
+
+    def text():
+        logs["a"].flush()
+        return (home / "launch-a.log").read_text()
+    if during is not None:
+        during(text)
+    assert wait_until(result.exists, 240), f"the mission did not end\n{text()}"
+    assert wait_until(lambda: bag.exists() and not (home / "run.bag.active").exists(), 30)
+    verdict = result.read_text()
+    hosts.stop_all()
+    return verdict, read_bag(str(bag)), text()
+
+
+def finished_as_one_team(run):
+    halts = {e.robot: e.detail for e in run.events if e.kind == "HALT"}
+    assert halts == {r: "plan finished" for r in ROBOTS}, halts
+    last = {}
+    for e in run.events:
+        if e.kind == "DECISION":
+            last[e.robot] = (e.detail.split(" ")[0].rstrip(":"), tuple(e.team))
+    assert len(set(last.values())) == 1, f"one last decision for all: {last}"
+
+
+def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
+    with two_hosts() as hosts:
+        verdict, run, out = mission(hosts, tmp_path, "clean")
+        assert verdict.startswith("OK"), verdict + out
+        assert run.robots() == ROBOTS
+
+        if shutil.which("nft"):
+            hosts.lossy(20)
+            verdict, run, out = mission(hosts, tmp_path, "lossy")
+            # TCP may stall past the failure timeout: a false declaration heals, and the
+            # story may then differ from the undisturbed one, but never the end
+            finished_as_one_team(run)
+            for ns in hosts.ns.values():
+                subprocess.run(["ip", "netns", "exec", ns, "nft", "delete", "table", "inet",
+                                "bite"], check=True, timeout=30)
+
+        def cut(text):
+            assert wait_until(lambda: text().count("decided") >= 8, 120), text()
+            hosts.link(False)
+            time.sleep(5.0)       # the outage itself: the link is down for 5 s
+            hosts.link(True)
+        verdict, run, out = mission(hosts, tmp_path, "cut", during=cut)
+        failures = [e for e in run.events if e.kind == "FAILURE"]
+        assert failures, "a 5 s gap is longer than the failure timeout: declared"
+        assert [e for e in run.events if e.kind == "READMIT"], "and readmitted"
+        finished_as_one_team(run)
+        if not shutil.which("nft"):
+            pytest.skip("the 20 % loss run needs nftables (nft), not installed")
