@@ -46,6 +46,22 @@ def knows_node(caller_id: str) -> Optional[bool]:
     return code == 1
 
 
+def publishers_answer(topic: str, caller_id: str) -> bool:
+    """Whether a node that publishes `topic` (as the master says) answers on its own
+    API: a node killed without a word stays registered, but does not answer."""
+    try:
+        _code, _message, state = master_proxy().getSystemState(caller_id)
+        nodes = next((n for t, n in state[0] if t == topic), [])
+        for node in nodes:
+            _code, _message, uri = master_proxy().lookupNode(caller_id, node)
+            proxy = xmlrpc.client.ServerProxy(uri, transport=_Transport())
+            if proxy.getPid(caller_id)[0] == 1:
+                return True
+    except (OSError, xmlrpc.client.Error, ValueError, TypeError, IndexError):
+        return False
+    return False
+
+
 class MasterWatch:
     def __init__(self, caller_id: str, post: Callable[[Tuple], None]) -> None:
         self.uri = rosgraph.get_master_uri()

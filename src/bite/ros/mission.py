@@ -21,12 +21,12 @@ import rospy
 from bite.msg import Event, Status
 
 from bite.ros.names import ORIGINAL_ROOT
+from bite.ros.master_watch import publishers_answer
 from bite.ros.reregister import keep_registered
 from bite.story import check_sample
 
 FAILED_MARK = "declared failed"
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
-QUIET = 10.0     # a robot declared failed that sent no event for this long is out
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
 
 
@@ -39,7 +39,6 @@ class Mission:
         self.failed: Set[str] = set()
         self.gone: Set[str] = set()
         self.seen: Set[str] = set()
-        self.heard: Dict[str, float] = {}      # when each robot's last event came
         self.unconnected: Dict[str, float] = {}   # since when nothing connects us to it
         self.lock = threading.Lock()
         self.done = threading.Event()
@@ -48,7 +47,6 @@ class Mission:
     def on_event(self, msg: Event) -> None:
         with self.lock:
             self.events.append(msg)
-            self.heard[msg.robot] = time.time()
             if msg.kind == "HALT":
                 self.halted[msg.robot] = msg.detail == "plan finished"
             elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
@@ -60,21 +58,20 @@ class Mission:
             self._check_done()
 
     def _check_done(self) -> None:
-        """Done once every robot still running has halted. A robot declared failed is
-        out only once it is quiet too: after a split every robot may be declared failed
-        by some teammate, and be readmitted when the link is back."""
-        quiet = time.time() - QUIET
-        out = {r for r in self.failed if self.heard.get(r, 0.0) < quiet} | self.gone
-        live = [r for r in self.robots if r not in out]
-        if all(r in self.halted for r in live):
+        """Done once every robot whose main node is still there has halted. A robot
+        declared failed is not out for it: after a split every robot may be declared
+        failed by some teammate, and be readmitted when the link is back; a dead one is
+        gone (watch_nodes)."""
+        if all(r in self.halted for r in self.robots if r not in self.gone):
             self.done.set()
 
     def watch_nodes(self, status_subs: Dict[str, List[rospy.Subscriber]]) -> None:
         """A robot whose main node went away (or never came) without halting is gone.
-        Away means unconnected for GONE_AFTER: on a lossy link between hosts a
-        connection can drop and be made again."""
+        Away means unconnected for GONE_AFTER and its node does not answer: on a lossy
+        link between hosts a connection can drop for a while and be made again."""
+        now = time.time()
+        suspects = []
         with self.lock:
-            now = time.time()
             for robot, subs in status_subs.items():
                 if robot in self.halted or robot in self.gone:
                     continue
@@ -83,11 +80,20 @@ class Mission:
                     self.unconnected.pop(robot, None)
                     continue
                 since = self.unconnected.setdefault(robot, now)
-                if (robot in self.seen and now - since > GONE_AFTER) or \
-                        (robot not in self.seen and now - self.start > STARTUP):
-                    self.gone.add(robot)
-                    print(f"{time.time() - self.start:7.2f}s {robot:>10}  gone     its BITE "
-                          "node ended without halting", flush=True)
+                if robot not in self.seen and now - self.start > STARTUP:
+                    suspects.append((robot, []))
+                elif robot in self.seen and now - since > GONE_AFTER:
+                    suspects.append((robot, [s.resolved_name for s in subs]))
+        alive = {robot for robot, topics in suspects
+                 if any(publishers_answer(t, rospy.get_name()) for t in topics)}
+        with self.lock:
+            for robot, _topics in suspects:
+                if robot in alive:
+                    self.unconnected[robot] = now     # there, unreachable for now
+                    continue
+                self.gone.add(robot)
+                print(f"{time.time() - self.start:7.2f}s {robot:>10}  gone     its BITE "
+                      "node ended without halting", flush=True)
             self._check_done()
 
     def _print(self, msg: Event) -> None:
