@@ -130,7 +130,6 @@ class _Barrier:
     members: Tuple[str, ...]
     mine: TeamMsg
     options: Tuple[str, ...] = ()   # the nodes it chooses among (children or followers)
-    listed: Set[str] = field(default_factory=set)   # members the READYs received name
     counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)  # each READY's team
     merge: bool = False
     # members failed at some time while this robot was here: a readmission does not
@@ -150,7 +149,6 @@ class _Early:
     """READYs for a barrier this robot has not come to yet."""
 
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
-    listed: Set[str] = field(default_factory=set)
     counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
 
 
@@ -513,7 +511,6 @@ class Engine:
         early = self._early.pop(ident, None)
         if early is not None:
             barrier.readies.update(early.readies)
-            barrier.listed |= early.listed
             barrier.counts.update(early.counts)
         barrier.readies[self.robot] = mine.facts
         self.barrier = barrier
@@ -555,7 +552,7 @@ class Engine:
             return False
         if member not in self.failed:
             return True
-        return barrier.merge and member in barrier.listed and \
+        return barrier.merge and any(member in t for t in barrier.counts.values()) and \
             self._now - barrier.entered < self.config.failure_timeout
 
     def _outcome(self, barrier: _Barrier) -> Outcome:
@@ -725,7 +722,6 @@ class Engine:
                     self.barrier.readies.setdefault(msg.sender, facts)
                     if self.robot not in msg.team and not self.barrier.merge:
                         self.barrier.left_out_by.add(msg.sender)
-                    self.barrier.listed.update(msg.team)
                     self.barrier.counts[msg.sender] = tuple(msg.team)   # (merges widen)
             else:
                 self._drop("not_a_member")
@@ -735,7 +731,6 @@ class Engine:
                 early = _Early()
                 self._remember(self._early, msg.barrier, early)
             early.readies.setdefault(msg.sender, facts)
-            early.listed.update(msg.team)
             early.counts[msg.sender] = tuple(msg.team)
             if self._repair_from_ready(msg.barrier) or \
                     self._join_merge(msg.barrier, msg.team):
