@@ -160,29 +160,44 @@ def mission(hosts, tmp_path, name, during=None):
         env=hosts.env("a", home), capture_output=True, timeout=30).returncode == 0, 30), \
         "the master did not start on host a"
     for host in ("b", "a"):
-        hosts.run(host, ["roslaunch", str(launch_file(home / f"{host}.launch", host, bag,
-                                                      result))], home, logs[host])
+        # roslaunch gives up on the master at its first unanswered question (its check
+        # at start, or setting the parameters), which across a lossy link happens: wait
+        # for the master, and launch again when it gave up, as an operator would
+        path = launch_file(home / f"{host}.launch", host, bag, result)
+        hosts.run(host, ["sh", "-c", f"for try in 1 2 3 4 5; do roslaunch --wait {path} "
+                         "&& break; echo 'roslaunch gave up: launching again'; done"],
+                  home, logs[host])
 
-    def text():
-        logs["a"].flush()
-        return (home / "launch-a.log").read_text()
+    def text(host="a"):
+        logs[host].flush()
+        return (home / f"launch-{host}.log").read_text()
     if during is not None:
         during(text)
-    assert wait_until(result.exists, 240), f"the mission did not end\n{text()}"
+    assert wait_until(result.exists, 240), \
+        f"the mission did not end\n{text()}\n--- host b:\n{text('b')[-3000:]}"
     assert wait_until(lambda: bag.exists() and not (home / "run.bag.active").exists(), 30)
     verdict = result.read_text()
     hosts.stop_all()
     return verdict, read_bag(str(bag)), text()
 
 
-def finished_as_one_team(run):
-    halts = {e.robot: e.detail for e in run.events if e.kind == "HALT"}
+def finished_as_one_team(out):
+    """From what bite_mission printed, the run's observer: every robot halted with plan
+    finished, and took its last decision with the same team. (Not from the bag: across
+    a lossy link `rosbag record`'s own connection to a robot drops and is made again,
+    and what was published meanwhile is not in the bag.)"""
+    halts, last = {}, {}
+    for line in out.splitlines():
+        fields = line.split(None, 3)
+        if len(fields) == 4 and fields[1] in ROBOTS and fields[2] in ("halt", "decided"):
+            if fields[2] == "halt":
+                halts[fields[1]] = fields[3].strip()
+            else:
+                last[fields[1]] = fields[3].strip()
     assert halts == {r: "plan finished" for r in ROBOTS}, halts
-    last = {}
-    for e in run.events:
-        if e.kind == "DECISION":
-            last[e.robot] = (e.detail.split(" ")[0].rstrip(":"), tuple(e.team))
     assert len(set(last.values())) == 1, f"one last decision for all: {last}"
+    what = next(iter(last.values()))
+    assert f"[{','.join(ROBOTS)}]" in what, f"taken by the whole team: {what}"
 
 
 def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
@@ -196,7 +211,7 @@ def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
             verdict, run, out = mission(hosts, tmp_path, "lossy")
             # TCP may stall past the failure timeout: a false declaration heals, and the
             # story may then differ from the undisturbed one, but never the end
-            finished_as_one_team(run)
+            finished_as_one_team(out)
             for ns in hosts.ns.values():
                 subprocess.run(["ip", "netns", "exec", ns, "nft", "delete", "table", "inet",
                                 "bite"], check=True, timeout=30)
@@ -210,6 +225,6 @@ def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
         failures = [e for e in run.events if e.kind == "FAILURE"]
         assert failures, "a 5 s gap is longer than the failure timeout: declared"
         assert [e for e in run.events if e.kind == "READMIT"], "and readmitted"
-        finished_as_one_team(run)
+        finished_as_one_team(out)
         if not shutil.which("nft"):
             pytest.skip("the 20 % loss run needs nftables (nft), not installed")

@@ -46,20 +46,29 @@ def knows_node(caller_id: str) -> Optional[bool]:
     return code == 1
 
 
-def publishers_answer(topic: str, caller_id: str) -> bool:
+def publishers_answer(topic: str, caller_id: str) -> Optional[bool]:
     """Whether a node that publishes `topic` (as the master says) answers on its own
-    API: a node killed without a word stays registered, but does not answer."""
+    API: a node killed without a word stays registered, but does not answer. True when
+    one answers; False when none can (no publisher, or its host refuses the connection:
+    the process is gone); None when the question got no answer in time (a lossy or cut
+    link, a host away), which says nothing of the node."""
     try:
         _code, _message, state = master_proxy().getSystemState(caller_id)
         nodes = next((n for t, n in state[0] if t == topic), [])
-        for node in nodes:
+    except (OSError, xmlrpc.client.Error, ValueError, TypeError, IndexError):
+        return None
+    verdict: Optional[bool] = False
+    for node in nodes:
+        try:
             _code, _message, uri = master_proxy().lookupNode(caller_id, node)
             proxy = xmlrpc.client.ServerProxy(uri, transport=_Transport())
             if proxy.getPid(caller_id)[0] == 1:
                 return True
-    except (OSError, xmlrpc.client.Error, ValueError, TypeError, IndexError):
-        return False
-    return False
+        except ConnectionRefusedError:
+            continue
+        except (OSError, xmlrpc.client.Error, ValueError, TypeError, IndexError):
+            verdict = None
+    return verdict
 
 
 class MasterWatch:

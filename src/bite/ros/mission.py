@@ -28,6 +28,8 @@ from bite.story import check_sample
 FAILED_MARK = "declared failed"
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
+QUIET = (0.3, 2.0, 5.0)   # the end: at least, without a new event, at most (seconds)
+UNREACHABLE = 30.0  # or whose node cannot be asked for this long (its host is away)
 
 
 class Mission:
@@ -40,13 +42,16 @@ class Mission:
         self.gone: Set[str] = set()
         self.seen: Set[str] = set()
         self.unconnected: Dict[str, float] = {}   # since when nothing connects us to it
+        self.unreachable: Dict[str, float] = {}   # since when its node cannot be asked
         self.lock = threading.Lock()
+        self.last_event = time.time()
         self.done = threading.Event()
         self.start = time.time()
 
     def on_event(self, msg: Event) -> None:
         with self.lock:
             self.events.append(msg)
+            self.last_event = time.time()
             if msg.kind == "HALT":
                 self.halted[msg.robot] = msg.detail == "plan finished"
             elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
@@ -56,6 +61,20 @@ class Mission:
             if not self.quiet:
                 self._print(msg)
             self._check_done()
+
+    def wait_quiet(self) -> None:
+        """After the last halt, wait for the run's tail: the recorder's connections to
+        the robots are its own, and across a lossy link they lag behind ours by the
+        same retransmissions, so the end waits until no event came for a while."""
+        least, quiet, most = QUIET
+        end = time.time() + most
+        time.sleep(least)
+        while time.time() < end:
+            with self.lock:
+                silent = time.time() - self.last_event
+            if silent >= quiet:
+                return
+            time.sleep(max(0.0, min(quiet - silent, end - time.time())) + 0.01)
 
     def _check_done(self) -> None:
         """Done once every robot whose main node is still there has halted. A robot
@@ -67,34 +86,57 @@ class Mission:
 
     def watch_nodes(self, status_subs: Dict[str, List[rospy.Subscriber]]) -> None:
         """A robot whose main node went away (or never came) without halting is gone.
-        Away means unconnected for GONE_AFTER and its node does not answer: on a lossy
-        link between hosts a connection can drop for a while and be made again."""
+        Away means unconnected for GONE_AFTER and its node refuses to answer (a killed
+        node stays registered with the master, but its port is closed), or cannot be
+        asked for UNREACHABLE: on a lossy link between hosts a connection drops and is
+        made again, and one question may get no answer. A robot gone that is connected
+        again is back."""
         now = time.time()
         suspects = []
         with self.lock:
             for robot, subs in status_subs.items():
-                if robot in self.halted or robot in self.gone:
+                if robot in self.halted:
                     continue
                 if any(sub.get_num_connections() > 0 for sub in subs):
                     self.seen.add(robot)
                     self.unconnected.pop(robot, None)
+                    self.unreachable.pop(robot, None)
+                    if robot in self.gone:
+                        self.gone.discard(robot)
+                        self._say(robot, "back", "its BITE node is connected again")
+                    continue
+                if robot in self.gone:
                     continue
                 since = self.unconnected.setdefault(robot, now)
                 if robot not in self.seen and now - self.start > STARTUP:
                     suspects.append((robot, []))
                 elif robot in self.seen and now - since > GONE_AFTER:
                     suspects.append((robot, [s.resolved_name for s in subs]))
-        alive = {robot for robot, topics in suspects
-                 if any(publishers_answer(t, rospy.get_name()) for t in topics)}
+        answers = {robot: self._answer(topics) for robot, topics in suspects}
         with self.lock:
-            for robot, _topics in suspects:
-                if robot in alive:
+            for robot, answer in answers.items():
+                if answer is True:
                     self.unconnected[robot] = now     # there, unreachable for now
+                    self.unreachable.pop(robot, None)
+                    continue
+                if answer is None and \
+                        now - self.unreachable.setdefault(robot, now) < UNREACHABLE:
                     continue
                 self.gone.add(robot)
-                print(f"{time.time() - self.start:7.2f}s {robot:>10}  gone     its BITE "
-                      "node ended without halting", flush=True)
+                self._say(robot, "gone", "its BITE node ended without halting"
+                          if answer is False else
+                          f"its BITE node could not be asked for {UNREACHABLE:.0f} s")
             self._check_done()
+
+    @staticmethod
+    def _answer(topics: List[str]) -> Optional[bool]:
+        """Whether a node publishing one of `topics` answers (publishers_answer)."""
+        answers = [publishers_answer(t, rospy.get_name()) for t in topics]
+        return True if True in answers else (None if None in answers else False)
+
+    def _say(self, robot: str, what: str, detail: str) -> None:
+        print(f"{time.time() - self.start:7.2f}s {robot:>10}  {what:8} {detail}",
+              flush=True)
 
     def _print(self, msg: Event) -> None:
         at = time.time() - self.start
@@ -102,7 +144,7 @@ class Mission:
             what = f"{msg.node} [{','.join(msg.team)}]" + (f" ({msg.params})" if msg.params
                                                            else "")
             if "no follower" in msg.detail or "no child" in msg.detail:
-                what = msg.detail.split(": ", 1)[-1]
+                what = f"{msg.detail.split(': ', 1)[-1]} [{','.join(msg.team)}]"
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
         elif msg.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT",
                           "MASTER_LOST", "MASTER_BACK"):
@@ -142,7 +184,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                         queue_size=1) for p in places[r]] for r in robots}
     while not rospy.is_shutdown() and not mission.done.wait(0.2):
         mission.watch_nodes(status_subs)
-    time.sleep(0.3)   # the last events and counters of the robots
+    mission.wait_quiet()   # the last events and counters of the robots
     if recorder is not None:
         recorder.send_signal(signal.SIGINT)
         recorder.wait(timeout=30)
