@@ -7,7 +7,7 @@
   <arg name="services" default="true" doc="start the standard Allocate.py and Vote.py"/>
   <arg name="output" default="screen"/>
   <arg name="respawn" default="false"
-       doc="start BITE.py again when it dies: it rejoins the team where the team is"/>
+       doc="start BITE.py and KnowledgeBase.py again when they die: the robot rejoins the team where the team is, its knowledge base is caught up"/>
 
   <param name="/bite/time_scale" value="$(arg time_scale)"/>
 
@@ -16,7 +16,7 @@
           args="$(arg robot)" output="log"/>
     <node if="$(arg services)" name="vote" pkg="bite" type="Vote.py"
           args="$(arg robot)" output="log"/>
-    <node name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
+    <node name="knowledge_base" pkg="bite" type="KnowledgeBase.py" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="log"/>
     <node name="bite" pkg="bite" type="BITE.py" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)"/>

@@ -17,7 +17,11 @@ callback              thread               when
                                            after the entry started (teammates' updates
                                            and this robot's own, repeats of a value
                                            included); never twice for one version, never
-                                           two at a time; may run while ``run`` runs
+                                           two at a time; may run while ``run`` runs.
+                                           Also ``onReceive('Team', 'a,b')`` when the
+                                           entry's sub-team changes while it runs (a
+                                           teammate declared failed, readmitted, or two
+                                           parts merged); ``team`` is already the new one
 ``run()``             main                 once, after the versions made so far were
                                            delivered; return when done (the process then
                                            only listens, until it is stopped)
@@ -54,12 +58,12 @@ from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
 import rospy
 from std_msgs.msg import String
 
+from bite.knowledge import TEAM_KEY, TEAM_ORIGIN
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
 from bite.ros.reregister import keep_registered
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
-TEAM_KEY = "Team"
 _CURRENT: List["_Process"] = []   # the process a behaviour being constructed belongs to
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
 
@@ -90,9 +94,9 @@ class BehaviorBase:
         self.entry = ""
         self._stopped = threading.Event()
         self._time_scale = 1.0
-        self._get: Optional[rospy.ServiceProxy] = None
-        self._update: Optional[rospy.ServiceProxy] = None
-        self._broadcast: Optional[rospy.ServiceProxy] = None
+        self._get: Optional["_Service"] = None
+        self._update: Optional["_Service"] = None
+        self._broadcast: Optional["_Service"] = None
         if _CURRENT:       # made by its launcher: connected, and assigned its entry
             _CURRENT[-1].adopt(self)
 
@@ -125,8 +129,7 @@ class BehaviorBase:
         robots in `to` receive as well, even where no behaviour depends on the key;
         the teammates that do depend on it receive it anyway."""
         if self._broadcast is None:
-            self._broadcast = rospy.ServiceProxy("knowledge/broadcast", Broadcast,
-                                                 persistent=True)
+            self._broadcast = _Service("knowledge/broadcast", Broadcast)
         self._broadcast(str(key), str(value), [str(r) for r in to])
 
     def sleep(self, seconds: float) -> bool:
@@ -141,6 +144,30 @@ class BehaviorBase:
 
 
 
+class _Service:
+    """A persistent connection to one of the knowledge base's services that is made
+    again when the knowledge base was restarted (roslaunch's respawn): the old one is
+    dead, the call fails with a transport error, and is made once more on a new one. An
+    error the service itself answered (an empty key) is the caller's."""
+
+    PATIENCE = 10.0   # seconds a restarted knowledge base may take to serve again
+
+    def __init__(self, name: str, kind: type) -> None:
+        self.name, self.kind = name, kind
+        self.proxy = rospy.ServiceProxy(name, kind, persistent=True)
+
+    def __call__(self, *args: object) -> object:
+        try:
+            return self.proxy(*args)
+        except rospy.ServiceException as error:
+            if "responded with an error" in str(error) or rospy.is_shutdown():
+                raise
+        self.proxy.close()
+        rospy.wait_for_service(self.name, timeout=self.PATIENCE)
+        self.proxy = rospy.ServiceProxy(self.name, self.kind, persistent=True)
+        return self.proxy(*args)
+
+
 class _Process:
     """Everything of one behaviour process that does not depend on its assignment, so a
     pre-started launcher can have it ready before it knows what it will run."""
@@ -150,10 +177,10 @@ class _Process:
         self.assignment: Tuple[str, List[str], str] = ("", [], "")
         self.time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
         rospy.wait_for_service("knowledge/update", timeout=30.0)
-        self.get = rospy.ServiceProxy("knowledge/get", GetKnowledge, persistent=True)
-        self.update = rospy.ServiceProxy("knowledge/update", Update, persistent=True)
+        self.get = _Service("knowledge/get", GetKnowledge)
+        self.update = _Service("knowledge/update", Update)
         rospy.wait_for_service("knowledge/attach", timeout=30.0)
-        self.attach = rospy.ServiceProxy("knowledge/attach", Attach, persistent=True)
+        self.attach = _Service("knowledge/attach", Attach)
         if standby:
             self._connect()
         self.deliveries = _Deliveries(self)
@@ -271,6 +298,11 @@ class _Deliveries:
             if (origin, clock) in self.seen:
                 continue
             self.seen.add((origin, clock))
+            if origin == TEAM_ORIGIN and key == TEAM_KEY:
+                team = [t for t in value.split(",") if t]
+                if not team or team == behavior.team:
+                    continue              # the team it started with, or had already
+                behavior.team = team
             try:
                 behavior.onReceive(key, value)
             except Exception:  # noqa: BLE001 - a crash is reported by exit code

@@ -38,7 +38,14 @@ How the team stays live when robots disagree about who failed, and heals:
   common, they vote again on the root chain's node. A robot that arrives at a barrier its
   teammates decided without it (their COMMIT leaves it out) merges at that barrier's
   entry; a READY names whom its sender waits for, so members that count different
-  teammates at one barrier still count the same READYs and decide alike.
+  teammates at one barrier still count the same READYs and decide alike;
+- merge generations only go up: a robot waiting at a merge of an entry that hears a
+  READY for a higher generation of it moves there, so two parts that counted merges
+  apart meet; at a merge of the root each READY names the root-chain node its sender
+  ran at the bottom, which the team may go on with;
+- after an entry chosen while its termination already held (it ended at once), a vote
+  leaves out followers that would end at once too, so facts no behaviour gets to change
+  (two timelines merged) never make the team vote round a cycle for ever.
 """
 from __future__ import annotations
 
@@ -50,9 +57,9 @@ from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tupl
 
 from bite.answers import Answer, disagree, parse_answers
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
-from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, CallAllocate,
-                           CallVote, Counters, EngineEvent, Entry, Halt, Inform, Send,
-                           StartEntry, StopEntry, TeamMsg)
+from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
+                           CallAllocate, CallVote, Counters, EngineEvent, Entry, Halt,
+                           Inform, Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.stackinfo import StackItem, parse_stack
 
@@ -138,6 +145,7 @@ class _Barrier:
     excluded: Set[str] = field(default_factory=set)
     left_out_by: Set[str] = field(default_factory=set)   # READYs here without this robot
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
+    nodes: Dict[str, Tuple[str, ...]] = field(default_factory=dict)   # each READY's nodes
     last_sent: float = 0.0
     entered: float = 0.0
     outcome: Optional[Outcome] = None
@@ -150,6 +158,7 @@ class _Early:
 
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
     counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
+    nodes: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
 
 
 class Engine:
@@ -243,8 +252,11 @@ class Engine:
             self._on_fact_message(msg)
         self._last_heard[msg.sender] = now
         known_start = self._incarnations.get(msg.sender, 0)
-        restarted = 0 < known_start < msg.incarnation     # (0: a sender that does not say)
-        self._incarnations[msg.sender] = max(msg.incarnation, known_start)
+        # (0: a sender that does not say. Knowledge messages carry their knowledge
+        # base's incarnation, not the main node's, and say nothing of this one's start.)
+        starts = 0 if msg.kind in KNOWLEDGE_KINDS else msg.incarnation
+        restarted = 0 < known_start < starts
+        self._incarnations[msg.sender] = max(starts, known_start)
         if self.phase == HALTED:
             # finished: it only answers late READYs, also of a robot it had as failed
             if msg.kind in ENGINE_KINDS:
@@ -253,11 +265,12 @@ class Engine:
                 self._answer_late_ready(msg)
             return self._flush()
         if msg.sender in self.failed:
+            if restarted:
+                # remembered now: the heartbeat that readmits it may be a later one
+                self._restarted.add(msg.sender)
             if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
                 return self._drop("from_failed")
             self._readmit(msg.sender, msg.incarnation)
-            if restarted:
-                self._restarted.add(msg.sender)
         elif restarted and msg.kind == HEARTBEAT:
             self._event("READMIT", Entry("", "", (msg.sender,)),
                         f"robot '{msg.sender}' started again (incarnation "
@@ -495,16 +508,19 @@ class Engine:
         return True
 
     def _enter_barrier(self, kind: str, subject: Entry, options: Sequence[str],
-                       members: Tuple[str, ...], merge: bool = False) -> None:
+                       members: Tuple[str, ...], merge: bool = False,
+                       going_on: Tuple[str, ...] = ()) -> None:
         """waitForTeam with INFORM: announce candidates and condition facts, then wait."""
         ident = f"{kind}:{subject.ident}"
         # The READY is a snapshot, fixed once made: retransmissions repeat it exactly, so
         # every member counts the same facts from this robot.
         excluded = set() if merge else set(self.failed) & set(members)
         # the READY names the members this robot waits for: one left out learns it
+        # (at a merge of the root, the nodes are the one this robot ran at the bottom)
         mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident,
                        team=tuple(m for m in members if m not in excluded),
-                       nodes=self._qualifying(options, self.facts.holds),
+                       nodes=going_on if merge and subject.ident.startswith(f"{ROOT}.")
+                       else self._qualifying(options, self.facts.holds),
                        facts=self._my_facts())
         barrier = _Barrier(ident, kind, subject, members, mine, tuple(options),
                            entered=self._now, merge=merge, excluded=excluded)
@@ -512,7 +528,9 @@ class Engine:
         if early is not None:
             barrier.readies.update(early.readies)
             barrier.counts.update(early.counts)
+            barrier.nodes.update(early.nodes)
         barrier.readies[self.robot] = mine.facts
+        barrier.nodes[self.robot] = mine.nodes
         self.barrier = barrier
         if len(members) > 1:
             self._send_ready(barrier)
@@ -577,9 +595,39 @@ class Engine:
                 held = merged.get(fact.key)
                 if held is None or (fact.clock, fact.origin) > (held.clock, held.origin):
                     merged[fact.key] = fact
-        candidates = self._qualifying(
-            barrier.options, lambda key: key in merged and merged[key].value == TRUE)
+        def holds(key: str) -> bool:
+            return key in merged and merged[key].value == TRUE
+        candidates = self._qualifying(barrier.options, holds)
+        if barrier.kind == "next" and self._ended_at_once(barrier.subject):
+            candidates = tuple(c for c in candidates if not self._ends(c, holds))
+        if barrier.merge and barrier.subject.ident.startswith(f"{ROOT}."):
+            # the parts share no entry: each may go on with the root-chain node it ran
+            # at the bottom of its stack (the root itself, run without testing its
+            # preconditions, or a follower voted when they held), as its READY names
+            going_on = {n for m in team for n in barrier.nodes.get(m, ())}
+            candidates = tuple(n for n in self.root_chain
+                               if n in candidates or n in going_on)
         return team, candidates, tuple(merged[k] for k in sorted(merged))
+
+    def _ends(self, node: str, holds: Callable[[str], bool]) -> bool:
+        conds = self.plan.node(node).termconds
+        return bool(conds) and all(holds(c) for c in conds)
+
+    def _ended_at_once(self, entry: Entry) -> bool:
+        """Whether `entry` was chosen while its termination conditions already held, in
+        the facts of the barrier that chose it: it ended as soon as it began. After such
+        an entry, the vote leaves out followers that would end at once too. Without
+        this, facts no behaviour gets to change (two parts merged, one in the attack,
+        the other past it: Attack, EnemyDestroyed and the odd count all true) make the
+        team vote round initialize -> attack -> initialize with no time in between,
+        forever, as the original would; with it, the chain stops after one such entry
+        and goes on, or ends, from what the facts allow. Every member decides alike:
+        both facts are those of completed barriers, the same on each."""
+        outcome = self._completed.get(entry.origin)
+        if outcome is None:
+            return False
+        chosen = {f.key: f.value for f in outcome[2]}
+        return self._ends(entry.node, lambda key: chosen.get(key) == TRUE)
 
     def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
         """The barrier completed: call the method on C, or handle an empty C."""
@@ -715,11 +763,12 @@ class Engine:
             if self.barrier.merge and self.barrier.outcome is None and \
                     self.robot in msg.team:
                 # a merge its starters named with more members: wait for them too
-                self._widen_merge(msg.barrier, msg.team)
+                self._widen_merge(msg.barrier, msg.team, 0)
             if msg.sender in self.barrier.members:
                 if self.barrier.outcome is None and (self.barrier.merge or msg.sender
                                                      not in self.barrier.excluded):
                     self.barrier.readies.setdefault(msg.sender, facts)
+                    self.barrier.nodes.setdefault(msg.sender, tuple(msg.nodes))
                     if self.robot not in msg.team and not self.barrier.merge:
                         self.barrier.left_out_by.add(msg.sender)
                     self.barrier.counts[msg.sender] = tuple(msg.team)   # (merges widen)
@@ -731,6 +780,7 @@ class Engine:
                 early = _Early()
                 self._remember(self._early, msg.barrier, early)
             early.readies.setdefault(msg.sender, facts)
+            early.nodes.setdefault(msg.sender, tuple(msg.nodes))
             early.counts[msg.sender] = tuple(msg.team)
             if self._repair_from_ready(msg.barrier) or \
                     self._join_merge(msg.barrier, msg.team):
@@ -1064,7 +1114,7 @@ class Engine:
         members = tuple(sorted(set(others) | (set(entry.team) - self.failed)))
         if self.robot not in members:
             return
-        if self._widen_merge(f"expand:{entry.ident}.", members):
+        if self._widen_merge(f"expand:{entry.ident}.", members, generation):
             return
         self._merges[entry.ident] = generation
         self._cut_above(index, f"merging the team at '{entry.node}'")
@@ -1084,9 +1134,10 @@ class Engine:
         members = tuple(sorted(set(others) | {
             m for m in self.team if m not in self.failed and m not in self.halted_peers
             and m not in self.departed}))
-        if self._widen_merge(f"next:{ROOT}.", members):
+        if self._widen_merge(f"next:{ROOT}.", members, generation):
             return
         self._merges[ROOT] = generation
+        bottom = (self.stack[0].node,) if self.stack else ()
         for entry in reversed(self.stack):
             if entry.ident in self.running:
                 self._stop(entry, "merging the team at the root")
@@ -1096,7 +1147,8 @@ class Engine:
                     f"as one, with {list(members)}")
         self.phase = VOTING
         subject = Entry(f"{ROOT}.{generation}", self.plan.root, members)
-        self._enter_barrier("next", subject, self.root_chain, members, merge=True)
+        self._enter_barrier("next", subject, self.root_chain, members, merge=True,
+                            going_on=bottom)
 
     def _finish_with(self, peer: str) -> None:
         """`peer`, heard again, has halted meanwhile. Once most of the team has, the
@@ -1108,12 +1160,18 @@ class Engine:
                     "team finished the plan while this robot was apart: so does it")
         self._halt(Halt(True, "plan finished"))
 
-    def _widen_merge(self, prefix: str, members: Sequence[str]) -> bool:
+    def _widen_merge(self, prefix: str, members: Sequence[str], generation: int) -> bool:
         """This robot already waits at an undecided merge of the same entry: the new
-        members join that one (True) instead of a newer merge that would stop it."""
+        members join that one (True) instead of a newer merge that would stop it,
+        unless the newer one's generation is higher. Generations only go up, so two
+        parts that started merges of one entry apart (one counted a merge the other
+        never saw) meet at the higher one."""
         barrier = self.barrier
         if barrier is None or not barrier.merge or barrier.outcome is not None or \
                 not barrier.ident.startswith(prefix):
+            return False
+        waiting_at = barrier.ident[len(prefix):]
+        if waiting_at.isdigit() and int(waiting_at) < generation:
             return False
         wider = tuple(sorted(set(barrier.members) | set(members)))
         if wider != barrier.members:
@@ -1187,12 +1245,11 @@ class Engine:
 
     # ------------------------------------------------------------- views
     def peers_done(self) -> bool:
-        """Every teammate has halted, or failed and is silent: nobody can still need
-        our COMMITs (a robot declared failed that is heard again may)."""
-        quiet = self._now - self.config.failure_timeout
-        return all(m == self.robot or m in self.halted_peers or
-                   (m in self.failed and self._last_heard.get(m, quiet) <= quiet)
-                   for m in self.team)
+        """Every teammate has halted: nobody can still need our COMMITs or heartbeats.
+        One declared failed is not done: it may be a robot restarting (roslaunch's
+        respawn), which must hear that the team finished rather than start the plan
+        alone; the node lingers for it, no longer than its LINGER."""
+        return all(m == self.robot or m in self.halted_peers for m in self.team)
 
     def waiting_for(self) -> Tuple[str, ...]:
         """Members whose READY the current barrier still lacks."""

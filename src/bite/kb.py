@@ -13,14 +13,19 @@ What makes it exact (the original looped, duplicated and dropped updates):
   gaps, and a periodic DIGEST (the last number sent to each) reveals lost tails;
 - delivery: every version that is new to this robot after an entry started is queued for
   that entry's behaviour process (`attach` returns the queue, so a process that starts late
-  misses nothing, then `Deliver` actions stream the rest).
+  misses nothing, then `Deliver` actions stream the rest);
+- team changes: when a running entry's sub-team changes (a teammate declared failed, one
+  readmitted, two parts merged; the team of an entry, here, is its members not held
+  failed), its behaviour process gets a `Team` version of origin
+  TEAM_ORIGIN in the same stream, in order with the facts, so a behaviour that counts
+  its teammates (the sample's Initialize) counts the team it has now.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from bite.knowledge import Fact, FusePolicy, KnowledgeStore
+from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact, FusePolicy, KnowledgeStore
 from bite.messages import (DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters, Send,
                            TeamMsg)
 from bite.plan import Plan
@@ -58,12 +63,20 @@ class KnowledgeBase:
     """The knowledge base of `robot`; public methods return actions to carry out."""
 
     def __init__(self, robot: str, plan: Plan, team: Iterable[str],
-                 policy: Optional[FusePolicy] = None, config: KbConfig = KbConfig()) -> None:
+                 policy: Optional[FusePolicy] = None, config: KbConfig = KbConfig(),
+                 incarnation: int = 0) -> None:
         self.robot = robot
         self.plan = plan
         self.team = tuple(sorted(set(team)))
         self.config = config
         self.store = KnowledgeStore(policy)
+        # Which start of this knowledge base this is (larger at every start: the ROS
+        # node takes a millisecond clock). Its Lamport clock starts there, so the
+        # versions of a restarted knowledge base come after, and never share an
+        # identity with, those of its earlier starts.
+        self.incarnation = incarnation
+        self.store.clock = max(self.store.clock, incarnation)
+        self._peer_incarnations: Dict[str, int] = {}
         self.condition_keys = plan.condition_keys()
         self.counters = Counters()
         self.local: Dict[str, StackItem] = {}
@@ -78,6 +91,7 @@ class KnowledgeBase:
         self._gap_since: Dict[str, float] = {}
         self._nacked: Dict[str, float] = {}
         self._counter = 0
+        self._team_changes = 0
         self._now = 0.0
         self._next_digest = 0.0
         self._out: List[object] = []
@@ -109,10 +123,17 @@ class KnowledgeBase:
             self._send_facts(recipients, (fact,), catchup=False)
         return self._flush()
 
-    def on_local_stack(self, items: Sequence[StackItem], now: float) -> List[object]:
-        """The local engine's running entries changed (from its status)."""
+    def on_local_stack(self, items: Sequence[StackItem], now: float,
+                       failed: Iterable[str] = ()) -> List[object]:
+        """The local engine's running entries changed (from its status), and whom it
+        holds failed: an entry's team, for its behaviour, is its members not failed (a
+        member that fails while the others go on with the entry stays in its team, and
+        must not be waited for)."""
         self._now = now
-        current = {item.ident: item for item in items}
+        out = set(failed)
+        current = {item.ident: replace(item, team=tuple(m for m in item.team
+                                                        if m not in out))
+                   for item in items}
         for ident in list(self.local):
             if ident not in current:
                 del self.local[ident]
@@ -121,7 +142,21 @@ class KnowledgeBase:
             if ident not in self.local:
                 self.local[ident] = item
                 self.backlog[ident] = []
+            elif item.team != self.local[ident].team:
+                self.local[ident] = item
+                self._team_changed(ident, item.team)
         return self._flush()
+
+    def _team_changed(self, ident: str, team: Tuple[str, ...]) -> None:
+        """Entry `ident` runs on with `team`: tell its behaviour process (and one that
+        attaches later) in its stream of versions."""
+        self._team_changes += 1
+        change = Fact(clock=self._team_changes, origin=TEAM_ORIGIN, key=TEAM_KEY,
+                      value=",".join(team))
+        queue = self.backlog.setdefault(ident, [])
+        if len(queue) < self.config.backlog_limit:
+            queue.append(change)
+        self._out.append(Deliver((ident,), change))
 
     def on_inform(self, facts: Iterable[Fact], now: float) -> List[object]:
         """Facts the local engine collected at a barrier (INFORM from teammates)."""
@@ -144,6 +179,12 @@ class KnowledgeBase:
             return self._flush()
         if len(msg.recipients) != len(msg.seqs):
             return self._drop("bad_fields")
+        known = self._peer_incarnations.get(msg.sender)
+        if known is not None and msg.incarnation < known:
+            return self._drop("stale_incarnation")   # from before the sender restarted
+        self._peer_incarnations[msg.sender] = msg.incarnation
+        if known is not None and msg.incarnation > known:
+            self._restarted(msg.sender)
         self.counters.count(self.counters.received, msg.kind)
         if msg.kind == FACT:
             self._on_fact(msg)
@@ -156,11 +197,14 @@ class KnowledgeBase:
     def on_tick(self, now: float) -> List[object]:
         self._now = now
         if now >= self._next_digest:
+            # to every teammate, also those sent nothing yet: the digest is how they
+            # learn this knowledge base's incarnation (a restarted one must be caught up)
             self._next_digest = now + self.config.digest_period
-            peers = tuple(sorted(self._next_seq))
+            peers = tuple(m for m in self.team if m != self.robot)
             if peers:
                 self._send(TeamMsg(sender=self.robot, kind=DIGEST, recipients=peers,
-                                   seqs=tuple(self._next_seq[p] - 1 for p in peers)))
+                                   seqs=tuple(self._next_seq.get(p, 1) - 1
+                                              for p in peers)))
         for origin, since in list(self._gap_since.items()):
             if now - since >= self.config.nack_delay and \
                     now - self._nacked.get(origin, -1e9) >= self.config.retry_period:
@@ -304,6 +348,25 @@ class KnowledgeBase:
         if earlier:
             self._send_facts((peer,), tuple(earlier), catchup=True)
 
+    def _restarted(self, peer: str) -> None:
+        """`peer`'s knowledge base started again: it holds nothing and numbers what it
+        sends from 1 again, so what we received from it is forgotten. What we send it
+        keeps its numbers: it asks (NACK) for all it lacks and gets it again, and its
+        behaviours, which had those versions from its earlier start, drop them by
+        identity (bite.behavior). It is caught up too (fused, not handed to its
+        behaviours) with the believed versions of every key it needs, whoever made
+        them: its own from before the restart are only here now."""
+        for table in (self._got, self._contig, self._known_last, self._gap_since,
+                      self._nacked):
+            table.pop(peer, None)
+        keys = set(self.condition_keys)
+        for item in self.peer_entries.get(peer, {}).values():
+            if item.node in self.plan.nodes:
+                keys |= set(self.plan.dependency_keys(item.node))
+        facts = tuple(self.store.believed_facts(keys))
+        if facts:
+            self._send_facts((peer,), facts, catchup=True)
+
     def _sent_to(self, peer: str) -> Set[Tuple[str, int]]:
         return {f.ident for facts, _c in self._sent.get(peer, {}).values() for f in facts}
 
@@ -313,7 +376,7 @@ class KnowledgeBase:
         self._out.append(Send(TeamMsg(sender=msg.sender, kind=msg.kind,
                                       counter=self._counter, recipients=msg.recipients,
                                       seqs=msg.seqs, facts=msg.facts, nodes=msg.nodes,
-                                      stamp=self._now)))
+                                      stamp=self._now, incarnation=self.incarnation)))
 
     def _drop(self, cause: str) -> List[object]:
         self.counters.count(self.counters.dropped, cause)

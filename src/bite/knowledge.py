@@ -13,6 +13,8 @@ from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, 
 
 TRUE = "True"
 FALSE = "False"
+TEAM_KEY = "Team"   # the original's key for the sub-team of a behaviour's entry
+TEAM_ORIGIN = ""    # the origin of a change of an entry's team: no robot's, never fused
 
 
 @dataclass(frozen=True, order=True)

@@ -104,6 +104,7 @@ class Simulation:
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
         self._cuts: List[Tuple[str, str, float, float]] = []
+        self._restarts_until = 0.0   # a robot is due to start again until then
         self._pauses: List[Tuple[str, float, float]] = []
         team = tuple(sorted(robots))
         self.robots: Dict[str, SimRobot] = {
@@ -136,6 +137,7 @@ class Simulation:
         and is started again at `up` with a new incarnation, as roslaunch's respawn
         does; its knowledge base lives on. It rejoins the team where the team is."""
         self.kill(name, down)
+        self._restarts_until = max(self._restarts_until, up)   # the run is not over
 
         def start_again() -> None:
             robot = self.robots[name]
@@ -149,6 +151,24 @@ class Simulation:
             self._apply(robot, robot.engine.start(self.now, rejoin=True))
             self._schedule_tick(robot)
         heapq.heappush(self._queue, (up, next(self._seq), start_again))
+
+    def restart_kb(self, name: str, at: float) -> None:
+        """Robot `name`'s knowledge base dies at `at` and is started again at once, as
+        roslaunch's respawn does: it forgets every fact and numbers its messages anew
+        (a larger incarnation: the ROS node takes a millisecond clock, here virtual
+        milliseconds); its main node and behaviours live on."""
+        def again() -> None:
+            robot = self.robots[name]
+            if not robot.alive or robot.halted is not None:
+                return
+            old = robot.kb
+            robot.kb = KnowledgeBase(name, self.plan, old.team, self._policy(), old.config,
+                                     incarnation=max(old.incarnation + 1,
+                                                     int(self.now * 1000)))
+            self.trace.append(TraceLine(self.now, name, "KB_RESTARTED"))
+            self._local_stack(robot)
+            self._schedule_tick(robot)
+        heapq.heappush(self._queue, (at, next(self._seq), again))
 
     def _end_behaviors(self, robot: SimRobot) -> None:
         for _behavior, ctx in robot.behaviors.values():
@@ -193,7 +213,8 @@ class Simulation:
             self._schedule_tick(robot)
         events = 0
         while self._queue and events < max_events:
-            if all(r.halted is not None or not r.alive for r in self.robots.values()):
+            if self.now >= self._restarts_until and \
+                    all(r.halted is not None or not r.alive for r in self.robots.values()):
                 return True
             when, _n, action = heapq.heappop(self._queue)
             if when > until:
@@ -266,7 +287,8 @@ class Simulation:
             elif isinstance(action, Deliver):
                 for ident in action.entries:
                     pair = robot.behaviors.get(ident)
-                    if pair is not None and getattr(pair[0], "attached", False):
+                    if pair is not None and getattr(pair[0], "attached", False) and \
+                            pair[1].first_time(action.fact):
                         pair[0].on_receive(action.fact.key, action.fact.value)
             elif isinstance(action, StartEntry):
                 self._start(robot, action.entry, action.behavior)
@@ -297,7 +319,7 @@ class Simulation:
     def _start(self, robot: SimRobot, entry: Entry, behavior: str) -> None:
         cls = self.behavior_classes.get(behavior, SimBehavior)
         ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
-                         read=robot.kb.value,
+                         read=lambda k, r=robot: r.kb.value(k),   # (a restarted kb too)
                          write=lambda k, v, r=robot: self._write(r, k, v),
                          schedule=lambda d, a, r=robot: self.at(d, self._when_running(r, a)),
                          rng=self.rng, time_scale=self.time_scale,
@@ -316,7 +338,8 @@ class Simulation:
             for fact in robot.kb.attach(entry.ident):
                 if ctx.stopped:
                     return
-                instance.on_receive(fact.key, fact.value)
+                if ctx.first_time(fact):
+                    instance.on_receive(fact.key, fact.value)
             instance.run()
         self.at(self.rng.uniform(*self.spawn_delay), self._when_running(robot, spawned))
 

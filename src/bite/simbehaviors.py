@@ -13,7 +13,7 @@ from __future__ import annotations
 import random
 from typing import Callable, Dict, Optional, Set, Tuple, Type
 
-from bite.knowledge import FALSE, TRUE
+from bite.knowledge import FALSE, TRUE, Fact
 
 
 class SimContext:
@@ -34,6 +34,16 @@ class SimContext:
         self.rng = rng
         self.time_scale = time_scale
         self.stopped = False
+        self._seen: Set[Tuple[str, int]] = set()
+
+    def first_time(self, fact: Fact) -> bool:
+        """Whether this version is new to the behaviour: as the ROS behaviour process
+        does (bite.behavior), a version handed twice (a restarted knowledge base hands
+        again what it is sent again) reaches on_receive once."""
+        if fact.ident in self._seen:
+            return False
+        self._seen.add(fact.ident)
+        return True
 
     def after(self, plan_seconds: float, action: Callable[[], None]) -> None:
         """Run `action` after `plan_seconds` (scaled), unless the behaviour stopped."""

@@ -1,25 +1,47 @@
 #!/usr/bin/env python3
-"""restart_3.test: robot2's BITE.py dies while it patrols and roslaunch starts it again.
+"""restart_3.test: robot2's BITE.py and knowledge base die while it patrols and roslaunch
+starts them again; restart_kb_3.test: robot1's knowledge base alone, while it waits for
+information (it counts the searchers' reports).
 
-What a user checks: its teammates say it started again, it is allocated its part of the
-patrol again (not sent back to the root), its behaviour processes from before the crash
-are gone, and the three robots finish the plan together.
+What a user checks: when BITE.py restarted, its teammates say it started again, it is
+allocated its part again where the team is (not sent back to the root) and its behaviour
+processes from before the crash are gone; when the knowledge base restarted, the story is
+the undisturbed one (no report lost or counted twice); either way the three robots
+finish the plan together.
 """
+import argparse
 import os
+import sys
 import signal
 import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rospy
 import rostest
 from bite.msg import Event
+from bite.srv import GetKnowledge
 
+from bite.story import check_sample
 from mission_check import robot_pids, still_running
 
 ROBOTS = ["robot1", "robot2", "robot3"]
-VICTIM = "robot2"
 CHILDREN_OF_PATROL = ("search_enemy", "wait_for_information")
+CONDITION_KEYS = ("Attack", "AllRobotsReachedDestination", "EnemyDestroyed",
+                  "OddNumberOfEnemiesDestroyed", "EnemyFound", "ReachedDestination")
+ARGS = argparse.Namespace(victim="robot2", kill=["bite", "knowledge_base"])
+
+
+def node_pid(name: str):
+    """The process of node `name` as the master knows it now (None: not registered or
+    not answering)."""
+    try:
+        uri = rosgraph.Master("/restart_check").lookupNode(name)
+        return xmlrpc.client.ServerProxy(uri).getPid("/restart_check")[2]
+    except Exception:  # noqa: BLE001 - not there (yet)
+        return None
 
 
 class Events:
@@ -28,12 +50,26 @@ class Events:
     def __init__(self) -> None:
         self.lock = threading.Condition()
         self.seen = []
+        self.beliefs = {}
         self.subs = [rospy.Subscriber(f"/{r}/bite/events", Event, self.on_event)
                      for r in ROBOTS]
 
     def on_event(self, msg: Event) -> None:
+        if msg.kind == "HALT":
+            # what its knowledge base believes at the end, asked before it exits
+            threading.Thread(target=self.ask_beliefs, args=(msg.robot,), daemon=True).start()
         with self.lock:
             self.seen.append((time.time(), msg))
+            self.lock.notify_all()
+
+    def ask_beliefs(self, robot: str) -> None:
+        try:
+            get = rospy.ServiceProxy(f"/{robot}/knowledge/get", GetKnowledge)
+            beliefs = {key: get(key).value for key in CONDITION_KEYS}
+        except (rospy.ServiceException, rospy.ROSException) as error:
+            beliefs = {"error": str(error)}
+        with self.lock:
+            self.beliefs[robot] = beliefs
             self.lock.notify_all()
 
     def wait(self, test, seconds: float) -> bool:
@@ -48,8 +84,8 @@ class Events:
 
 
 def patrolling(seen) -> bool:
-    return any(m.robot == VICTIM and m.kind == "START" and m.node in CHILDREN_OF_PATROL
-               for _t, m in seen)
+    return any(m.robot == ARGS.victim and m.kind == "START" and
+               m.node in CHILDREN_OF_PATROL for _t, m in seen)
 
 
 def all_halted(seen) -> bool:
@@ -59,27 +95,59 @@ def all_halted(seen) -> bool:
 class RestartCheck(unittest.TestCase):
     def test_restarted_robot_rejoins(self):
         events = EVENTS
-        self.assertTrue(events.wait(patrolling, 120.0), f"{VICTIM} never patrolled")
-        pid = robot_pids(VICTIM)[f"/{VICTIM}/bite"]
-        os.kill(pid, signal.SIGKILL)
+        victim = ARGS.victim
+        self.assertTrue(events.wait(patrolling, 120.0), f"{victim} never patrolled")
+        pids = robot_pids(victim)
+        for node in ARGS.kill:
+            pid = pids[f"/{victim}/{node}"]
+            os.kill(pid, signal.SIGKILL)
+            rospy.loginfo("restart_check: killed /%s/%s (pid %d)", victim, node, pid)
         killed = time.time()
-        rospy.loginfo("restart_check: killed /%s/bite (pid %d)", VICTIM, pid)
+        if "knowledge_base" in ARGS.kill:
+            old = pids[f"/{victim}/knowledge_base"]
+            end = killed + 30.0
+            while node_pid(f"/{victim}/knowledge_base") in (None, old) and \
+                    time.time() < end:
+                time.sleep(0.2)     # polling the master, with a deadline
+            self.assertNotIn(node_pid(f"/{victim}/knowledge_base"), (None, old),
+                             "roslaunch started the knowledge base again")
         self.assertTrue(events.wait(all_halted, 200.0), "the three did not all halt")
         with events.lock:
             seen = list(events.seen)
         after = [m for t, m in seen if t > killed]
-        for robot in ROBOTS:
-            if robot != VICTIM:
-                told = [m for m in after if m.robot == robot and m.kind == "READMIT"
-                        and tuple(m.team) == (VICTIM,)]
-                self.assertTrue(told, f"{robot} said {VICTIM} started again")
-        back = [m for m in after if m.robot == VICTIM and m.kind == "DECISION"]
-        self.assertTrue(back, f"{VICTIM} decided again after its restart")
-        first = back[0]
-        self.assertIn(first.node, CHILDREN_OF_PATROL,
-                      f"{VICTIM} was given its part of the patrol again: {first}")
-        self.assertTrue(first.detail.startswith("expand:") and "." in first.detail,
-                        f"at the team's merge barrier, not the root: {first.detail}")
+        if "bite" in ARGS.kill:
+            for robot in ROBOTS:
+                if robot != victim:
+                    told = [m for m in after if m.robot == robot and m.kind == "READMIT"
+                            and tuple(m.team) == (victim,)]
+                    self.assertTrue(told, f"{robot} said {victim} started again")
+            back = [m for m in after if m.robot == victim and m.kind == "DECISION"]
+            self.assertTrue(back, f"{victim} decided again after its restart")
+            # where the team is when it comes back (the patrol, or the attack if the
+            # restart took longer): its first decision is at a merge barrier its
+            # teammates started, not at the root's expansion of the run's start
+            first = back[0]
+            barrier = first.detail.split(" ")[0].rstrip(":")
+            merges = {m.detail.split(": ")[0] for m in after
+                      if m.kind == "MERGE" and m.robot != victim}
+            self.assertIn(barrier, merges, f"{victim} rejoined at the team's merge: {first}")
+            start = next(m for _t, m in seen if m.kind == "DECISION")
+            self.assertNotEqual(barrier, start.detail.split(" ")[0].rstrip(":"),
+                                "not at the root")
+        else:
+            # its main node lived on: nobody took it for failed, and the story is the
+            # one the sample tells undisturbed
+            self.assertEqual([m for m in after if m.kind == "READMIT" or (
+                m.kind == "FAILURE" and "declared failed" in m.detail)], [])
+            self.assertEqual(check_sample([m for _t, m in seen], ROBOTS), [])
+            # and every knowledge base ends believing the same (the restarted one was
+            # caught up, and what it wrote after the restart reached the others)
+            self.assertTrue(events.wait(lambda _s: len(events.beliefs) == len(ROBOTS),
+                                        10.0), f"beliefs: {events.beliefs}")
+            first = events.beliefs[ROBOTS[0]]
+            self.assertNotIn("error", first)
+            for robot in ROBOTS[1:]:
+                self.assertEqual(events.beliefs[robot], first, f"{robot} and {ROBOTS[0]}")
         halts = {m.robot: m.detail for _t, m in seen if m.kind == "HALT"}
         self.assertEqual(halts, {r: "plan finished" for r in ROBOTS})
         last = {}
@@ -94,6 +162,12 @@ class RestartCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--victim", default="robot2")
+    parser.add_argument("--kill", default="bite,knowledge_base",
+                        help="the victim's nodes to SIGKILL, comma-separated")
+    parsed, _rostest_args = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
+    ARGS.victim, ARGS.kill = parsed.victim, parsed.kill.split(",")
     rospy.init_node("restart_check")
     EVENTS = Events()
     rostest.rosrun("bite", "restart_check", RestartCheck)

@@ -222,3 +222,53 @@ def test_the_new_stack_is_announced_soon_after_settling_not_in_the_decision_batc
     assert engine.next_deadline() <= 0.02 + 0.1 + 1e-9
     beat = [a.msg for a in of(engine.on_tick(0.13), Send) if a.msg.kind == "HEARTBEAT"]
     assert len(beat) == 1 and len(beat[0].stack) == 2, "both new entries announced"
+
+
+def answer_methods(engine, actions, now, limit=60):
+    """Answer every allocate and vote call with its first node, as the sample's methods
+    would for a team of one; the nodes decided, in order, and whether it halted."""
+    decided, halts = [], []
+    pending = list(actions)
+    while pending and len(decided) < limit:
+        action = pending.pop(0)
+        if isinstance(action, CallAllocate):
+            decided.append(action.nodes[0])
+            pending += engine.on_allocate_answer(action.request, action.nodes[0],
+                                                 action.team, "", now)
+        elif isinstance(action, CallVote):
+            decided.append(action.nodes[0])
+            pending += engine.on_vote_answer(action.request, action.nodes[0], "", now)
+        elif isinstance(action, Halt):
+            halts.append(action)
+    return decided, halts
+
+
+def test_facts_that_end_every_follower_at_once_do_not_make_the_team_vote_forever():
+    """Attack, EnemyDestroyed and the odd count all true (two parts merged, one in the
+    attack, one past it): initialize ends at once (Attack), attack too (EnemyDestroyed),
+    initialize follows attack (odd)... The original would go round with no time in
+    between for ever; after one entry that ended as it began, the vote leaves out the
+    followers that would end at once too, and the plan ends."""
+    engine = Engine("r1", PLAN, ("r1",))
+    decided, _ = answer_methods(engine, engine.start(0.0), 0.0)
+    assert decided == ["move_to_destination"]
+    out = []
+    for clock, key in enumerate(("OddNumberOfEnemiesDestroyed", "EnemyDestroyed",
+                                 "Attack"), start=10):
+        out += engine.on_fact(Fact(clock, "r1", key, "True"), 1.0)
+    decided, halts = answer_methods(engine, out, 1.0)
+    assert decided[0] == "attack", "the attack is chosen, as before (and ends at once)"
+    assert "initialize" not in decided, "not initialize again: it would end at once"
+    assert [h.reason for h in halts] == ["plan finished"]
+
+
+def test_a_follower_that_ends_at_once_is_still_chosen_the_first_time():
+    """The guard needs an entry that ended as it began: the first such choice is the
+    original's (a junction node whose termination already holds is run and ends)."""
+    engine = Engine("r1", PLAN, ("r1",))
+    answer_methods(engine, engine.start(0.0), 0.0)
+    out = engine.on_fact(Fact(10, "r1", "EnemyDestroyed", "True"), 1.0)
+    out += engine.on_fact(Fact(11, "r1", "Attack", "True"), 1.0)
+    decided, halts = answer_methods(engine, out, 1.0)
+    assert decided[0] == "attack", "chosen though EnemyDestroyed already ends it"
+    assert [h.reason for h in halts] == ["plan finished"], "then no follower (odd false)"

@@ -223,3 +223,28 @@ def test_a_broadcast_reaches_the_listed_robots_though_nobody_depends_on_its_key(
     out = receiver.on_message(sent[0], 0.2)
     assert receiver.value("Flank") == "right"
     assert [a.fact.value for a in out if isinstance(a, Deliver)] == ["right"]
+
+
+def test_a_running_entry_whose_team_changes_hears_its_new_team():
+    """A teammate declared failed mid-entry: the entry runs on with fewer robots, and its
+    behaviour, counting its teammates, must know it (and one attaching later too)."""
+    from bite.knowledge import TEAM_KEY, TEAM_ORIGIN
+    kb = KnowledgeBase("robot1", PLAN, robots(3))
+    assert kb.on_local_stack([StackItem("initialize", "e1", robots(3), 0.0)], 0.0) == []
+    out = kb.on_local_stack([StackItem("initialize", "e1", ("robot1", "robot2"), 0.0),
+                             StackItem("move_to_destination", "e2", ("robot1", "robot2"),
+                                       1.0)], 1.0)
+    changes = [a for a in out if isinstance(a, Deliver)]
+    assert [(a.entries, a.fact.key, a.fact.value, a.fact.origin) for a in changes] == \
+        [(("e1",), TEAM_KEY, "robot1,robot2", TEAM_ORIGIN)], "only the entry that changed"
+    assert kb.attach("e1")[-1] == changes[0].fact, "a late process gets it from its backlog"
+    assert kb.value(TEAM_KEY) == "False", "no fact of the store: never sent, never fused"
+    again = kb.on_local_stack([StackItem("initialize", "e1", robots(3), 0.0)], 2.0)
+    assert [a.fact.value for a in again if isinstance(a, Deliver)] == \
+        ["robot1,robot2,robot3"], "readmitted: the team grows back"
+    assert again[0].fact.ident != changes[0].fact.ident, "a new version each change"
+    # the stack still names robot3 (the others go on with the entry, no repair), but the
+    # engine holds it failed: the behaviour must not wait for it
+    held = kb.on_local_stack([StackItem("initialize", "e1", robots(3), 0.0)], 3.0,
+                             failed=["robot3"])
+    assert [a.fact.value for a in held if isinstance(a, Deliver)] == ["robot1,robot2"]

@@ -24,7 +24,7 @@ def run(seed, n, faults):
     return sim
 
 
-@pytest.mark.parametrize("n", [3])
+@pytest.mark.parametrize("n", [3, 5, 8])
 def test_partitions_and_pauses_heal_into_one_team_200_seeds(n):
     bad = []
     for seed in range(SEEDS):
@@ -56,7 +56,7 @@ def test_a_paused_robot_is_readmitted_and_rejoins_where_the_team_repaired():
 
 def test_a_two_way_split_runs_in_two_parts_then_merges():
     split = Fault("two-way", ("robot1",), 30.0, 38.0)
-    sim = run(2, 5, [split])
+    sim = run(1, 5, [split])
     assert healed_problems(sim, [split]) == []
     apart = [t for t in sim.lines(kind="DECISION") if 32.0 < t.time < 38.0]
     assert any(t.team == ("robot1",) for t in apart), "robot1 went on alone meanwhile"
@@ -78,3 +78,81 @@ def test_a_restarted_robot_rejoins_where_the_team_is_not_at_the_root():
     for robot in ("robot1", "robot3"):
         [told] = sim.lines(robot, "READMIT")
         assert told.team == ("robot2",)
+
+
+def test_a_robot_restarted_as_the_team_finishes_hears_that_it_finished():
+    """robot2's node dies just before the end and respawns just after it: its
+    teammates, halted, still answer (they linger while a failed member may come back),
+    and it finishes too instead of starting the plan alone (the sample's
+    wait_for_information would wait for ever)."""
+    end = min(t.time for t in run(1, 3, []).lines(kind="HALT"))
+    restart = Fault("restart", ("robot2",), end - 1.3, end + 1.7)
+    sim = run(1, 3, [restart])
+    assert healed_problems(sim, [restart]) == []
+    ends = {t.robot: t.time for t in sim.lines(kind="HALT")}
+    assert ends["robot1"] < end + 1.7 and ends["robot3"] < end + 1.7, \
+        "the others finished first"
+    back = [t for t in sim.trace if t.robot == "robot2" and t.time >= end + 1.7]
+    assert [t.kind for t in back][:3] == ["RESTARTED", "MERGE", "HALT"]
+    assert back[2].detail == "plan finished"
+    assert not [t for t in back if t.kind == "START"], "it started nothing alone"
+
+
+@pytest.mark.parametrize("at", [20.0, 30.0, 45.0])
+def test_a_restarted_knowledge_base_is_caught_up_and_the_story_holds(at):
+    """robot1's knowledge base dies and respawns mid-mission, knowing nothing and
+    numbering its messages from 1 again. Its teammates see its new incarnation, forget
+    what they received from it and catch it up; it asks for what it lacks. The sample's
+    story holds (wait_for_information counts five reports per round, none twice), and it
+    believes what its teammates believe."""
+    from bite.story import check_sample
+    from bite.simbehaviors import SAMPLE
+    from helpers import counting_wait_for_information
+    counts = []
+    behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
+        lambda behavior, reports: counts.append((id(behavior), reports))))
+    sim = Simulation(PLAN, robots(3), seed=1, net=NET, behaviors=behaviors)
+    sim.restart_kb("robot1", at)
+    assert sim.run(until=3000) and sim.halted_ok()
+    assert [t.time for t in sim.trace if t.kind == "KB_RESTARTED"] == [at]
+    assert check_sample(sim.trace, robots(3)) == []
+    for behavior in {b for b, _ in counts}:
+        seen = [n for b, n in counts if b == behavior]
+        assert seen == sorted(set(seen)), "no report counted twice"
+    beliefs = [r.kb.store.snapshot() for r in sim.robots.values()]
+    assert beliefs[0] == beliefs[1] == beliefs[2]
+
+
+def test_knowledge_made_apart_reaches_the_team_once_and_beliefs_converge():
+    """Facts made while the team was split reach, after the heal, the robots whose
+    behaviours need them: no behaviour counts a report twice, and every robot ends
+    believing the same value of every key (the FUSE policy applied to the same
+    versions), for 40 seeds of a split of the robot that waits for information from its
+    searchers, at a random moment of the patrol."""
+    import random
+    from bite.simbehaviors import SAMPLE
+    from helpers import counting_wait_for_information
+    bad, merged = [], 0
+    for seed in range(40):
+        counts = []
+        behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
+            lambda behavior, reports: counts.append((id(behavior), reports))))
+        start = random.Random(seed).uniform(14.0, 30.0)
+        split = Fault("two-way", ("robot1",), start, start + random.Random(-seed).uniform(
+            3.0, 8.0))
+        sim = Simulation(PLAN, robots(3), seed=seed, net=NET, behaviors=behaviors)
+        split.apply(sim)
+        sim.run(until=3000)
+        problems = healed_problems(sim, [split])
+        for behavior in {b for b, _ in counts}:
+            seen = [n for b, n in counts if b == behavior]
+            if seen != sorted(set(seen)):
+                problems.append(f"a report counted twice: {seen}")
+        beliefs = [r.kb.store.snapshot() for r in sim.robots.values()]
+        if any(b != beliefs[0] for b in beliefs):
+            problems.append(f"beliefs differ: {beliefs}")
+        if problems:
+            bad.append((seed, str(split), problems[:2]))
+        merged += bool(sim.lines(kind="MERGE"))
+    assert bad == []
+    assert merged >= 30, f"the splits did split the team (merged in {merged} of 40)"

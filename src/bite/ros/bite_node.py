@@ -357,7 +357,7 @@ class BiteNode:
 
     def _publish_status(self) -> None:
         engine = self.engine
-        key = (engine.phase, tuple(e.ident for e in engine.stack),
+        key = (engine.phase, tuple((e.ident, e.team) for e in engine.stack),
                tuple(sorted(engine.running)), engine.barrier.ident if engine.barrier else "",
                engine.waiting_for(), tuple(sorted(engine.failed)))
         if key == self._last_status:
@@ -375,7 +375,9 @@ class BiteNode:
         # decides.
         if engine.barrier is not None and engine.phase != HALTED:
             return
-        stack = (engine.phase == HALTED, key[1], key[2])
+        # (whom it holds failed too: a behaviour counting its teammates must not wait
+        # for one, bite.kb)
+        stack = (engine.phase == HALTED, key[1], key[2], key[5])
         if stack != self._last_stack:
             self._last_stack = stack
             self.stack_pub.publish(status)

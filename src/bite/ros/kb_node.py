@@ -22,6 +22,7 @@ from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetK
 
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge import TEAM_KEY
 from bite.messages import Send
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
@@ -35,14 +36,14 @@ from bite.ros.settings import RobotSettings
 from bite.stackinfo import StackItem
 
 LINGER = 3.0   # after the robot halted, keep answering NACKs this long
-TEAM_KEY = "Team"
 
 
 class KnowledgeBaseNode:
     def __init__(self, settings: RobotSettings, plan: Plan) -> None:
         self.settings = settings
+        # a millisecond clock: every start larger than the one before (bite.kb)
         self.kb = KnowledgeBase(settings.robot, plan, settings.team, settings.policy(),
-                                KbConfig())
+                                KbConfig(), incarnation=int(time.time() * 1000))
         self.lock = threading.RLock()
         self.wake = threading.Event()
         self.halted_at: Optional[float] = None
@@ -94,7 +95,7 @@ class KnowledgeBaseNode:
                 # the root entry is run by the whole starting team
                 self.team_known = True
                 self.kb.set_team(msg.stack[0].team)
-            self._execute(self.kb.on_local_stack(items, time.time()))
+            self._execute(self.kb.on_local_stack(items, time.time(), msg.failed))
             if msg.phase == "HALTED" and self.halted_at is None:
                 self.halted_at = time.time()
         self.wake.set()
