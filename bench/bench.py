@@ -16,6 +16,9 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
              knowledge update; how busy the cores were while the team decided
   idle       CPU of one robot's processes while it monitors a plan that does not change
   scale N    the sample mission at a high time scale: completed, wall time, peak memory
+  memory N   the sample mission with 2 pre-started launchers per robot: the proportional
+             set size (PSS) of each robot's processes, by kind (bench/memory.py); alone
+             (`bench.py memory`) it updates that part of results.json and RESULTS.md
 """
 from __future__ import annotations
 
@@ -35,6 +38,8 @@ from typing import Dict, List, Optional, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import memory  # noqa: E402  (bench/memory.py, next to this file)
 
 
 MARKS_VARIABLE = "BITE_BENCH_MARKS"   # the file the benchmark behaviours append marks to
@@ -509,6 +514,44 @@ def original_reference(with_expansion: bool) -> float:
     return 0.5 + barriers * (1.0 + 1.0) + 1.0
 
 
+def run_memory(n: int, prestart: int, scale: float, timeout: float) -> dict:
+    """The sample on n robots with `prestart` launchers each; PSS sampled every second
+    until the mission ends (bench/memory.py)."""
+    port = free_port()
+    xml = f'''<launch>{common_params(n)}
+  <param name="/bite/prestart" value="{prestart}"/>
+  <include file="$(find bite)/launch/sample.launch">
+    <arg name="robots" value="{n}"/><arg name="time_scale" value="{scale}"/>
+  </include>
+</launch>'''
+    began = time.time()
+    scenario = Scenario(xml, port)
+    snapshots = list(memory.watch(scenario.proc.pid, lambda: scenario.proc.poll() is None
+                                  and time.time() - began < timeout))
+    scenario.close()
+    figures = memory.summarize(snapshots, n)
+    figures.update({"robots": n, "prestart": prestart, "time_scale": scale,
+                    "date": time.strftime("%Y-%m-%d %H:%M:%S %Z")})
+    return figures
+
+
+def main_memory(args: argparse.Namespace) -> int:
+    """Only the memory scenarios: their part of results.json, and RESULTS.md again."""
+    path = os.path.join(HERE, "results.json")
+    with open(path) as handle:
+        results = json.load(handle)
+    results["memory"] = [run_memory(n, args.prestart, args.time_scale, args.timeout)
+                         for n in args.robots]
+    results["memory_rospy_floor_mib"] = round((memory.rospy_floor() or 0) / 2**20, 1)
+    for figures in results["memory"]:
+        print("memory", json.dumps(figures), flush=True)
+    with open(path, "w") as handle:
+        json.dump(results, handle, indent=2)
+    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+        handle.write(render(results))
+    return 0
+
+
 def run_team(n: int, prestart: int, observed: int, transitions: int, pause: float) -> dict:
     """The toggle plan on n robots on a private master, measured by probe-team."""
     port = free_port()
@@ -580,6 +623,11 @@ def main_all(args: argparse.Namespace) -> int:
         figures = run_scale(n, args.scale_time_scale, args.scale_timeout)
         results["scale"].append(figures)
         print("scale", json.dumps(figures), flush=True)
+    results["memory"] = [run_memory(n, 2, args.scale_time_scale, args.scale_timeout)
+                         for n in args.memory]
+    results["memory_rospy_floor_mib"] = round((memory.rospy_floor() or 0) / 2**20, 1)
+    for figures in results["memory"]:
+        print("memory", json.dumps(figures), flush=True)
     results["original_reference_s"] = {
         "vote_then_leaf": original_reference(False),
         "vote_then_expansion": original_reference(True),
@@ -698,11 +746,37 @@ def render(results: dict) -> str:
               f"{idle.get('total_percent')} % of one core in total; per node "
               f"{idle.get('cpu_percent_of_a_core')}.", "",
               "## Scale: the sample mission", "",
-              "| robots | time scale | completed | wall time | peak memory (all processes) |",
+              "| robots | time scale | completed | wall time | peak memory (RSS summed "
+              "over all processes: shared pages counted once per process) |",
               "|---|---|---|---|---|"]
     for s in results["scale"]:
         lines.append(f"| {s['robots']} | {s['time_scale']} | {s['completed']} "
                      f"({s['verdict']}) | {s['wall_s']} s | {s['peak_memory_mib']} MiB |")
+    if results.get("memory"):
+        lines += ["", "## Memory per robot (bench/memory.py)", "",
+                  "Proportional set size (PSS: each shared page divided among the processes "
+                  "that map it) of every process of a robot, at the moment of the sample "
+                  "mission when the robots held most; per kind of process, how many a robot "
+                  "had then and what one held on average.", "",
+                  "| robots | pre-started launchers | measured | PSS per robot (mean, "
+                  "largest) | by kind: per robot × MiB each |", "|---|---|---|---|---|"]
+        for m in results["memory"]:
+            per = m.get("per_robot_mib") or {}
+            kinds = "; ".join(f"{k} {v['per_robot']} × {v['each_mib']}"
+                              for k, v in (m.get("by_kind") or {}).items())
+            lines.append(f"| {m['robots']} | {m['prestart']} | {m.get('date', '')} | "
+                         f"{per.get('mean')} MiB, {per.get('max')} MiB | "
+                         f"{kinds or m.get('error', '')} |")
+        floor = results.get("memory_rospy_floor_mib")
+        if floor:
+            lines += ["", f"A process that only imports rospy holds {floor} MiB alone "
+                      "(bench/memory.py, rospy_floor). A robot has at least five rospy "
+                      "processes (BITE.py, KnowledgeBase.py, Allocate.py, Vote.py and one "
+                      "per running behaviour, two in the sample's deeper levels), so with "
+                      "one process per behaviour and per node, as the original's interfaces "
+                      f"ask, its floor is about {round(5 * floor)} MiB before any work: "
+                      "120 MiB per robot needs fewer processes (one for both standard "
+                      "methods, no pre-started launchers), not leaner code in them."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (BITE-SPEC §6): "
@@ -745,6 +819,12 @@ def goals(results: dict) -> List[str]:
     idle = results["idle"].get("total_percent")
     if idle is not None:
         out.append(f"Idle CPU under 1 % of a core per robot: {idle} %, {verdict(idle < 1)}")
+    for m in results.get("memory", []):
+        mean = (m.get("per_robot_mib") or {}).get("mean")
+        if mean is not None:
+            out.append(f"Memory: PSS per robot within 120 MiB at {m['robots']} robots "
+                       f"({m['prestart']} pre-started launchers each): {mean} MiB, "
+                       f"{verdict(mean <= 120)}")
     big = [s for s in results["scale"] if s["robots"] == 32]
     if big:
         out.append(f"32 robots complete the sample mission: {big[0]['verdict']} in "
@@ -771,6 +851,12 @@ def main() -> int:
     every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])
     every.add_argument("--scale-time-scale", type=float, default=20.0)
     every.add_argument("--scale-timeout", type=float, default=1500.0)
+    every.add_argument("--memory", type=int, nargs="*", default=[3, 8])
+    mem = sub.add_parser("memory", help="the memory scenarios alone; updates the files")
+    mem.add_argument("robots", type=int, nargs="*", default=[3, 8])
+    mem.add_argument("--prestart", type=int, default=2)
+    mem.add_argument("--time-scale", type=float, default=5.0)
+    mem.add_argument("--timeout", type=float, default=600.0)
     one = sub.add_parser("team", help="one team scenario, printed, no files written")
     one.add_argument("robots", type=int)
     one.add_argument("--prestart", type=int, default=0)
@@ -807,6 +893,8 @@ def main() -> int:
     args = parser.parse_args()
     if args.command == "all":
         return main_all(args)
+    if args.command == "memory":
+        return main_memory(args)
     if args.command == "team":
         print(json.dumps(run_team(args.robots, args.prestart, args.observed,
                                   args.transitions, args.pause), indent=1))

@@ -55,6 +55,7 @@ import time
 import traceback
 from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
 
+import bite.ros  # noqa: F401  (before rospy: it imports without numpy, bite.ros.lean)
 import rospy
 from std_msgs.msg import String
 
