@@ -20,11 +20,10 @@ def run(n, seed, net=NetConfig(), **kw):
     return sim
 
 
-@pytest.mark.parametrize("n", [2, 3, 5, 8, 16])
-@pytest.mark.parametrize("seed", range(6))
+# six seeds at each size, two at 16 robots (enough there, and the slowest)
+@pytest.mark.parametrize("n, seed", [(n, seed) for n in (2, 3, 5, 8) for seed in range(6)]
+                         + [(16, 0), (16, 1)])
 def test_sample_halts_with_the_expected_story(n, seed):
-    if n == 16 and seed > 1:
-        pytest.skip("two seeds are enough at 16 robots")
     sim = run(n, seed)
     assert sim.halted_ok()
     assert check_sample(sim.trace, robots(n)) == []
