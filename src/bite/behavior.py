@@ -39,12 +39,16 @@ then ends the process up to a second later), ``isStopped()``, ``log(text)``. Att
 ``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
 ``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later,
 at most a quarter of BITE's stop grace period); one still busy after BITE's grace period
-is killed, so long loops should check ``isStopped()``.
+is killed, so long loops should check ``isStopped()``. It ends at once once rospy is shut
+down (``os._exit``, after flushing its output and logs), not through the interpreter's
+own exit, which waited on rospy's threads for seconds under load and made stops count as
+ignored: stop what the behaviour drives in ``onTerminate``, not in ``atexit`` handlers.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
+import logging
 import os
 import queue
 import select
@@ -244,7 +248,16 @@ class _Process:
         # load, the teardown overran BITE's grace period and the stop counted as ignored.
         time.sleep(_teardown_delay())
         rospy.signal_shutdown("stopped by BITE")
+        _exit_now(0)
         return 0
+
+
+def _exit_now(code: int) -> None:
+    """End the process now, its output and logs flushed (see the module's docstring)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    logging.shutdown()
+    os._exit(code)
 
 
 def _crash(behavior: BehaviorBase, where: str) -> None:
