@@ -121,6 +121,11 @@ def _root_chain(plan: Plan) -> Tuple[str, ...]:
     return tuple(chain)
 
 
+def _at_root(subject: Entry) -> bool:
+    """Whether a merge barrier's subject is the root level (`root.<generation>`)."""
+    return subject.ident.startswith(f"{ROOT}.")
+
+
 def entry_ident(*parts: object) -> str:
     """A short identity that every robot computes alike from the same decision."""
     text = "\x1f".join(str(p) for p in parts)
@@ -488,8 +493,7 @@ class Engine:
         self._check_termination()
 
     def _terminated(self, entry: Entry) -> bool:
-        conds = self.plan.node(entry.node).termconds
-        return bool(conds) and all(self.facts.holds(c) for c in conds)
+        return self._ends(entry.node, self.facts.holds)
 
     def _check_termination(self) -> bool:
         """Lines 26-33: pop down to the top-most terminated entry; True if one was."""
@@ -519,7 +523,7 @@ class Engine:
         # (at a merge of the root, the nodes are the one this robot ran at the bottom)
         mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident,
                        team=tuple(m for m in members if m not in excluded),
-                       nodes=going_on if merge and subject.ident.startswith(f"{ROOT}.")
+                       nodes=going_on if merge and _at_root(subject)
                        else self._qualifying(options, self.facts.holds),
                        facts=self._my_facts())
         barrier = _Barrier(ident, kind, subject, members, mine, tuple(options),
@@ -600,7 +604,7 @@ class Engine:
         candidates = self._qualifying(barrier.options, holds)
         if barrier.kind == "next" and self._ended_at_once(barrier.subject):
             candidates = tuple(c for c in candidates if not self._ends(c, holds))
-        if barrier.merge and barrier.subject.ident.startswith(f"{ROOT}."):
+        if barrier.merge and _at_root(barrier.subject):
             # the parts share no entry: each may go on with the root-chain node it ran
             # at the bottom of its stack (the root itself, run without testing its
             # preconditions, or a follower voted when they held), as its READY names
@@ -610,6 +614,7 @@ class Engine:
         return team, candidates, tuple(merged[k] for k in sorted(merged))
 
     def _ends(self, node: str, holds: Callable[[str], bool]) -> bool:
+        """Whether `node`'s termination conditions all hold (it has some) by `holds`."""
         conds = self.plan.node(node).termconds
         return bool(conds) and all(holds(c) for c in conds)
 

@@ -153,10 +153,7 @@ class KnowledgeBase:
         self._team_changes += 1
         change = Fact(clock=self._team_changes, origin=TEAM_ORIGIN, key=TEAM_KEY,
                       value=",".join(team))
-        queue = self.backlog.setdefault(ident, [])
-        if len(queue) < self.config.backlog_limit:
-            queue.append(change)
-        self._out.append(Deliver((ident,), change))
+        self._queue((ident,), change)
 
     def on_inform(self, facts: Iterable[Fact], now: float) -> List[object]:
         """Facts the local engine collected at a barrier (INFORM from teammates)."""
@@ -241,14 +238,18 @@ class KnowledgeBase:
         """A version new to this robot: queue it for the running entries (and, if a
         local behaviour wrote it, tell the engine)."""
         if self.local:
-            entries = tuple(sorted(self.local))
-            for ident in entries:
-                queue = self.backlog.setdefault(ident, [])
-                if len(queue) < self.config.backlog_limit:
-                    queue.append(fact)
-            self._out.append(Deliver(entries, fact))
+            self._queue(tuple(sorted(self.local)), fact)
         if local and fact.key in self.condition_keys:
             self._out.append(ToEngine(fact))
+
+    def _queue(self, entries: Tuple[str, ...], fact: Fact) -> None:
+        """Hand `fact` to these entries' processes, and keep it in their backlogs for
+        one that attaches later."""
+        for ident in entries:
+            queue = self.backlog.setdefault(ident, [])
+            if len(queue) < self.config.backlog_limit:
+                queue.append(fact)
+        self._out.append(Deliver(entries, fact))
 
     def _send_facts(self, recipients: Sequence[str], facts: Tuple[Fact, ...],
                     catchup: bool) -> None:
