@@ -5,7 +5,8 @@ Waits for the mission to end by itself, then reads its bag: every robot ran what
 package's allocation gave it, with its own params (each picker its zone, the guard its
 gate); no robot was taken for failed; every robot finished the plan. With --inconsistent
 the service's disagreement (the pickers take the guard along, the guard goes alone) is
-named by every robot involved, with both answers, within the failure timeout.
+named by every robot involved, with both answers, within the failure timeout, and the
+pickers search without the guard.
 """
 import argparse
 import sys
@@ -41,9 +42,15 @@ class ZonesCheck(unittest.TestCase):
         run = read_bag(ARGS.bag)
         self.assertEqual(run.robots(), list(TEAM), "the bag holds every robot's events")
         for index, robot in enumerate(PICKERS):
-            self.assertEqual(starts_of(run.events, robot), [
-                ("mission", TEAM, ""), ("pick", PICKERS, f"zone-{index}"),
-                ("search", PICKERS, "")], f"{robot} picked its own zone with the pickers")
+            # With --inconsistent a picker's own answer takes the guard along; it starts
+            # `pick` with the pickers when it heard the guard's answer first, or with its
+            # own answer's team when it took a teammate's decision at `pick` first (the
+            # disagreement, checked below, then leaves the guard out).
+            teams = [PICKERS, TEAM] if ARGS.inconsistent else [PICKERS]
+            self.assertIn(starts_of(run.events, robot), [[
+                ("mission", TEAM, ""), ("pick", team, f"zone-{index}"),
+                ("search", PICKERS, "")] for team in teams],
+                f"{robot} picked its own zone, and searched it with the pickers")
         self.assertEqual(starts_of(run.events, "w5"), [("mission", TEAM, ""),
                                                        ("guard", ("w5",), "gate")])
         self.assertEqual([(e.robot, e.detail) for e in run.events if e.kind == "FAILURE"],
