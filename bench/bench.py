@@ -14,6 +14,12 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
              start latency from each robot's DECISION to its new process in run() (the
              slowest robot of the transition); team messages per transition and per
              knowledge update; how busy the cores were while the team decided
+  decisions  the whole-architecture floor and the team with 2 pre-started launchers, for
+             2, 4 and 8 robots in one run: latency and CPU per decision by kind of process
+             (bench/cpu.py); alone it updates those rows of results.json and RESULTS.md
+  few        bench/plans/few.xml on 8 robots: a key only 2 of them need; FACT messages and
+             recipients per update against the robots interested at the time (from the
+             plan and each robot's running entries); alone it updates its part
   idle       CPU of one robot's processes while it monitors a plan that does not change
   scale N    the sample mission at a high time scale: completed, wall time, peak memory
   memory N   the sample mission with 2 pre-started launchers per robot: the proportional
@@ -39,6 +45,7 @@ from typing import Dict, List, Optional, Tuple
 HERE = os.path.dirname(os.path.realpath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
+import cpu  # noqa: E402  (bench/cpu.py, next to this file)
 import memory  # noqa: E402  (bench/memory.py, next to this file)
 
 
@@ -168,9 +175,15 @@ def probe_exchange(n: int, count: int, rounds: bool = False,
     every message written without a queue."""
     sys.path.insert(0, HERE)
     import exchange
+    sampler = BusySampler(accounting=cpu.CpuAccounting.open(
+        os.environ["ROS_MASTER_URI"], cpu.kind_of))
     got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest)
+    sampler.stop()
+    used = [w for w in (sampler.cpu_window(a, b) for a, b in got["windows"]) if w]
     return {"robots": n, "rounds": rounds, "cheapest": cheapest,
-            "latency_ms": summary(got["samples"])}
+            "latency_ms": summary(got["samples"]),
+            "cpu_per_decision": cpu.per_transition(used) if used
+            else {"unavailable": cpu.unavailable or "no window measured"}}
 
 
 def run_echo() -> int:
@@ -190,10 +203,13 @@ class BusySampler:
     core (the kernel's CPU pressure, /proc/pressure/cpu "some", in microseconds). Reading
     two small files 200 times a second costs this probe well under 1 % of a core."""
 
-    def __init__(self, period: float = 0.005) -> None:
+    def __init__(self, period: float = 0.005,
+                 accounting: Optional[cpu.CpuAccounting] = None) -> None:
         self.period = period
         self.pressure = os.path.exists("/proc/pressure/cpu")
         self.rows: List[Tuple[float, int, int, int]] = []   # time, ticks, idle, waited µs
+        self.accounting = accounting           # CPU by kind of process (bench/cpu.py)
+        self.cpu_rows: List[Tuple[float, Dict[str, float]]] = []
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
@@ -206,11 +222,19 @@ class BusySampler:
             if self.pressure:
                 with open("/proc/pressure/cpu") as handle:
                     waited = int(handle.readline().rsplit("total=", 1)[1])
-            self.rows.append((time.time(), sum(ticks), ticks[3] + ticks[4], waited))
+            now = time.time()
+            self.rows.append((now, sum(ticks), ticks[3] + ticks[4], waited))
+            cpu.sample_now(self.accounting, self.cpu_rows, now)
 
     def stop(self) -> None:
         self._stop.set()
         self._thread.join()
+        if self.accounting is not None:
+            self.accounting.close()
+
+    def cpu_window(self, start: float, end: float) -> Optional[Dict[str, float]]:
+        """CPU seconds by kind of process between two wall times (None: not measured)."""
+        return cpu.window(self.cpu_rows, start, end) if self.accounting else None
 
     def window(self, start: float, end: float) -> Optional[Tuple[float, Optional[float]]]:
         """(share of the cores busy, share of the time work waited for a core or None)
@@ -316,7 +340,8 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
     subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
             for r in robots]
     team_sub = rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000)
-    sampler = BusySampler()
+    sampler = BusySampler(accounting=cpu.CpuAccounting.open(
+        os.environ["ROS_MASTER_URI"], cpu.kind_of))
     began = time.time()
     total = observed + transitions
     deadline = began + 120 + 20 * n + (5 + n) * total
@@ -354,6 +379,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
 
     def latencies(facts: List[float], breakdown: bool) -> dict:
         decision_lat, start_lat, total_lat, busy, waiting = [], [], [], [], []
+        cpu_windows = []
         to_channel, to_readies, to_decisions = [], [], []
         for t in facts:
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
@@ -362,6 +388,9 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
             last_decision = max(firsts)
             decision_lat.append(last_decision - t)
             shares = sampler.window(t, last_decision)
+            used = sampler.cpu_window(t, last_decision)
+            if used is not None:
+                cpu_windows.append(used)
             if shares is not None:
                 busy.append(shares[0])
                 if shares[1] is not None:
@@ -385,7 +414,9 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
                    "start_latency_ms": summary(start_lat),
                    "fact_to_all_running_ms": summary(total_lat),
                    "cores_busy_during_decision_percent": summary(busy, 100.0),
-                   "cpu_waited_during_decision_percent": summary(waiting, 100.0)}
+                   "cpu_waited_during_decision_percent": summary(waiting, 100.0),
+                   "cpu_per_decision": cpu.per_transition(cpu_windows) if cpu_windows
+                   else {"unavailable": cpu.unavailable or "no window measured"}}
         if breakdown:
             figures["decision_breakdown_ms"] = {
                 "made_to_fact_on_team_topic": summary(to_channel),
@@ -403,8 +434,96 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
                 fact_messages_per_update=round(per_update, 3),
                 recipients_per_fact=round(statistics.mean(recipients), 2)
                 if recipients else 0,
-                interested_per_condition_update=n - 1,
                 halted=len(halted))
+
+
+FEW_KEY = "Sighting"      # the key of bench/plans/few.xml that only Watcher depends on
+
+
+def probe_few(n: int, updates: int) -> dict:
+    """bench/plans/few.xml: for each update of FEW_KEY, the FACT messages on the team
+    topic that carry it and their recipients, beside the robots interested when it was
+    sent, computed here from the plan's dependencies and each robot's running entries
+    (its latched bite/status), not from the knowledge base's own routing."""
+    import rospy
+    from bite.msg import Status, TeamMessage
+    from bite.plan import load_plan
+    from bite.srv import Update
+    lowest_priority()
+    rospy.init_node("bench_few")
+    plan = load_plan(os.path.join(ROOT, "bench/plans/few.xml"),
+                     os.path.join(ROOT, "bench/plans/few-dependencies.xml"))
+    robots = [f"robot{i}" for i in range(1, n + 1)]
+    lock = threading.Lock()
+    running: Dict[str, Tuple[str, ...]] = {r: () for r in robots}
+    halted = set()
+    seen: Dict[Tuple[str, int], dict] = {}          # (origin, clock) -> what was seen
+
+    def on_status(msg: Status) -> None:
+        with lock:
+            running[msg.robot] = tuple(e.node for e in msg.stack if e.running)
+            if msg.phase == "HALTED":
+                halted.add(msg.robot)
+
+    def interested(sender: str) -> List[str]:
+        return sorted(r for r in robots if r != sender and any(
+            FEW_KEY in plan.dependency_keys(node) for node in running[r]))
+
+    def on_team(msg: TeamMessage) -> None:
+        if msg.kind != "FACT" or "catchup" in msg.nodes:
+            return
+        with lock:
+            for fact in msg.facts:
+                if fact.key != FEW_KEY:
+                    continue
+                row = seen.setdefault((fact.origin, fact.clock), {
+                    "messages": 0, "recipients": set(), "interested": interested(msg.sender)})
+                row["messages"] += 1
+                row["recipients"].update(msg.recipients)
+
+    subs = [rospy.Subscriber(f"/{r}/bite/status", Status, on_status, queue_size=100)
+            for r in robots]
+    subs.append(rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000))
+    deadline = time.time() + 120 + 10 * n + 2 * updates
+    while time.time() < deadline:
+        with lock:
+            if len(seen) >= updates:
+                break
+        time.sleep(0.1)
+    time.sleep(1.0)              # a retransmission of the last update would still count
+    rospy.wait_for_service("/robot1/knowledge/update", timeout=30)
+    rospy.ServiceProxy("/robot1/knowledge/update", Update)("Finished", "True")
+    while time.time() < deadline + 60 and len(halted) < n:
+        time.sleep(0.1)
+    for sub in subs:
+        sub.unregister()
+    with lock:
+        rows = list(seen.values())
+    wrong = [r for r in rows if sorted(r["recipients"]) != r["interested"]]
+    return {"robots": n, "updates": len(rows),
+            "fact_messages_per_update": round(statistics.mean(r["messages"] for r in rows), 3)
+            if rows else None,
+            "recipients_per_update": round(statistics.mean(len(r["recipients"]) for r in rows),
+                                           2) if rows else None,
+            "interested_per_update": round(statistics.mean(len(r["interested"]) for r in rows),
+                                           2) if rows else None,
+            "interested_robots": sorted({x for r in rows for x in r["interested"]}),
+            "updates_sent_to_others_than_the_interested": len(wrong),
+            "halted": len(halted)}
+
+
+def run_few(n: int, updates: int, pause: float) -> dict:
+    """bench/plans/few.xml on n robots on a private master, measured by probe-few."""
+    xml = f'''<launch>{common_params(n)}
+  <param name="/bite/plan_file" value="{ROOT}/bench/plans/few.xml"/>
+  <param name="/bite/dependencies_file" value="{ROOT}/bench/plans/few-dependencies.xml"/>
+{robot_includes(n)}
+</launch>'''
+    scenario = Scenario(xml, free_port(), {PAUSE_VARIABLE: str(pause),
+                                           "BITE_BENCH_UPDATES": str(updates)})
+    figures = scenario.probe("probe-few", str(n), str(updates))
+    scenario.close()
+    return figures
 
 
 def proc_cpu(pid: int) -> float:
@@ -535,6 +654,61 @@ def run_memory(n: int, prestart: int, scale: float, timeout: float) -> dict:
     return figures
 
 
+def replace_rows(rows: List[dict], new: dict, keys: Tuple[str, ...]) -> None:
+    """Put `new` into `rows` in place of the row that matches it on `keys`."""
+    for index, row in enumerate(rows):
+        if all(row.get(k) == new.get(k) for k in keys):
+            rows[index] = new
+            return
+    rows.append(new)
+
+
+def main_decisions(args: argparse.Namespace) -> int:
+    """Only the decision scenarios that the goals compare: for each team size, the
+    whole-architecture floor and the team with pre-started launchers, each with its CPU
+    per decision by kind of process (bench/cpu.py), in one run; their rows of
+    results.json are replaced and RESULTS.md written again."""
+    path = os.path.join(HERE, "results.json")
+    with open(path) as handle:
+        results = json.load(handle)
+    one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
+    for n in args.robots:
+        scenario = Scenario("<launch/>", free_port())
+        time.sleep(2.0)
+        floor = scenario.probe("probe-exchange", str(n), str(args.transitions), "--rounds")
+        scenario.close()
+        print("exchange", json.dumps(floor), flush=True)
+        replace_rows(results["exchange"], floor, ("robots", "rounds", "cheapest"))
+        figures = run_team(n, args.prestart, args.observed, args.transitions, args.pause)
+        p50 = (figures.get("decision_latency_ms") or {}).get("p50")
+        if one_hop and p50:
+            figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
+        figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
+        print("team", n, json.dumps(figures), flush=True)
+        replace_rows(results["team"], figures, ("robots", "prestart"))
+    with open(path, "w") as handle:
+        json.dump(results, handle, indent=2)
+    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+        handle.write(render(results))
+    print("wrote bench/results.json and bench/RESULTS.md")
+    return 0
+
+
+def main_few(args: argparse.Namespace) -> int:
+    """Only the few-interested scenario: its part of results.json, and RESULTS.md."""
+    path = os.path.join(HERE, "results.json")
+    with open(path) as handle:
+        results = json.load(handle)
+    results["few"] = run_few(args.robots, args.updates, args.pause)
+    results["few"]["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    print("few", json.dumps(results["few"]), flush=True)
+    with open(path, "w") as handle:
+        json.dump(results, handle, indent=2)
+    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+        handle.write(render(results))
+    return 0
+
+
 def main_memory(args: argparse.Namespace) -> int:
     """Only the memory scenarios: their part of results.json, and RESULTS.md again."""
     path = os.path.join(HERE, "results.json")
@@ -616,6 +790,9 @@ def main_all(args: argparse.Namespace) -> int:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
         results["team"].append(figures)
         print("team", n, json.dumps(figures), flush=True)
+    results["few"] = run_few(8, 20, 0.3)
+    results["few"]["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    print("few", json.dumps(results["few"]), flush=True)
     results["idle"] = run_idle(args.idle_seconds)
     print("idle", json.dumps(results["idle"]), flush=True)
     results["scale"] = []
@@ -706,7 +883,7 @@ def render(results: dict) -> str:
               "| robots | pre-started launchers | transitions | decision latency | in floors "
               "(p50) | observed: decision latency | start latency (a robot's decision to "
               "its process in run(), slowest robot) | barrier msgs / transition | FACT msgs "
-              "/ update | recipients / FACT (interested) |",
+              "/ update | recipients / FACT |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         if "error" in t:
@@ -717,8 +894,7 @@ def render(results: dict) -> str:
                      f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
                      f"{fmt((t.get('observed') or {}).get('decision_latency_ms', {}))} | "
                      f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
-                     f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} "
-                     f"({t['interested_per_condition_update']}) |")
+                     f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} |")
     lines += ["", "Where the decision latency goes, in the observed transitions (p50, ms; "
               "send stamps on one clock): the "
               "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
@@ -740,6 +916,7 @@ def render(results: dict) -> str:
                                                    "last_ready_to_last_decision")) +
                          f" | {busy} % | {waited} %"
                          " |")
+    lines += cpu_section(results) + few_section(results)
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
@@ -783,9 +960,61 @@ def render(results: dict) -> str:
               f"{ref['vote_then_leaf']} s when the new node is a leaf, "
               f"{ref['vote_then_expansion']} s when it expands; its measured median was "
               f"{ref['measured_by_ROS-ON-DEBIAN_median']} s.", ""]
-    lines += ["## Goals (issue #8), as measured in this run", ""] + \
+    lines += ["## Goals (issue #21), as measured in this run", ""] + \
         [f"- {text}" for text in goals(results)] + [""]
     return "\n".join(lines)
+
+
+def exchange_cpu(results: dict, n: int) -> dict:
+    """The whole-architecture floor's CPU per decision at n robots ({} if not measured)."""
+    return next((e.get("cpu_per_decision") or {} for e in results.get("exchange", [])
+                 if e.get("robots") == n and e.get("rounds") and not e.get("cheapest")), {})
+
+
+def cpu_section(results: dict) -> List[str]:
+    """The CPU a decision costs the team, beside the whole-architecture floor's."""
+    rows = [t for t in results["team"] if (t.get("cpu_per_decision") or {}).get("by_kind_ms_p50")]
+    if not rows:
+        return []
+    lines = ["", "## CPU per decision (bench/cpu.py)", "",
+             "CPU time of every process of the scenario (all threads; processes that "
+             "start or end within the window included: each kind of process is a cpuacct "
+             "control group) from the fact made to the last robot's DECISION, and for the "
+             "whole-architecture floor from the fact sent to the last vote answered; the "
+             "probe itself is not counted. Medians over the measured decisions, in ms of one "
+             "core (the kinds' medians need not add up to the total's).", "",
+             "| robots | pre-started | measured | floor: CPU / decision (p50) | BITE: CPU / "
+             "decision (p50) | ratio | BITE by kind of process (p50, all robots of a kind) |",
+             "|---|---|---|---|---|---|---|"]
+    for t in rows:
+        mine = t["cpu_per_decision"]
+        floor = exchange_cpu(results, t["robots"]).get("total_ms_p50")
+        ratio = round(mine["total_ms_p50"] / floor, 2) if floor else "n/a"
+        kinds = "; ".join(f"{k} {v}" for k, v in sorted(
+            mine["by_kind_ms_p50"].items(), key=lambda kv: -kv[1]) if v >= 0.1)
+        lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t.get('date', '')} | "
+                     f"{floor} ms | {mine['total_ms_p50']} ms | {ratio} | {kinds} |")
+    return lines
+
+
+def few_section(results: dict) -> List[str]:
+    """The scenario where a key matters to few robots (bench/plans/few.xml)."""
+    few = results.get("few") or {}
+    if not few.get("updates"):
+        return []
+    return ["", "## A key few robots need (bench/plans/few.xml)", "",
+            f"{few['robots']} robots; robot1 writes `{FEW_KEY}` {few['updates']} times; only "
+            f"the Watcher behaviour depends on it (bench/plans/few-dependencies.xml), which "
+            f"the allocation gives to {', '.join(few['interested_robots'])}; no condition "
+            "names it. Read from the team topic: FACT messages carrying each update and "
+            "their recipients; the interested robots of each update are computed by the "
+            "probe from the plan's dependencies and each robot's running entries "
+            f"(bite/status) when it was sent. Measured {few.get('date', '')}.", "",
+            "| FACT messages / update | recipients / update | interested / update | "
+            "updates sent to others than the interested |", "|---|---|---|---|",
+            f"| {few['fact_messages_per_update']} | {few['recipients_per_update']} | "
+            f"{few['interested_per_update']} | "
+            f"{few['updates_sent_to_others_than_the_interested']} |"]
 
 
 def goals(results: dict) -> List[str]:
@@ -795,27 +1024,35 @@ def goals(results: dict) -> List[str]:
     out = []
     for t in results["team"]:
         p50 = (t.get("decision_latency_ms") or {}).get("p50")
-        if t.get("robots") == 8 and p50 is not None:
-            def floor(rounds: bool, cheapest: bool) -> object:
-                return exchange_latency(results, 8, rounds, cheapest).get("p50")
-            out.append(f"Decision latency p50 within 10 ms for 8 robots "
-                       f"(pre-started {t.get('prestart', 0)}): {p50} ms, {verdict(p50 <= 10)}"
-                       f" (the exchange alone: {floor(False, False)} ms; the whole "
-                       f"architecture: {floor(True, False)} ms; the cheapest whole "
-                       f"architecture: {floor(True, True)} ms)")
+        floor = exchange_latency(results, t.get("robots"), True, False).get("p50")
+        if t.get("prestart") and p50 is not None and floor:
+            bound = 1.5 if t["robots"] >= 8 else 1.3
+            out.append(f"Decision latency p50 within {bound}x the whole-architecture floor, "
+                       f"{t['robots']} robots (pre-started {t['prestart']}): {p50} ms = "
+                       f"{round(p50 / floor, 2)}x the floor's {floor} ms, "
+                       f"{verdict(p50 <= bound * floor)}")
+    for t in results["team"]:
+        mine = (t.get("cpu_per_decision") or {}).get("total_ms_p50")
+        floor = exchange_cpu(results, t.get("robots")).get("total_ms_p50")
+        if t.get("prestart") and mine is not None and floor:
+            out.append(f"CPU per decision within 1.5x the whole-architecture floor's, "
+                       f"{t['robots']} robots: {mine} ms = {round(mine / floor, 2)}x the "
+                       f"floor's {floor} ms, {verdict(mine <= 1.5 * floor)}")
     for t in results["team"]:
         p50 = (t.get("start_latency_ms") or {}).get("p50")
         if t.get("prestart") and p50 is not None:
             out.append(f"Start latency p50 within 50 ms with pre-started launchers, "
                        f"{t['robots']} robots: {p50} ms, {verdict(p50 <= 50)}")
-    worst = max((t.get("fact_messages_per_update", 0) for t in results["team"]), default=0)
-    over = [t for t in results["team"]
-            if t.get("fact_messages_per_update", 0) > t.get("interested_per_condition_update", 0)
-            or t.get("recipients_per_fact", 0) > t.get("interested_per_condition_update", 0)]
-    out.append(f"Team messages per update no more than the interested robots: at most "
-               f"{worst} FACT message per update (one message reaches all its recipients), "
-               f"scenarios with more messages or recipients than interested robots: "
-               f"{len(over)}: {verdict(not over)}")
+    few = results.get("few") or {}
+    if few.get("updates"):
+        ok = few["fact_messages_per_update"] == 1 and \
+            few["updates_sent_to_others_than_the_interested"] == 0
+        out.append(f"A key {few['interested_per_update']} of {few['robots']} robots need: "
+                   f"{few['fact_messages_per_update']} FACT message per update, "
+                   f"{few['recipients_per_update']} recipients per update, updates whose "
+                   f"recipients were not exactly the interested robots: "
+                   f"{few['updates_sent_to_others_than_the_interested']} of "
+                   f"{few['updates']}: {verdict(ok)}")
     idle = results["idle"].get("total_percent")
     if idle is not None:
         out.append(f"Idle CPU under 1 % of a core per robot: {idle} %, {verdict(idle < 1)}")
@@ -852,6 +1089,13 @@ def main() -> int:
     every.add_argument("--scale-time-scale", type=float, default=20.0)
     every.add_argument("--scale-timeout", type=float, default=1500.0)
     every.add_argument("--memory", type=int, nargs="*", default=[3, 8])
+    dec = sub.add_parser("decisions", help="the floor and the team with pre-started "
+                         "launchers, latency and CPU per decision; updates the files")
+    dec.add_argument("robots", type=int, nargs="*", default=[2, 4, 8])
+    dec.add_argument("--prestart", type=int, default=2)
+    dec.add_argument("--transitions", type=int, default=30)
+    dec.add_argument("--observed", type=int, default=10)
+    dec.add_argument("--pause", type=float, default=0.5)
     mem = sub.add_parser("memory", help="the memory scenarios alone; updates the files")
     mem.add_argument("robots", type=int, nargs="*", default=[3, 8])
     mem.add_argument("--prestart", type=int, default=2)
@@ -886,6 +1130,13 @@ def main() -> int:
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
     team.add_argument("transitions", type=int)
+    few = sub.add_parser("probe-few")
+    few.add_argument("robots", type=int)
+    few.add_argument("updates", type=int)
+    one_few = sub.add_parser("few", help="the few-interested scenario alone; updates the files")
+    one_few.add_argument("--robots", type=int, default=8)
+    one_few.add_argument("--updates", type=int, default=20)
+    one_few.add_argument("--pause", type=float, default=0.3)
     idle = sub.add_parser("probe-idle")
     idle.add_argument("seconds", type=float)
     sub.add_parser("echo")
@@ -895,6 +1146,8 @@ def main() -> int:
         return main_all(args)
     if args.command == "memory":
         return main_memory(args)
+    if args.command == "decisions":
+        return main_decisions(args)
     if args.command == "team":
         print(json.dumps(run_team(args.robots, args.prestart, args.observed,
                                   args.transitions, args.pause), indent=1))
@@ -913,6 +1166,10 @@ def main() -> int:
     elif args.command == "probe-exchange":
         print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
                                         args.cheapest)))
+    elif args.command == "probe-few":
+        print(json.dumps(probe_few(args.robots, args.updates)))
+    elif args.command == "few":
+        return main_few(args)
     elif args.command == "probe-team":
         print(json.dumps(probe_team(args.robots, args.observed, args.transitions)))
     elif args.command == "probe-idle":

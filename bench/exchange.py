@@ -255,9 +255,9 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
                 barrier, _robot, stamp = line.split()
                 done.setdefault(barrier, []).append(float(stamp))
         os.unlink(marks)
-    lat = sorted(max(done[b]) - sent[b] for b in sent
-                 if int(b) >= 2 and len(done.get(b, ())) == n)   # 0, 1: warm-up
-    return {"robots": n, "samples": lat}
+    measured = [b for b in sent if int(b) >= 2 and len(done.get(b, ())) == n]  # 0, 1: warm-up
+    return {"robots": n, "samples": sorted(max(done[b]) - sent[b] for b in measured),
+            "windows": [(sent[b], max(done[b])) for b in measured]}
 
 
 def main() -> int:

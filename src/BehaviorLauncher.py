@@ -27,6 +27,8 @@ BEHAVIORS = {
     "Stubborn": "sample.faulty:Stubborn",
     "Finish": "sample.faulty:Finish",
     "Toggler": "sample.bench_behaviors:Toggler",
+    "Writer": "sample.bench_behaviors:Writer",
+    "Watcher": "sample.bench_behaviors:Watcher",
 }
 
 if __name__ == "__main__":

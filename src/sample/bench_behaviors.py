@@ -42,3 +42,25 @@ class Toggler(BehaviorBase):
             made = time.time()
             self.update(mine, "True")
             mark(f"{self.robotName} {self.node} made {made:.6f}")
+
+
+class Writer(BehaviorBase):
+    """bench/plans/few.xml: writes `Sighting` $BITE_BENCH_UPDATES times (default 20), one
+    every $BITE_BENCH_PAUSE seconds, after waiting 4 pauses for the teammates' entries to
+    settle. Only Watcher depends on the key, and no condition names it, so each update
+    should reach only the robots that run Watcher."""
+
+    def run(self):
+        pause = float(os.environ.get("BITE_BENCH_PAUSE", "") or 0.5)
+        count = int(os.environ.get("BITE_BENCH_UPDATES", "") or 20)
+        if not self.sleep(4 * pause):
+            return
+        for index in range(count):
+            self.update("Sighting", str(index))
+            mark(f"{self.robotName} {self.node} made {time.time():.6f}")
+            if not self.sleep(pause):
+                return
+
+
+class Watcher(BehaviorBase):
+    """bench/plans/few.xml: depends on `Sighting` and only listens."""
