@@ -1,7 +1,9 @@
 """Which team messages a robot's knowledge base needs, picked by the node that reads them.
 
 Only the main node of a robot reads the team topic (bite.ros.relay passes the rest on).
-Its knowledge base needs the fact messages (FACT, NACK, DIGEST) and, from heartbeats,
+Its knowledge base needs the fact messages (FACT, NACK, DIGEST) addressed to it (one
+topic carries every robot's; a knowledge base ignores those that do not list it, and
+learns each sender's incarnation from the digests every teammate is sent) and, from heartbeats,
 each teammate's running entries, by which it routes facts and catches a teammate up on a
 new entry. Those change only at transitions, so a heartbeat is passed on when its stack
 differs from the last one passed on for that teammate, and otherwise once every
@@ -15,14 +17,15 @@ from bite.messages import HEARTBEAT, KNOWLEDGE_KINDS, TeamMsg
 
 
 class KnowledgeFeed:
-    def __init__(self, refresh: float = 5.0) -> None:
+    def __init__(self, robot: str, refresh: float = 5.0) -> None:
+        self.robot = robot
         self.refresh = refresh
         self._stacks: Dict[str, Tuple[Tuple[str, ...], float]] = {}
 
     def wants(self, msg: TeamMsg, now: float) -> bool:
         """Whether the knowledge base should get `msg` (remembers what it was given)."""
         if msg.kind in KNOWLEDGE_KINDS:
-            return True
+            return self.robot in msg.recipients
         if msg.kind != HEARTBEAT:
             return False
         last = self._stacks.get(msg.sender)

@@ -7,17 +7,22 @@ def beat(sender, *stack):
     return TeamMsg(sender=sender, kind="HEARTBEAT", stack=tuple(stack))
 
 
-def test_fact_messages_always_barrier_messages_never():
-    feed = KnowledgeFeed()
+def test_fact_messages_addressed_to_it_always_barrier_messages_never():
+    feed = KnowledgeFeed("robot1")
     for kind in ("FACT", "NACK", "DIGEST"):
-        assert feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
-        assert feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
+        to_us = TeamMsg(sender="robot2", kind=kind, recipients=("robot1", "robot3"),
+                        seqs=(4, 5))
+        assert feed.wants(to_us, 0.0)
+        assert feed.wants(to_us, 0.0)
+        assert not feed.wants(TeamMsg(sender="robot2", kind=kind, recipients=("robot3",),
+                                      seqs=(4,)), 0.0)
     for kind in ("READY", "COMMIT"):
-        assert not feed.wants(TeamMsg(sender="robot2", kind=kind), 0.0)
+        assert not feed.wants(TeamMsg(sender="robot2", kind=kind,
+                                      recipients=("robot1",)), 0.0)
 
 
 def test_heartbeats_only_when_the_teammate_stack_changed():
-    feed = KnowledgeFeed(refresh=5.0)
+    feed = KnowledgeFeed("robot1", refresh=5.0)
     assert feed.wants(beat("robot2", "patrol@1"), 0.0)           # first one
     assert not feed.wants(beat("robot2", "patrol@1"), 0.5)       # unchanged
     assert feed.wants(beat("robot3", "patrol@1"), 0.5)           # another teammate
@@ -27,7 +32,7 @@ def test_heartbeats_only_when_the_teammate_stack_changed():
 
 
 def test_an_unchanged_stack_is_passed_on_again_after_the_refresh():
-    feed = KnowledgeFeed(refresh=5.0)
+    feed = KnowledgeFeed("robot1", refresh=5.0)
     assert feed.wants(beat("robot2", "hold@1"), 0.0)
     assert not feed.wants(beat("robot2", "hold@1"), 4.9)
     assert feed.wants(beat("robot2", "hold@1"), 5.0)

@@ -129,7 +129,7 @@ class BiteNode:
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
-        self.relay = KnowledgeRelay(self.outbox, name(RELAY_TOPIC))
+        self.relay = KnowledgeRelay(self.outbox, settings.robot, name(RELAY_TOPIC))
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,

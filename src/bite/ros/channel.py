@@ -44,12 +44,12 @@ class TeamChannel:
         self._pub.publish(team_to_ros(msg))
 
     def _receive(self, ros_msg: TeamMessage) -> None:
+        if ros_msg.sender == self.robot:
+            return                  # its own, which rospy hands back to the sending node
         try:
             msg = team_from_ros(ros_msg)
         except Exception:  # noqa: BLE001 - any undecodable message is counted, not fatal
             self._refuse("malformed", "?")
-            return
-        if msg.sender == self.robot:
             return
         cause = refusal(msg, self.team)
         if cause is None and self.auth is not None:

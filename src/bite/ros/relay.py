@@ -23,10 +23,10 @@ STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled runni
 
 
 class KnowledgeRelay:
-    def __init__(self, outbox: Outbox, topic: str = TOPIC) -> None:
+    def __init__(self, outbox: Outbox, robot: str, topic: str = TOPIC) -> None:
         self.publisher = outbox.publisher(topic, TeamMessage)
         self._lock = threading.Lock()
-        self._feed = KnowledgeFeed()
+        self._feed = KnowledgeFeed(robot)
 
     def connected(self) -> bool:
         return self.publisher.get_num_connections() > 0
