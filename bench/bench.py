@@ -982,7 +982,8 @@ def cpu_section(results: dict) -> List[str]:
              "control group) from the fact made to the last robot's DECISION, and for the "
              "whole-architecture floor from the fact sent to the last vote answered; the "
              "probe itself is not counted. Medians over the measured decisions, in ms of one "
-             "core (the kinds' medians need not add up to the total's).", "",
+             "core (the kinds' medians need not add up to the total's). bench/PROFILE.md "
+             "says where it goes inside the nodes.", "",
              "| robots | pre-started | measured | floor: CPU / decision (p50) | BITE: CPU / "
              "decision (p50) | ratio | BITE by kind of process (p50, all robots of a kind) |",
              "|---|---|---|---|---|---|---|"]
