@@ -76,7 +76,9 @@ Outcome = Tuple[Tuple[str, ...], Tuple[str, ...], Tuple[Fact, ...]]
 
 @dataclass(frozen=True)
 class EngineConfig:
-    """Timing and policy knobs; seconds on whatever clock the shell feeds in."""
+    """Timing and policy knobs; seconds on whatever clock the shell feeds in. These are
+    the engine's defaults (bite.sim's); the ROS nodes change two of them, in one place
+    (bite.ros.settings.ROS_ENGINE). A config that cannot work raises ValueError."""
 
     heartbeat_period: float = 0.2
     retry_period: float = 0.2
@@ -85,6 +87,32 @@ class EngineConfig:
     remember_barriers: int = 512
     startup_grace: float = 10.0      # a teammate never heard from is failed only after this
     stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
+
+    def __post_init__(self) -> None:
+        problems = config_problems(self)
+        if problems:
+            raise ValueError("; ".join(problems))
+
+
+def config_problems(config: EngineConfig) -> List[str]:
+    """What makes `config` unworkable, each naming the setting and what to do."""
+    problems = [f"{name} must be more than 0 s (it is {getattr(config, name)})"
+                for name in ("heartbeat_period", "retry_period", "failure_timeout")
+                if not getattr(config, name) > 0]
+    problems += [f"{name} must not be negative (it is {getattr(config, name)})"
+                 for name in ("startup_grace", "stack_announce_delay", "max_restarts")
+                 if getattr(config, name) < 0]
+    if config.remember_barriers < 1:
+        problems.append(f"remember_barriers must be at least 1 (it is "
+                        f"{config.remember_barriers})")
+    if not problems and config.heartbeat_period >= config.failure_timeout / 2:
+        # the engine is called at least once a heartbeat period, and a gap of half the
+        # failure timeout means that this robot itself did not run (see Engine._advance)
+        problems.append(f"heartbeat_period ({config.heartbeat_period} s) must be less than "
+                        f"half of failure_timeout ({config.failure_timeout} s): otherwise "
+                        "every quiet moment looks like this robot was paused, and "
+                        "teammates would not hear it often enough to keep it")
+    return problems
 
 
 ROOT = "root"        # merges at the root level are named after it

@@ -2,7 +2,7 @@
 """rostest node: BITE.py refuses bad input with one clear message and a non-zero exit.
 
 Runs BITE.py as a user would (with the test's master): a plan naming an unregistered
-behaviour, a plan with three mistakes, a missing team argument, an unknown FUSE policy.
+behaviour, a plan with three mistakes, a missing team argument, an unknown FUSE policy, timings that cannot work.
 """
 import os
 import subprocess
@@ -49,6 +49,14 @@ class StartupCheck(unittest.TestCase):
         self.assertEqual(done.returncode, 2)
         self.assertIn("fuse", done.stderr)
         self.assertIn("'newest'", done.stderr)
+        self.assertNotIn("Traceback", done.stderr)
+
+    def test_timings_that_cannot_work(self):
+        done = bite("bite", "robot1", "robot1,robot2", "_heartbeat_period:=1.5",
+                    "__name:=bite_bad_timing")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("heartbeat_period (1.5 s) must be less than half of failure_timeout",
+                      done.stderr)
         self.assertNotIn("Traceback", done.stderr)
 
 

@@ -1,4 +1,6 @@
 """The engine stepped by hand: barriers, stops, halts and method errors."""
+import pytest
+
 from bite.engine import Engine, EngineConfig
 from bite.knowledge import Fact
 from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Send,
@@ -272,3 +274,14 @@ def test_a_follower_that_ends_at_once_is_still_chosen_the_first_time():
     decided, halts = answer_methods(engine, out, 1.0)
     assert decided[0] == "attack", "chosen though EnemyDestroyed already ends it"
     assert [h.reason for h in halts] == ["plan finished"], "then no follower (odd false)"
+
+
+def test_a_config_that_cannot_work_is_refused_with_what_to_change():
+    with pytest.raises(ValueError, match="heartbeat_period .* less than half of "
+                                         "failure_timeout"):
+        EngineConfig(heartbeat_period=1.0, failure_timeout=2.0)
+    with pytest.raises(ValueError, match="failure_timeout must be more than 0"):
+        EngineConfig(failure_timeout=0.0)
+    with pytest.raises(ValueError, match="max_restarts must not be negative"):
+        EngineConfig(max_restarts=-1)
+    assert EngineConfig(heartbeat_period=0.9, failure_timeout=2.0).failure_timeout == 2.0

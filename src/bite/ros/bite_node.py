@@ -14,6 +14,7 @@ import signal
 import subprocess
 import time
 import xmlrpc.client
+from dataclasses import replace
 from typing import List, Optional, Sequence, Tuple
 
 import roslib.packages
@@ -22,7 +23,7 @@ from bite.msg import Counters as CountersMsg, Event, FactList, Status
 from std_msgs.msg import String
 
 from bite.auth import Authenticator
-from bite.engine import HALTED, Engine, EngineConfig
+from bite.engine import HALTED, Engine
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
@@ -35,7 +36,7 @@ from bite.ros.master_watch import MasterWatch
 from bite.ros.reregister import register_again
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
-from bite.ros.settings import RobotSettings, param
+from bite.ros.settings import ROS_ENGINE, RobotSettings, param
 from bite.ros.spawner import Spawner
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
@@ -96,11 +97,11 @@ class BiteNode:
     def __init__(self, settings: RobotSettings, plan: Plan) -> None:
         self.settings = settings
         self.plan = plan
-        config = EngineConfig(heartbeat_period=settings.heartbeat_period,
-                              retry_period=settings.retry_period,
-                              failure_timeout=settings.failure_timeout,
-                              startup_grace=settings.startup_grace,
-                              max_restarts=settings.max_restarts)
+        config = replace(ROS_ENGINE, heartbeat_period=settings.heartbeat_period,
+                         retry_period=settings.retry_period,
+                         failure_timeout=settings.failure_timeout,
+                         startup_grace=settings.startup_grace,
+                         max_restarts=settings.max_restarts)
         # each start of this node has a larger incarnation than the one before, so
         # teammates tell a restarted robot from one heard again (bite.engine)
         self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy(),

@@ -14,12 +14,20 @@ import rospkg
 import rospy
 
 from bite.auth import KeyFileError, load_key_file
+from bite.engine import EngineConfig
 from bite.knowledge import FusePolicy, make_policy
 from bite.plan import package_plan_paths
 
 
 class SettingsError(Exception):
     """A setting is missing or wrong; the message says what to do."""
+
+
+# The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
+# lost, and the period only sets how much later than failure_timeout a dead robot is
+# noticed (bite.sim runs the engine's 0.2 s because its network drops messages); and
+# robots of a launch come up over tens of seconds on a loaded machine.
+ROS_ENGINE = EngineConfig(heartbeat_period=0.5, startup_grace=30.0)
 
 
 @dataclass(frozen=True)
@@ -105,18 +113,19 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         make_policy(fuse, ranking)
     except ValueError as error:
         raise SettingsError(f"{node}: parameter fuse: {error}") from None
+    timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
+              ("heartbeat_period", "retry_period", "failure_timeout", "startup_grace")}
+    max_restarts = int(param("max_restarts", ROS_ENGINE.max_restarts))
+    try:
+        EngineConfig(max_restarts=max_restarts, **timing)
+    except ValueError as error:
+        raise SettingsError(f"{node}: parameters (~name or /bite/name): {error}") from None
     return RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),
-        # ROS topics are TCP: a heartbeat is late, never lost, so the period only sets
-        # how much later than failure_timeout a dead robot is noticed. (The simulation
-        # runs 0.2 s, the engine's default, because its network drops 20 %.)
-        heartbeat_period=float(param("heartbeat_period", 0.5)),
-        retry_period=float(param("retry_period", 0.2)),
-        failure_timeout=float(param("failure_timeout", 2.0)),
-        startup_grace=float(param("startup_grace", 30.0)),
         grace=float(param("stop_grace", 2.0)),
-        max_restarts=int(param("max_restarts", 2)),
+        max_restarts=max_restarts,
+        **timing,
         method_timeout=float(param("method_timeout", 30.0)),
         fuse=fuse,
         ranking=ranking,
