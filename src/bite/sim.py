@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type
 
 from bite import protocols
+from bite.actions import carry_out
 from bite.engine import HALTED, Engine, EngineConfig
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.knowledge import FusePolicy
@@ -85,6 +86,11 @@ class Simulation:
                  methods: Optional[Mapping[str, Callable[..., object]]] = None) -> None:
         self.plan = plan
         self._policy = policy
+        self._handlers = {Send: self._send, ToEngine: self._to_engine, Inform: self._inform,
+                          Deliver: self._deliver, StartEntry: self._start_action,
+                          StopEntry: self._stop, CallAllocate: self._call_method,
+                          CallVote: self._call_method, EngineEvent: self._event,
+                          Halt: self._halt}
         self.rng = random.Random(seed)
         self.net = net
         self.time_scale = time_scale
@@ -277,39 +283,45 @@ class Simulation:
     def _apply(self, robot: SimRobot, actions: List[object]) -> None:
         if not robot.alive:
             return
-        for action in actions:
-            if isinstance(action, Send):
-                self._broadcast(robot.name, action.msg)
-            elif isinstance(action, ToEngine):
-                self._apply(robot, robot.engine.on_fact(action.fact, self.now))
-            elif isinstance(action, Inform):
-                self._apply(robot, robot.kb.on_inform(action.facts, self.now))
-            elif isinstance(action, Deliver):
-                for ident in action.entries:
-                    pair = robot.behaviors.get(ident)
-                    if pair is not None and getattr(pair[0], "attached", False) and \
-                            pair[1].first_time(action.fact):
-                        pair[0].on_receive(action.fact.key, action.fact.value)
-            elif isinstance(action, StartEntry):
-                self._start(robot, action.entry, action.behavior)
-            elif isinstance(action, StopEntry):
-                pair = robot.behaviors.pop(action.entry.ident, None)
-                if pair is not None:
-                    pair[1].stopped = True
-                self._local_stack(robot)
-            elif isinstance(action, (CallAllocate, CallVote)):
-                self._call_method(robot, action)
-            elif isinstance(action, EngineEvent):
-                self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
-                                            action.team, action.params, action.detail))
-                if action.kind == "FAILURE" and "declared failed" in action.detail:
-                    for behavior, ctx in list(robot.behaviors.values()):
-                        if not ctx.stopped and getattr(behavior, "attached", False):
-                            behavior.on_teammate_failed(action.team[0])
-            elif isinstance(action, Halt):
-                robot.halted = action
-                robot.halted_at = self.now
+        carry_out(self._handlers, actions, "bite.sim", robot)
         self._schedule_tick(robot)
+
+    def _send(self, robot: SimRobot, action: Send) -> None:
+        self._broadcast(robot.name, action.msg)
+
+    def _to_engine(self, robot: SimRobot, action: ToEngine) -> None:
+        self._apply(robot, robot.engine.on_fact(action.fact, self.now))
+
+    def _inform(self, robot: SimRobot, action: Inform) -> None:
+        self._apply(robot, robot.kb.on_inform(action.facts, self.now))
+
+    def _deliver(self, robot: SimRobot, action: Deliver) -> None:
+        for ident in action.entries:
+            pair = robot.behaviors.get(ident)
+            if pair is not None and getattr(pair[0], "attached", False) and \
+                    pair[1].first_time(action.fact):
+                pair[0].on_receive(action.fact.key, action.fact.value)
+
+    def _start_action(self, robot: SimRobot, action: StartEntry) -> None:
+        self._start(robot, action.entry, action.behavior)
+
+    def _stop(self, robot: SimRobot, action: StopEntry) -> None:
+        pair = robot.behaviors.pop(action.entry.ident, None)
+        if pair is not None:
+            pair[1].stopped = True
+        self._local_stack(robot)
+
+    def _event(self, robot: SimRobot, action: EngineEvent) -> None:
+        self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
+                                    action.team, action.params, action.detail))
+        if action.kind == "FAILURE" and "declared failed" in action.detail:
+            for behavior, ctx in list(robot.behaviors.values()):
+                if not ctx.stopped and getattr(behavior, "attached", False):
+                    behavior.on_teammate_failed(action.team[0])
+
+    def _halt(self, robot: SimRobot, action: Halt) -> None:
+        robot.halted = action
+        robot.halted_at = self.now
 
     def _local_stack(self, robot: SimRobot) -> None:
         items = [StackItem(e.node, e.ident, e.team, 0.0)

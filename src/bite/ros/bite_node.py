@@ -22,6 +22,7 @@ import rospy
 from bite.msg import Counters as CountersMsg, Event, FactList, Status
 from std_msgs.msg import String
 
+from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.engine import HALTED, Engine
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
@@ -97,6 +98,10 @@ class BiteNode:
     def __init__(self, settings: RobotSettings, plan: Plan) -> None:
         self.settings = settings
         self.plan = plan
+        self._handlers = {Send: self._send, StartEntry: self._start, StopEntry: self._stop,
+                          CallAllocate: self._call, CallVote: self._call,
+                          Inform: self._inform, EngineEvent: self._publish_event,
+                          Halt: self._halt}
         config = replace(ROS_ENGINE, heartbeat_period=settings.heartbeat_period,
                          retry_period=settings.retry_period,
                          failure_timeout=settings.failure_timeout,
@@ -301,28 +306,27 @@ class BiteNode:
             self._start(action)
 
     def _execute(self, actions: Sequence[object]) -> None:
-        actions = sorted(actions, key=urgency)
-        for action in actions:
-            if isinstance(action, Send):
-                self.channel.send(action.msg)
-            elif isinstance(action, StartEntry):
-                self._start(action)
-            elif isinstance(action, StopEntry):
-                self._held_starts = [s for s in self._held_starts
-                                     if s.entry.ident != action.entry.ident]
-                self.spawner.stop(action.entry)
-            elif isinstance(action, (CallAllocate, CallVote)):
-                self.methods.call(action)
-            elif isinstance(action, Inform):
-                self.inform_pub.publish(FactList(facts=[fact_to_ros(f)
-                                                        for f in action.facts]))
-            elif isinstance(action, EngineEvent):
-                self._publish_event(action)
-            elif isinstance(action, Halt):
-                self.halt = action
-                self._halt_time = time.time()
-                self.halted_pub.publish(String(data=action.reason))
+        carry_out(self._handlers, sorted(actions, key=urgency), "BITE.py")
         self._publish_status()
+
+    def _send(self, action: Send) -> None:
+        self.channel.send(action.msg)
+
+    def _stop(self, action: StopEntry) -> None:
+        self._held_starts = [s for s in self._held_starts
+                             if s.entry.ident != action.entry.ident]
+        self.spawner.stop(action.entry)
+
+    def _call(self, action: object) -> None:
+        self.methods.call(action)
+
+    def _inform(self, action: Inform) -> None:
+        self.inform_pub.publish(FactList(facts=[fact_to_ros(f) for f in action.facts]))
+
+    def _halt(self, action: Halt) -> None:
+        self.halt = action
+        self._halt_time = time.time()
+        self.halted_pub.publish(String(data=action.reason))
 
     def _start(self, action: StartEntry) -> None:
         if self._master_lost_at is not None:

@@ -20,6 +20,7 @@ from bite.msg import Counters as CountersMsg, Delivery, FactList, Status, TeamMe
 from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetKnowledge,
                       GetKnowledgeResponse, Update, UpdateResponse)
 
+from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.knowledge import TEAM_KEY
@@ -41,6 +42,8 @@ LINGER = 3.0   # after the robot halted, keep answering NACKs this long
 class KnowledgeBaseNode:
     def __init__(self, settings: RobotSettings, plan: Plan) -> None:
         self.settings = settings
+        self._handlers = {Send: self._send, Deliver: self._deliver,
+                          ToEngine: self._to_engine}
         # a millisecond clock: every start larger than the one before (bite.kb)
         self.kb = KnowledgeBase(settings.robot, plan, settings.team, settings.policy(),
                                 KbConfig(), incarnation=int(time.time() * 1000))
@@ -131,15 +134,18 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ actions
     def _execute(self, actions: Sequence[object]) -> None:
-        for action in actions:
-            if isinstance(action, Send):
-                self.channel.send(action.msg)
-            elif isinstance(action, Deliver):
-                self.deliveries_pub.publish(Delivery(entries=list(action.entries),
-                                                     fact=fact_to_ros(action.fact)))
-            elif isinstance(action, ToEngine):
-                self.changes_pub.publish(FactList(facts=[fact_to_ros(action.fact)]))
+        carry_out(self._handlers, actions, "KnowledgeBase.py")
         self.wake.set()
+
+    def _send(self, action: Send) -> None:
+        self.channel.send(action.msg)
+
+    def _deliver(self, action: Deliver) -> None:
+        self.deliveries_pub.publish(Delivery(entries=list(action.entries),
+                                             fact=fact_to_ros(action.fact)))
+
+    def _to_engine(self, action: ToEngine) -> None:
+        self.changes_pub.publish(FactList(facts=[fact_to_ros(action.fact)]))
 
     def run(self) -> int:
         """Tick the core at its deadlines until the robot halted (plus a linger)."""

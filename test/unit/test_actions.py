@@ -1,0 +1,25 @@
+"""Shells carry out the cores' actions through one table (bite.actions)."""
+import typing
+
+import pytest
+
+from bite.actions import Action, UnhandledAction, carry_out
+from bite.messages import Halt, Send, TeamMsg
+from bite.sim import Simulation
+
+from helpers import sample_plan
+
+
+def test_an_action_without_a_handler_is_an_error_not_silence():
+    done = []
+    handlers = {Send: lambda context, action: done.append((context, action))}
+    send = Send(TeamMsg(sender="r1", kind="HEARTBEAT"))
+    carry_out(handlers, [send], "a shell", "ctx")
+    assert done == [("ctx", send)]
+    with pytest.raises(UnhandledAction, match="a shell has no handler for Halt"):
+        carry_out(handlers, [Halt(True, "plan finished")], "a shell", "ctx")
+
+
+def test_the_simulation_handles_every_action_of_the_cores():
+    sim = Simulation(sample_plan(), ["robot1", "robot2"])
+    assert set(typing.get_args(Action)) == set(sim._handlers)
