@@ -52,32 +52,33 @@ class Timer(SimBehavior):
         self.ctx.after(delay, lambda: self.ctx.write(self.key, "True"))
 
 
-@given(plans(), st.integers(2, 6), st.integers(0, 10_000),
-       st.floats(0.0, 0.25), st.floats(0.0, 0.2), st.floats(0.0005, 0.01))
-@settings(max_examples=80)
-def test_random_plans_halt_with_agreement(plan, n, seed, drop, duplicate, jitter):
-    robots = [f"r{i}" for i in range(n)]
-    net = NetConfig(delay=0.003, jitter=jitter, drop=drop, duplicate=duplicate)
+def test_random_plans_halt_with_agreement():
+    """Random plans, team sizes and lossy networks: every robot halts ok, the trace
+    agrees, nothing is left running; and the plans made the team decide things (else
+    the property would hold of nothing)."""
+    decisions = []
 
-    sim = Simulation(plan, robots, seed=seed, net=net, behaviors={"Timer": Timer})
-    original = sim._start
+    @given(plans(), st.integers(2, 6), st.integers(0, 10_000),
+           st.floats(0.0, 0.25), st.floats(0.0, 0.2), st.floats(0.0005, 0.01))
+    @settings(max_examples=80)
+    def halts_with_agreement(plan, n, seed, drop, duplicate, jitter):
+        robots = [f"r{i}" for i in range(n)]
+        net = NetConfig(delay=0.003, jitter=jitter, drop=drop, duplicate=duplicate)
 
-    def start(robot, entry, behavior):
-        original(robot, entry, behavior)
-        instance = robot.behaviors[entry.ident][0]
-        instance.key = f"done{entry.node[1:]}"
-    sim._start = start
-    assert sim.run(until=5000), "every robot halts"
-    assert sim.halted_ok()
-    assert check_agreement(sim.trace) == []
-    for name in robots:
-        assert sim.robots[name].engine.running == {}
-    DECISIONS.append(len(sim.lines(kind="DECISION")))
+        sim = Simulation(plan, robots, seed=seed, net=net, behaviors={"Timer": Timer})
+        original = sim._start
 
+        def start(robot, entry, behavior):
+            original(robot, entry, behavior)
+            instance = robot.behaviors[entry.ident][0]
+            instance.key = f"done{entry.node[1:]}"
+        sim._start = start
+        assert sim.run(until=5000), "every robot halts"
+        assert sim.halted_ok()
+        assert check_agreement(sim.trace) == []
+        for name in robots:
+            assert sim.robots[name].engine.running == {}
+        decisions.append(len(sim.lines(kind="DECISION")))
 
-DECISIONS = []
-
-
-def test_the_random_plans_exercised_decisions():
-    """Guards the property test itself: its plans must make the team decide things."""
-    assert DECISIONS and max(DECISIONS) >= 10 and sum(DECISIONS) / len(DECISIONS) > 2
+    halts_with_agreement()
+    assert decisions and max(decisions) >= 10 and sum(decisions) / len(decisions) > 2
