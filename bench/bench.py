@@ -834,7 +834,9 @@ def render(results: dict) -> str:
     lines = ["# Benchmark results", "",
              f"Written by `make bench` on {results['date']}; machine `{m['host']}`, "
              f"{m['cpus']} CPUs, Python {m['python']}, kernel {m['kernel']}. "
-             "Every figure comes from bench/results.json of the same run.", "",
+             "Every figure comes from bench/results.json: of that run, but for the parts "
+             "measured again alone since (`bench.py decisions`, `memory`, `few`), which "
+             "carry the date they were measured.", "",
              "## Floor", "",
              f"One hop of a small message between two processes on one master: "
              f"{fmt(results['floor'].get('one_hop_ms', {}))}.", "",
@@ -883,18 +885,19 @@ def render(results: dict) -> str:
               "| robots | pre-started launchers | transitions | decision latency | in floors "
               "(p50) | observed: decision latency | start latency (a robot's decision to "
               "its process in run(), slowest robot) | barrier msgs / transition | FACT msgs "
-              "/ update | recipients / FACT |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+              "/ update | recipients / FACT | measured |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for t in results["team"]:
         if "error" in t:
-            lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | | |")
+            lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | | | |")
             continue
         lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t['transitions']} | "
                      f"{fmt(t['decision_latency_ms'])}"
                      f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
                      f"{fmt((t.get('observed') or {}).get('decision_latency_ms', {}))} | "
                      f"{fmt(t['start_latency_ms'])} | {t['barrier_messages_per_transition']} | "
-                     f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} |")
+                     f"{t['fact_messages_per_update']} | {t['recipients_per_fact']} | "
+                     f"{t.get('date', results['date'])} |")
     lines += ["", "Where the decision latency goes, in the observed transitions (p50, ms; "
               "send stamps on one clock): the "
               "fact made -> its FACT on the team topic -> the last robot's READY sent -> "
