@@ -29,7 +29,6 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
 from __future__ import annotations
 
 import argparse
-import bisect
 import json
 import os
 import platform
@@ -175,15 +174,12 @@ def probe_exchange(n: int, count: int, rounds: bool = False,
     every message written without a queue."""
     sys.path.insert(0, HERE)
     import exchange
-    sampler = BusySampler(accounting=cpu.CpuAccounting.open(
-        os.environ["ROS_MASTER_URI"], cpu.kind_of))
+    sampler = BusySampler.of_this_scenario()
     got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest)
     sampler.stop()
-    used = [w for w in (sampler.cpu_window(a, b) for a, b in got["windows"]) if w]
     return {"robots": n, "rounds": rounds, "cheapest": cheapest,
             "latency_ms": summary(got["samples"]),
-            "cpu_per_decision": cpu.per_transition(used) if used
-            else {"unavailable": cpu.unavailable or "no window measured"}}
+            "cpu_per_decision": sampler.cpu_per_decision(got["windows"])}
 
 
 def run_echo() -> int:
@@ -224,7 +220,8 @@ class BusySampler:
                     waited = int(handle.readline().rsplit("total=", 1)[1])
             now = time.time()
             self.rows.append((now, sum(ticks), ticks[3] + ticks[4], waited))
-            cpu.sample_now(self.accounting, self.cpu_rows, now)
+            if self.accounting is not None:
+                self.cpu_rows.append((now, self.accounting.read()))
 
     def stop(self) -> None:
         self._stop.set()
@@ -232,18 +229,27 @@ class BusySampler:
         if self.accounting is not None:
             self.accounting.close()
 
-    def cpu_window(self, start: float, end: float) -> Optional[Dict[str, float]]:
-        """CPU seconds by kind of process between two wall times (None: not measured)."""
-        return cpu.window(self.cpu_rows, start, end) if self.accounting else None
+    @classmethod
+    def of_this_scenario(cls) -> "BusySampler":
+        """A sampler that also counts the CPU of the probe's scenario by kind of process
+        (its processes name the probe's master), where control groups can be made."""
+        return cls(accounting=cpu.CpuAccounting.open(os.environ["ROS_MASTER_URI"],
+                                                     cpu.kind_of))
+
+    def cpu_per_decision(self, windows: List[Tuple[float, float]]) -> dict:
+        """CPU by kind of process per window (start, end), or why it is not measured."""
+        used = [w for w in (cpu.window(self.cpu_rows, a, b) for a, b in windows) if w]
+        if not used:
+            return {"unavailable": cpu.unavailable or "no window measured"}
+        return cpu.per_transition(used)
 
     def window(self, start: float, end: float) -> Optional[Tuple[float, Optional[float]]]:
         """(share of the cores busy, share of the time work waited for a core or None)
         between two wall times, from the samples around them; None if not measurable."""
-        times = [row[0] for row in self.rows]
-        first = bisect.bisect_right(times, start) - 1
-        last = bisect.bisect_left(times, end)
-        if first < 0 or last >= len(self.rows) or last <= first:
+        around = cpu.around([row[0] for row in self.rows], start, end)
+        if around is None:
             return None
+        first, last = around
         t0, ticks0, idle0, waited0 = self.rows[first]
         t1, ticks1, idle1, waited1 = self.rows[last]
         if ticks1 <= ticks0:
@@ -340,8 +346,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
     subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event, queue_size=1000)
             for r in robots]
     team_sub = rospy.Subscriber("/bite/team", TeamMessage, on_team, queue_size=10000)
-    sampler = BusySampler(accounting=cpu.CpuAccounting.open(
-        os.environ["ROS_MASTER_URI"], cpu.kind_of))
+    sampler = BusySampler.of_this_scenario()
     began = time.time()
     total = observed + transitions
     deadline = began + 120 + 20 * n + (5 + n) * total
@@ -379,7 +384,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
 
     def latencies(facts: List[float], breakdown: bool) -> dict:
         decision_lat, start_lat, total_lat, busy, waiting = [], [], [], [], []
-        cpu_windows = []
+        windows = []
         to_channel, to_readies, to_decisions = [], [], []
         for t in facts:
             firsts = [next((d for d in decisions[r] if d > t), None) for r in robots]
@@ -388,9 +393,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
             last_decision = max(firsts)
             decision_lat.append(last_decision - t)
             shares = sampler.window(t, last_decision)
-            used = sampler.cpu_window(t, last_decision)
-            if used is not None:
-                cpu_windows.append(used)
+            windows.append((t, last_decision))
             if shares is not None:
                 busy.append(shares[0])
                 if shares[1] is not None:
@@ -415,8 +418,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
                    "fact_to_all_running_ms": summary(total_lat),
                    "cores_busy_during_decision_percent": summary(busy, 100.0),
                    "cpu_waited_during_decision_percent": summary(waiting, 100.0),
-                   "cpu_per_decision": cpu.per_transition(cpu_windows) if cpu_windows
-                   else {"unavailable": cpu.unavailable or "no window measured"}}
+                   "cpu_per_decision": sampler.cpu_per_decision(windows)}
         if breakdown:
             figures["decision_breakdown_ms"] = {
                 "made_to_fact_on_team_topic": summary(to_channel),
@@ -523,6 +525,7 @@ def run_few(n: int, updates: int, pause: float) -> dict:
                                            "BITE_BENCH_UPDATES": str(updates)})
     figures = scenario.probe("probe-few", str(n), str(updates))
     scenario.close()
+    figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     return figures
 
 
@@ -654,6 +657,24 @@ def run_memory(n: int, prestart: int, scale: float, timeout: float) -> dict:
     return figures
 
 
+RESULTS_JSON = os.path.join(HERE, "results.json")
+RESULTS_MD = os.path.join(HERE, "RESULTS.md")
+
+
+def load_results() -> dict:
+    with open(RESULTS_JSON) as handle:
+        return json.load(handle)
+
+
+def save_results(results: dict) -> None:
+    """results.json, and RESULTS.md rendered from it."""
+    with open(RESULTS_JSON, "w") as handle:
+        json.dump(results, handle, indent=2)
+    with open(RESULTS_MD, "w") as handle:
+        handle.write(render(results))
+    print("wrote bench/results.json and bench/RESULTS.md")
+
+
 def replace_rows(rows: List[dict], new: dict, keys: Tuple[str, ...]) -> None:
     """Put `new` into `rows` in place of the row that matches it on `keys`."""
     for index, row in enumerate(rows):
@@ -668,9 +689,7 @@ def main_decisions(args: argparse.Namespace) -> int:
     whole-architecture floor and the team with pre-started launchers, each with its CPU
     per decision by kind of process (bench/cpu.py), in one run; their rows of
     results.json are replaced and RESULTS.md written again."""
-    path = os.path.join(HERE, "results.json")
-    with open(path) as handle:
-        results = json.load(handle)
+    results = load_results()
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n in args.robots:
         scenario = Scenario("<launch/>", free_port())
@@ -686,43 +705,28 @@ def main_decisions(args: argparse.Namespace) -> int:
         figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
         print("team", n, json.dumps(figures), flush=True)
         replace_rows(results["team"], figures, ("robots", "prestart"))
-    with open(path, "w") as handle:
-        json.dump(results, handle, indent=2)
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
-        handle.write(render(results))
-    print("wrote bench/results.json and bench/RESULTS.md")
+    save_results(results)
     return 0
 
 
 def main_few(args: argparse.Namespace) -> int:
     """Only the few-interested scenario: its part of results.json, and RESULTS.md."""
-    path = os.path.join(HERE, "results.json")
-    with open(path) as handle:
-        results = json.load(handle)
+    results = load_results()
     results["few"] = run_few(args.robots, args.updates, args.pause)
-    results["few"]["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     print("few", json.dumps(results["few"]), flush=True)
-    with open(path, "w") as handle:
-        json.dump(results, handle, indent=2)
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
-        handle.write(render(results))
+    save_results(results)
     return 0
 
 
 def main_memory(args: argparse.Namespace) -> int:
     """Only the memory scenarios: their part of results.json, and RESULTS.md again."""
-    path = os.path.join(HERE, "results.json")
-    with open(path) as handle:
-        results = json.load(handle)
+    results = load_results()
     results["memory"] = [run_memory(n, args.prestart, args.time_scale, args.timeout)
                          for n in args.robots]
     results["memory_rospy_floor_mib"] = round((memory.rospy_floor() or 0) / 2**20, 1)
     for figures in results["memory"]:
         print("memory", json.dumps(figures), flush=True)
-    with open(path, "w") as handle:
-        json.dump(results, handle, indent=2)
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
-        handle.write(render(results))
+    save_results(results)
     return 0
 
 
@@ -791,7 +795,6 @@ def main_all(args: argparse.Namespace) -> int:
         results["team"].append(figures)
         print("team", n, json.dumps(figures), flush=True)
     results["few"] = run_few(8, 20, 0.3)
-    results["few"]["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     print("few", json.dumps(results["few"]), flush=True)
     results["idle"] = run_idle(args.idle_seconds)
     print("idle", json.dumps(results["idle"]), flush=True)
@@ -809,19 +812,21 @@ def main_all(args: argparse.Namespace) -> int:
         "vote_then_leaf": original_reference(False),
         "vote_then_expansion": original_reference(True),
         "measured_by_ROS-ON-DEBIAN_median": 5.59}
-    with open(os.path.join(HERE, "results.json"), "w") as handle:
-        json.dump(results, handle, indent=2)
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
-        handle.write(render(results))
-    print("wrote bench/results.json and bench/RESULTS.md")
+    save_results(results)
     return 0
+
+
+def exchange_figure(results: dict, n: int, rounds: bool, cheapest: bool,
+                    figure: str) -> dict:
+    """One figure of one exchange floor variant ({} if it was not measured)."""
+    return next((e.get(figure) or {} for e in results.get("exchange", [])
+                 if e.get("robots") == n and bool(e.get("rounds")) == rounds and
+                 bool(e.get("cheapest")) == cheapest), {})
 
 
 def exchange_latency(results: dict, n: int, rounds: bool, cheapest: bool) -> dict:
     """The latency summary of one exchange floor variant ({} if it was not measured)."""
-    return next((e.get("latency_ms") or {} for e in results.get("exchange", [])
-                 if e.get("robots") == n and bool(e.get("rounds")) == rounds and
-                 bool(e.get("cheapest")) == cheapest), {})
+    return exchange_figure(results, n, rounds, cheapest, "latency_ms")
 
 
 def render(results: dict) -> str:
@@ -970,8 +975,7 @@ def render(results: dict) -> str:
 
 def exchange_cpu(results: dict, n: int) -> dict:
     """The whole-architecture floor's CPU per decision at n robots ({} if not measured)."""
-    return next((e.get("cpu_per_decision") or {} for e in results.get("exchange", [])
-                 if e.get("robots") == n and e.get("rounds") and not e.get("cheapest")), {})
+    return exchange_figure(results, n, True, False, "cpu_per_decision")
 
 
 def cpu_section(results: dict) -> List[str]:
@@ -1181,9 +1185,8 @@ def main() -> int:
     elif args.command == "echo":
         return run_echo()
     elif args.command == "render":
-        with open(os.path.join(HERE, "results.json")) as handle:
-            text = render(json.load(handle))
-        with open(os.path.join(HERE, "RESULTS.md"), "w") as handle:
+        text = render(load_results())
+        with open(RESULTS_MD, "w") as handle:
             handle.write(text)
     return 0
 

@@ -14,11 +14,12 @@ none, `CpuAccounting.open` returns None with the reason in `unavailable`.
 """
 from __future__ import annotations
 
+import bisect
 import os
 import threading
 import time
 import urllib.parse
-from typing import Callable, Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Set, Tuple
 
 V1 = "/sys/fs/cgroup/cpuacct"
 V2_CANDIDATES = ("/sys/fs/cgroup/unified", "/sys/fs/cgroup")
@@ -51,7 +52,7 @@ class CpuAccounting:
         self.tag = f"bite-bench-{os.getpid()}"
         self.groups: Dict[str, str] = {}
         self._files: Dict[str, object] = {}
-        self._seen: Dict[int, Optional[str]] = {os.getpid(): None}
+        self._seen: Set[int] = {os.getpid()}   # processes already looked at
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._scan_loop, daemon=True)
@@ -108,7 +109,7 @@ class CpuAccounting:
             pid = int(name)
             argv = self._ours(pid)
             kind = self.classify(argv) if argv else None
-            self._seen[pid] = kind
+            self._seen.add(pid)
             if kind is None:
                 continue
             with self._lock:
@@ -162,16 +163,23 @@ class CpuAccounting:
                 pass
 
 
+def around(times: List[float], start: float, end: float) -> Optional[Tuple[int, int]]:
+    """Indexes of the last sample at or before `start` and the first at or after `end`
+    in sorted `times`, or None when the samples do not enclose the window."""
+    first = bisect.bisect_right(times, start) - 1
+    last = bisect.bisect_left(times, end)
+    if first < 0 or last >= len(times) or last <= first:
+        return None
+    return first, last
+
+
 def window(rows: List[Tuple[float, Dict[str, float]]], start: float, end: float
            ) -> Optional[Dict[str, float]]:
     """CPU seconds by kind between two wall times, from the samples around them."""
-    import bisect
-    times = [row[0] for row in rows]
-    first = bisect.bisect_right(times, start) - 1
-    last = bisect.bisect_left(times, end)
-    if first < 0 or last >= len(rows):
+    enclosing = around([row[0] for row in rows], start, end)
+    if enclosing is None:
         return None
-    before, after = rows[first][1], rows[last][1]
+    before, after = rows[enclosing[0]][1], rows[enclosing[1]][1]
     return {kind: after[kind] - before.get(kind, 0.0) for kind in after}
 
 
@@ -190,12 +198,6 @@ def per_transition(windows: List[Dict[str, float]]) -> Dict[str, object]:
             "total_ms_p50": round(1000 * _median([sum(w.values()) for w in windows]), 2),
             "by_kind_ms_p50": {k: round(1000 * _median([w.get(k, 0.0) for w in windows]), 2)
                                for k in kinds}}
-
-
-def sample_now(accounting: Optional[CpuAccounting], rows: List, when: float) -> None:
-    """One sample into `rows` (a list of (time, by kind)), if accounting is on."""
-    if accounting is not None:
-        rows.append((when, accounting.read()))
 
 
 INFRASTRUCTURE = ("rosmaster", "rosout", "roslaunch")
