@@ -457,19 +457,26 @@ def probe_few(n: int, updates: int) -> dict:
                      os.path.join(ROOT, "bench/plans/few-dependencies.xml"))
     robots = [f"robot{i}" for i in range(1, n + 1)]
     lock = threading.Lock()
-    running: Dict[str, Tuple[str, ...]] = {r: () for r in robots}
+    # each robot's running entries as its statuses said, with their send stamps: the
+    # interested robots of an update are judged at its FACT's send stamp, after the run
+    # (this probe runs at the lowest priority, so it may read a status late)
+    history: Dict[str, List[Tuple[float, Tuple[str, ...]]]] = {r: [] for r in robots}
     halted = set()
     seen: Dict[Tuple[str, int], dict] = {}          # (origin, clock) -> what was seen
 
     def on_status(msg: Status) -> None:
         with lock:
-            running[msg.robot] = tuple(e.node for e in msg.stack if e.running)
+            history[msg.robot].append((msg.stamp.to_sec(),
+                                       tuple(e.node for e in msg.stack if e.running)))
             if msg.phase == "HALTED":
                 halted.add(msg.robot)
 
-    def interested(sender: str) -> List[str]:
+    def interested(sender: str, when: float) -> List[str]:
+        def running(robot: str) -> Tuple[str, ...]:
+            before = [nodes for stamp, nodes in sorted(history[robot]) if stamp <= when]
+            return before[-1] if before else ()
         return sorted(r for r in robots if r != sender and any(
-            FEW_KEY in plan.dependency_keys(node) for node in running[r]))
+            FEW_KEY in plan.dependency_keys(node) for node in running(r)))
 
     def on_team(msg: TeamMessage) -> None:
         if msg.kind != "FACT" or "catchup" in msg.nodes:
@@ -479,7 +486,8 @@ def probe_few(n: int, updates: int) -> dict:
                 if fact.key != FEW_KEY:
                     continue
                 row = seen.setdefault((fact.origin, fact.clock), {
-                    "messages": 0, "recipients": set(), "interested": interested(msg.sender)})
+                    "messages": 0, "recipients": set(), "sender": msg.sender,
+                    "sent": msg.stamp.to_sec()})
                 row["messages"] += 1
                 row["recipients"].update(msg.recipients)
 
@@ -501,6 +509,8 @@ def probe_few(n: int, updates: int) -> dict:
         sub.unregister()
     with lock:
         rows = list(seen.values())
+        for row in rows:
+            row["interested"] = interested(row["sender"], row["sent"])
     wrong = [r for r in rows if sorted(r["recipients"]) != r["interested"]]
     return {"robots": n, "updates": len(rows),
             "fact_messages_per_update": round(statistics.mean(r["messages"] for r in rows), 3)
