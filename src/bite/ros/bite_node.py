@@ -14,7 +14,6 @@ import signal
 import subprocess
 import time
 import xmlrpc.client
-from dataclasses import replace
 from typing import List, Optional, Sequence, Tuple
 
 import roslib.packages
@@ -37,7 +36,7 @@ from bite.ros.master_watch import MasterWatch
 from bite.ros.reregister import register_again
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
-from bite.ros.settings import ROS_ENGINE, RobotSettings, param
+from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
@@ -102,11 +101,7 @@ class BiteNode:
                           CallAllocate: self._call, CallVote: self._call,
                           Inform: self._inform, EngineEvent: self._publish_event,
                           Halt: self._halt}
-        config = replace(ROS_ENGINE, heartbeat_period=settings.heartbeat_period,
-                         retry_period=settings.retry_period,
-                         failure_timeout=settings.failure_timeout,
-                         startup_grace=settings.startup_grace,
-                         max_restarts=settings.max_restarts)
+        config = settings.engine_config()
         # each start of this node has a larger incarnation than the one before, so
         # teammates tell a restarted robot from one heard again (bite.engine)
         self.engine = Engine(settings.robot, plan, settings.team, config, settings.policy(),

@@ -7,7 +7,7 @@ Team-wide knobs are read from the private parameter, then `/bite/<name>`, then a
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import List, Optional, Sequence, Tuple
 
 import rospkg
@@ -52,6 +52,12 @@ class RobotSettings:
     plan_file: str
     dependencies_file: str
     master_timeout: float = 30.0
+
+    def engine_config(self) -> EngineConfig:
+        """The engine's timing as set (checked by read_settings), ROS_ENGINE otherwise."""
+        return replace(ROS_ENGINE, heartbeat_period=self.heartbeat_period,
+                       retry_period=self.retry_period, failure_timeout=self.failure_timeout,
+                       startup_grace=self.startup_grace, max_restarts=self.max_restarts)
 
     def policy(self) -> FusePolicy:
         """A fresh FUSE policy as set (checked by read_settings): the main node's engine
@@ -115,16 +121,11 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         raise SettingsError(f"{node}: parameter fuse: {error}") from None
     timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
               ("heartbeat_period", "retry_period", "failure_timeout", "startup_grace")}
-    max_restarts = int(param("max_restarts", ROS_ENGINE.max_restarts))
-    try:
-        EngineConfig(max_restarts=max_restarts, **timing)
-    except ValueError as error:
-        raise SettingsError(f"{node}: parameters (~name or /bite/name): {error}") from None
-    return RobotSettings(
+    settings = RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),
         grace=float(param("stop_grace", 2.0)),
-        max_restarts=max_restarts,
+        max_restarts=int(param("max_restarts", ROS_ENGINE.max_restarts)),
         **timing,
         method_timeout=float(param("method_timeout", 30.0)),
         fuse=fuse,
@@ -135,6 +136,11 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         plan_file=str(param("plan_file", "")),
         dependencies_file=str(param("dependencies_file", "")),
         master_timeout=float(param("master_timeout", 30.0)))
+    try:
+        settings.engine_config()
+    except ValueError as error:
+        raise SettingsError(f"{node}: parameters (~name or /bite/name): {error}") from None
+    return settings
 
 
 def plan_paths(settings: RobotSettings) -> Tuple[str, Optional[str]]:
