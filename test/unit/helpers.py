@@ -19,13 +19,23 @@ def sample_plan():
 
 
 def counting_wait_for_information(record):
-    """The sample's WaitForInformation that calls record(behaviour, reports) after each
-    EnemyFound it takes in, so a test can see every count it went through."""
+    """The sample's WaitForInformation that calls record(instance, reports) after each
+    EnemyFound it takes in, so a test can see every count it went through.
+
+    `instance` numbers the behaviours in the order they were made. It is not id(): a
+    behaviour that ended is freed, and the next one can get its address (a CI run read
+    one instance counting 1, 2 and a later one 1..5 as one behaviour counting twice)."""
+    import itertools
     from bite.simbehaviors import WaitForInformation
+    made = itertools.count(1)
 
     class Counting(WaitForInformation):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.instance = next(made)
+
         def on_receive(self, key, value):
             super().on_receive(key, value)
             if key == "EnemyFound":
-                record(self, self.reports)
+                record(self.instance, self.reports)
     return Counting

@@ -108,7 +108,7 @@ def test_every_report_is_delivered_exactly_once_despite_loss(seed):
 
 def test_two_robots_wait_for_information_counts_five_once_each():
     counts = []
-    counting = counting_wait_for_information(lambda b, n: counts.append((id(b), n)))
+    counting = counting_wait_for_information(lambda instance, n: counts.append((instance, n)))
     sim = Simulation(PLAN, robots(2), seed=11, behaviors=dict(SAMPLE,
                                                               WaitForInformation=counting))
     assert sim.run()

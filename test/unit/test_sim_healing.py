@@ -110,7 +110,7 @@ def test_a_restarted_knowledge_base_is_caught_up_and_the_story_holds(at):
     from helpers import counting_wait_for_information
     counts = []
     behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
-        lambda behavior, reports: counts.append((id(behavior), reports))))
+        lambda instance, reports: counts.append((instance, reports))))
     sim = Simulation(PLAN, robots(3), seed=1, net=NET, behaviors=behaviors)
     sim.restart_kb("robot1", at)
     assert sim.run(until=3000) and sim.halted_ok()
@@ -136,7 +136,7 @@ def test_knowledge_made_apart_reaches_the_team_once_and_beliefs_converge():
     for seed in range(40):
         counts = []
         behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
-            lambda behavior, reports: counts.append((id(behavior), reports))))
+            lambda instance, reports: counts.append((instance, reports))))
         start = random.Random(seed).uniform(14.0, 30.0)
         split = Fault("two-way", ("robot1",), start, start + random.Random(-seed).uniform(
             3.0, 8.0))
