@@ -20,6 +20,27 @@ import rosgraph
 TIMEOUT = 5.0     # /bite/master_timeout for the run
 
 
+# rospy's exceptions for a connection to a node that is shutting down, or ended mid-way
+PEER_ENDING = ("rospy.exceptions.TransportInitError: remote error reported: node shutting "
+               "down",
+               "rosgraph.network.ROSHandshakeException: connection from sender terminated "
+               "before handshake header received. 0 bytes were received. Please check "
+               "sender for additional details.")
+
+
+def exceptions(log):
+    """The exception line of each traceback in a log: the first line after
+    'Traceback (most recent call last):' that is not indented."""
+    found, inside = [], False
+    for line in log.splitlines():
+        if "Traceback (most recent call last):" in line:
+            inside = True
+        elif inside and line and not line[0].isspace():
+            found.append(line)
+            inside = False
+    return found + ["a traceback cut off at the end of the log"] * inside
+
+
 def free_port():
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
@@ -89,10 +110,17 @@ class Run:
         return wait_until(lambda: self.launch.poll() is not None, time.time() + seconds)
 
     def tracebacks(self):
+        """Each traceback in the run's logs (file and exception) but rospy's own of a
+        connection refused by a peer that is ending: all the robots end within moments,
+        and a node whose connection to a publisher just dropped may be told of that
+        publisher again (the master's update for another node that left) and connect to
+        a node already shutting down (CI: robot3's BITE, to robot2's knowledge base)."""
         # (a master that lives to the end may log its own tracebacks of nodes that
         # ended before it told them of a publisher: rosmaster's, not the run's)
-        return [str(path) for path in self.home.rglob("*.log") if path.name != "master.log"
-                and "Traceback" in path.read_text(errors="replace")]
+        return [f"{path}: {exception}" for path in self.home.rglob("*.log")
+                if path.name != "master.log"
+                for exception in exceptions(path.read_text(errors="replace"))
+                if exception not in PEER_ENDING]
 
     def clean_up(self):
         if self.launch is not None and self.launch.poll() is None:
