@@ -43,6 +43,7 @@ catkin_install_python(PROGRAMS
   src/BITE.py
   src/BehaviorLauncher.py
   src/KnowledgeBase.py
+  src/StandardMethods.py
   src/Vote.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

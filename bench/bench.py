@@ -646,6 +646,11 @@ def original_reference(with_expansion: bool) -> float:
     return 0.5 + barriers * (1.0 + 1.0) + 1.0
 
 
+# pre-started launchers per robot in the memory runs: as the latency runs, and none (each
+# waiting launcher is a rospy process of its own)
+MEMORY_PRESTARTS = (2, 0)
+
+
 def run_memory(n: int, prestart: int, scale: float, timeout: float) -> dict:
     """The sample on n robots with `prestart` launchers each; PSS sampled every second
     until the mission ends (bench/memory.py)."""
@@ -731,8 +736,8 @@ def main_few(args: argparse.Namespace) -> int:
 def main_memory(args: argparse.Namespace) -> int:
     """Only the memory scenarios: their part of results.json, and RESULTS.md again."""
     results = load_results()
-    results["memory"] = [run_memory(n, args.prestart, args.time_scale, args.timeout)
-                         for n in args.robots]
+    results["memory"] = [run_memory(n, prestart, args.time_scale, args.timeout)
+                         for n in args.robots for prestart in args.prestart]
     results["memory_rospy_floor_mib"] = round((memory.rospy_floor() or 0) / 2**20, 1)
     for figures in results["memory"]:
         print("memory", json.dumps(figures), flush=True)
@@ -813,8 +818,8 @@ def main_all(args: argparse.Namespace) -> int:
         figures = run_scale(n, args.scale_time_scale, args.scale_timeout)
         results["scale"].append(figures)
         print("scale", json.dumps(figures), flush=True)
-    results["memory"] = [run_memory(n, 2, args.scale_time_scale, args.scale_timeout)
-                         for n in args.memory]
+    results["memory"] = [run_memory(n, prestart, args.scale_time_scale, args.scale_timeout)
+                         for n in args.memory for prestart in MEMORY_PRESTARTS]
     results["memory_rospy_floor_mib"] = round((memory.rospy_floor() or 0) / 2**20, 1)
     for figures in results["memory"]:
         print("memory", json.dumps(figures), flush=True)
@@ -966,12 +971,13 @@ def render(results: dict) -> str:
         if floor:
             lines += ["", f"A process that only imports rospy holds {floor} MiB alone "
                       "(bench/memory.py, rospy_floor). A robot has at least five rospy "
-                      "processes (BITE.py, KnowledgeBase.py, Allocate.py, Vote.py and one "
-                      "per running behaviour, two in the sample's deeper levels), so with "
-                      "one process per behaviour and per node, as the original's interfaces "
-                      f"ask, its floor is about {round(5 * floor)} MiB before any work: "
-                      "120 MiB per robot needs fewer processes (one for both standard "
-                      "methods, no pre-started launchers), not leaner code in them."]
+                      "processes (BITE.py, KnowledgeBase.py, StandardMethods.py and one per "
+                      "running behaviour, two in the sample's deeper levels), so with one "
+                      "process per behaviour and per node, as the original's interfaces "
+                      f"ask, its floor is about {round(5 * floor)} MiB before any work, and "
+                      f"each pre-started launcher adds about {round(floor)} MiB: 120 MiB "
+                      "per robot needs no pre-started launchers and behaviours that share "
+                      "a process, not leaner code in them."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (BITE-SPEC §6): "
@@ -1116,7 +1122,7 @@ def main() -> int:
     dec.add_argument("--pause", type=float, default=0.5)
     mem = sub.add_parser("memory", help="the memory scenarios alone; updates the files")
     mem.add_argument("robots", type=int, nargs="*", default=[3, 8])
-    mem.add_argument("--prestart", type=int, default=2)
+    mem.add_argument("--prestart", type=int, nargs="+", default=list(MEMORY_PRESTARTS))
     mem.add_argument("--time-scale", type=float, default=5.0)
     mem.add_argument("--timeout", type=float, default=600.0)
     one = sub.add_parser("team", help="one team scenario, printed, no files written")

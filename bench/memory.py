@@ -6,7 +6,7 @@ PSS divides each shared page among the processes that map it, so PSS sums to wha
 team really holds. Read from /proc/<pid>/smaps_rollup (Linux 4.14 and later).
 
 A process belongs to a robot when the robot's name is one of its arguments (BITE.py,
-KnowledgeBase.py, Allocate.py and Vote.py take it, and so do behaviour processes and
+KnowledgeBase.py, StandardMethods.py (or Allocate.py and Vote.py) take it, and so do behaviour processes and
 pre-started launchers, BehaviorLauncher.py's first argument); its kind is the script it
 runs; BehaviorLauncher.py is a behaviour process BITE spawned for an entry, or a
 pre-started launcher (`--standby`), which keeps that command line when it is given an

@@ -201,7 +201,8 @@ class MissionCheck(unittest.TestCase):
                          "no behaviour process is left running")
         # the standard service nodes end by themselves a few seconds after their robot
         # halted (they learn it from the latched bite/halted), so a launch can end
-        self.assertEqual(still_running(run_id, ["Vote.py", "Allocate.py"], 15), [],
+        methods = ["Vote.py", "Allocate.py", "StandardMethods.py"]
+        self.assertEqual(still_running(run_id, methods, 15), [],
                          "the allocate and vote nodes ended after the halt")
 
 

@@ -1,5 +1,8 @@
 """The standard allocation and vote services of one robot, from `bite.protocols`.
 
+Allocate.py and Vote.py serve one kind each, as the original's nodes did; StandardMethods.py
+serves both from one process, and is what a robot's launch starts.
+
 Each robot serves them in its own namespace (`/robot1/allocate_half`), so BITE.py finds
 the method named in plan.xml next to it and the answer is for that robot. The node ends
 by itself a little after its robot halted, so a whole launch can end on its own.
@@ -7,6 +10,7 @@ by itself a little after its robot halted, so a whole launch can end on its own.
 from __future__ import annotations
 
 import threading
+from dataclasses import dataclass
 from typing import Callable, Dict, List
 
 import rospy
@@ -40,15 +44,29 @@ def _serve_until_halt(robot: str) -> int:
     return 0
 
 
-def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callable],
-           answer: Callable[[object], object]) -> int:
-    """Serve each method of `methods` as a service of type `srv_type` named after it;
-    `answer` turns a method's result into the service response."""
+@dataclass(frozen=True)
+class _Kind:
+    """One kind of standard method: its service type, the methods by name, and how a
+    method's result becomes that service's response."""
+    srv_type: type
+    methods: Dict[str, Callable]
+    answer: Callable[[object], object]
+
+
+ALLOCATIONS = _Kind(Allocate, protocols.ALLOCATE_METHODS,
+                    lambda got: AllocateResponse(node=got.node, newTeam=list(got.team),
+                                                 params=got.params))
+VOTES = _Kind(Vote, protocols.VOTE_METHODS,
+              lambda got: VoteResponse(node=got.node, params=got.params))
+
+
+def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
+    """Serve each method of each kind as a service of that kind's type, named after it."""
     rospy.init_node(node)
     cache_rosout_setting()
     robot = _robot_name(rospy.myargv(argv)[1:])
 
-    def handler(fn: Callable) -> Callable:
+    def handler(fn: Callable, answer: Callable[[object], object]) -> Callable:
         def handle(req: object) -> object:
             try:
                 return answer(fn(req.nodes, req.currentTeam, robot))
@@ -58,20 +76,27 @@ def _serve(argv: List[str], node: str, srv_type: type, methods: Dict[str, Callab
 
     # in the robot's namespace, or (launched in the root namespace, as the original's
     # launch files do) at the original's /bite/<robot>/<method>
-    services = {name: rospy.Service(robot_name(robot, name), srv_type, handler(fn))
-                for name, fn in methods.items()}
-    rospy.loginfo("bite: %s serves %s", robot, sorted(s.resolved_name
-                                                        for s in services.values()))
+    services = [rospy.Service(robot_name(robot, name), kind.srv_type,
+                              handler(fn, kind.answer))
+                for kind in kinds for name, fn in kind.methods.items()]
+    rospy.loginfo("bite: %s serves %s", robot, sorted(s.resolved_name for s in services))
     keep_registered()
     return _serve_until_halt(robot)
 
 
 def serve_allocations(argv: List[str]) -> int:
-    return _serve(argv, "allocate", Allocate, protocols.ALLOCATE_METHODS,
-                  lambda got: AllocateResponse(node=got.node, newTeam=list(got.team),
-                                               params=got.params))
+    """Allocate.py: the standard allocation methods, as the original's node."""
+    return _serve(argv, "allocate", [ALLOCATIONS])
 
 
 def serve_votes(argv: List[str]) -> int:
-    return _serve(argv, "vote", Vote, protocols.VOTE_METHODS,
-                  lambda got: VoteResponse(node=got.node, params=got.params))
+    """Vote.py: the standard vote methods, as the original's node."""
+    return _serve(argv, "vote", [VOTES])
+
+
+def serve_standard_methods(argv: List[str]) -> int:
+    """StandardMethods.py: both kinds in one process, the same services under the same
+    names. A robot's launch starts this one instead of Allocate.py and Vote.py: a rospy
+    process holds about 24 MiB before any work, and the two serve a few calls per
+    decision between them."""
+    return _serve(argv, "standard_methods", [ALLOCATIONS, VOTES])
