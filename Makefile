@@ -1,7 +1,7 @@
 # The two commands of the README: `make demo` (the sample mission with 3 robots) and
 # `make test` (every unit and rostest test). Both set up what is missing first.
 SHELL := /bin/bash
-.PHONY: build demo test bench lint
+.PHONY: build demo test test-long bench lint
 
 build:
 	@bash tools/setup.sh
@@ -11,6 +11,10 @@ demo: build
 
 test: build
 	@bash tools/test.sh
+
+# every test, with the long part of each seed sweep (CI runs this)
+test-long: build
+	@BITE_LONG=1 bash tools/test.sh
 
 bench: build
 	@bash tools/bench.sh

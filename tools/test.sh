@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `make test`: the unit tests (pytest, pure core and simulation) and every rostest file,
-# then one closing line `N passed, N failed` covering both; non-zero exit on any failure.
+# `make test`: the unit tests (pytest, pure core and simulation), the tools' tests and
+# every rostest file, then one closing line `N passed, N failed` covering them all;
+# non-zero exit on any failure.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
@@ -10,10 +11,11 @@ rm -rf "$OUT" && mkdir -p "$OUT"
 passed=0
 failed=0
 
-# 1. Unit tests (pure core and simulation), then the tools that need the workspace.
-python3 -m pytest -q -p no:cacheprovider "$ROOT/test/unit" "$ROOT/test/ros" \
-  --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
-counts="$(python3 - "$OUT/unit.xml" <<'PY'
+# 1. Unit tests: the pure core and simulation on two workers (pytest-xdist: they share
+#    nothing), then the tests of the tools that need the workspace, one at a time (they
+#    start masters and processes and time them). BITE_LONG=1 adds the long sweeps.
+count() {   # a junit file -> "passed failed"
+  python3 - "$1" <<'PY'
 import sys, xml.etree.ElementTree as ET
 try:
     root = ET.parse(sys.argv[1]).getroot()
@@ -25,9 +27,17 @@ bad = sum(int(s.get("failures", 0)) + int(s.get("errors", 0)) for s in suites)
 skipped = sum(int(s.get("skipped", 0)) for s in suites)
 print(tests - bad - skipped, bad if tests else 1)
 PY
-)"
-passed=$((passed + ${counts% *}))
-failed=$((failed + ${counts#* }))
+}
+workers="$(nproc)"; [ "$workers" -gt 4 ] && workers=4
+python3 -m pytest -q -p no:cacheprovider -n "$workers" "$ROOT/test/unit" \
+  --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
+python3 -m pytest -q -p no:cacheprovider "$ROOT/test/ros" \
+  --junitxml="$OUT/ros.xml" ${PYTEST_ARGS:-}
+for part in unit ros; do
+  counts="$(count "$OUT/$part.xml")"
+  passed=$((passed + ${counts% *}))
+  failed=$((failed + ${counts#* }))
+done
 
 # 2. rostest files, each with its own master (rostest starts one on a free port).
 for test in "$ROOT"/test/rostest/*.test; do

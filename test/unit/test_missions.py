@@ -11,14 +11,16 @@ from bite.missions import generate, generate_inconsistent
 from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
 from bite.reference import run_reference
 from bite.strategies import Allocation, Traitor
+from sweeps import chunk_starts
 
 MISSIONS = 500
 INCONSISTENT = 100
 CHUNK = 50
+QUICK = 100       # missions in every make test; the rest in make test-long
 
 
 @pytest.mark.parametrize("net", range(len(NETWORKS)))
-@pytest.mark.parametrize("first", range(0, MISSIONS, CHUNK))
+@pytest.mark.parametrize("first", chunk_starts(MISSIONS, CHUNK, QUICK))
 def test_every_robot_runs_what_the_reference_runs(first, net):
     bad = []
     for seed in range(first, first + CHUNK):
@@ -30,7 +32,7 @@ def test_every_robot_runs_what_the_reference_runs(first, net):
 
 
 @pytest.mark.parametrize("net", range(len(NETWORKS)))
-@pytest.mark.parametrize("first", range(0, INCONSISTENT, CHUNK))
+@pytest.mark.parametrize("first", chunk_starts(INCONSISTENT, CHUNK, QUICK // 2))
 def test_inconsistent_methods_are_named_by_both_sides_and_nobody_fails(first, net):
     bad = []
     for seed in range(first, first + CHUNK):

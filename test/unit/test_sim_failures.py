@@ -8,9 +8,11 @@ from bite.faults import Fault, healed_problems
 from bite.sim import NetConfig, Simulation
 from bite.story import attack_rounds, check_agreement, check_sample
 from helpers import sample_plan
+from sweeps import seed_parts
 
 PLAN = sample_plan()
 SEEDS = 200
+QUICK = 25      # of them in every make test; the rest in make test-long
 LOSSY = NetConfig(delay=0.003, jitter=0.004, drop=0.2, duplicate=0.1)
 
 
@@ -18,10 +20,11 @@ def robots(n):
     return [f"robot{i}" for i in range(1, n + 1)]
 
 
+@pytest.mark.parametrize("seeds", seed_parts(SEEDS, QUICK))
 @pytest.mark.parametrize("n", [3, 5, 8])
-def test_lossy_network_200_seeds(n):
+def test_lossy_network_200_seeds(n, seeds):
     bad = []
-    for seed in range(SEEDS):
+    for seed in seeds:
         sim = Simulation(PLAN, robots(n), seed=seed, net=LOSSY)
         finished = sim.run(until=3000)
         problems = check_sample(sim.trace, robots(n)) if finished else ["no halt"]
@@ -30,11 +33,12 @@ def test_lossy_network_200_seeds(n):
     assert bad == []
 
 
+@pytest.mark.parametrize("seeds", seed_parts(SEEDS, QUICK))
 @pytest.mark.parametrize("n", [3, 5, 8])
-def test_any_robot_killed_at_any_time_200_seeds(n):
+def test_any_robot_killed_at_any_time_200_seeds(n, seeds):
     timeout = EngineConfig().failure_timeout
     bad = []
-    for seed in range(SEEDS):
+    for seed in seeds:
         pick = random.Random(seed)
         victim, when = pick.choice(robots(n)), pick.uniform(0.0, 80.0)
         sim = Simulation(PLAN, robots(n), seed=seed, net=LOSSY)

@@ -6,9 +6,11 @@ import pytest
 from bite.faults import Fault, draw, healed_problems
 from bite.sim import NetConfig, Simulation
 from helpers import sample_plan
+from sweeps import seed_parts
 
 PLAN = sample_plan()
 SEEDS = 200
+QUICK = 25      # of them in every make test; the rest in make test-long
 NET = NetConfig(delay=0.003, jitter=0.004, drop=0.05, duplicate=0.05)
 
 
@@ -24,10 +26,11 @@ def run(seed, n, faults):
     return sim
 
 
+@pytest.mark.parametrize("seeds", seed_parts(SEEDS, QUICK))
 @pytest.mark.parametrize("n", [3, 5, 8])
-def test_partitions_and_pauses_heal_into_one_team_200_seeds(n):
+def test_partitions_and_pauses_heal_into_one_team_200_seeds(n, seeds):
     bad = []
-    for seed in range(SEEDS):
+    for seed in seeds:
         faults = draw(seed, robots(n))
         problems = healed_problems(run(seed, n, faults), faults)
         if problems:     # replay: bite_sim --robots n --seed s --faults-seed s --drop ..
