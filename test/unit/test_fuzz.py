@@ -43,8 +43,9 @@ def test_engine_and_kb_survive_anything_that_passes_the_filter(batch):
             kb.on_message(msg, 0.1 + i * 0.01)
         engine.on_tick(0.1 + i * 0.01)
         kb.on_tick(0.1 + i * 0.01)
-    if engine.phase == "MONITORING":
-        assert set(engine.running) <= {e.ident for e in engine.stack}
+    # (a fresh engine waits at the root whatever arrives: test_fuzz_phases.py starts
+    # from every phase of a real run)
+    assert set(engine.running) <= {e.ident for e in engine.stack}
 
 
 @given(st.lists(messages, min_size=1, max_size=30))
