@@ -5,7 +5,7 @@ import roslaunch.pmon
 
 from bite.messages import (CallVote, EngineEvent, Entry, Send, StartEntry, StopEntry,
                            TeamMsg)
-from bite.ros import pmonpace
+from bite.ros import slow_process_monitor
 from bite.ros.bite_node import urgency
 
 
@@ -23,12 +23,12 @@ def test_a_batch_runs_ready_and_the_vote_call_first_and_the_heartbeat_last():
 
 
 def test_the_process_monitor_sleeps_the_slower_period_and_keeps_its_clock():
-    pmonpace.slow_down()
-    pmonpace.slow_down()                        # a second spawner in one process
+    slow_process_monitor.slow_down()
+    slow_process_monitor.slow_down()            # a second spawner in one process
     began = time.monotonic()
     roslaunch.pmon.time.sleep(0.1)              # what its loop asks for each round
-    assert time.monotonic() - began >= pmonpace.PERIOD * 0.95
+    assert time.monotonic() - began >= slow_process_monitor.PERIOD * 0.95
     assert abs(roslaunch.pmon.time.time() - time.time()) < 1.0
     began = time.monotonic()
     time.sleep(0.01)                            # the rest of the process is untouched
-    assert time.monotonic() - began < pmonpace.PERIOD
+    assert time.monotonic() - began < slow_process_monitor.PERIOD

@@ -33,7 +33,7 @@ import rospy
 from std_msgs.msg import String
 
 from bite.messages import Entry
-from bite.ros import pmonpace
+from bite.ros import slow_process_monitor
 from bite.ros.names import robot_name, robot_namespace
 from bite.ros.outbox import Outbox
 
@@ -98,7 +98,7 @@ class Spawner:
         self._terminated: Deque[str] = deque(maxlen=64)
         self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
-        pmonpace.slow_down()
+        slow_process_monitor.slow_down()
         self._launch = self._start_launcher()
         if self.prestart:
             self._older_sub = rospy.Subscriber(robot_name(robot, "bite/standby"), String,
