@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The sample mission of BITE (BITE-SPEC §5): move, patrol, attack, twice, then halt. -->
+<!-- The sample mission of BITE (docs/algorithm.md §4): move, patrol, attack, twice, then halt. -->
 <data>
   <nodes>
     <node nodeName="initialize">

@@ -639,7 +639,7 @@ def run_scale(n: int, scale: float, timeout: float) -> dict:
 
 
 def original_reference(with_expansion: bool) -> float:
-    """The original's fixed waits for one vote transition (BITE-SPEC §6): half a 1 Hz
+    """The original's fixed waits for one vote transition (from the project book): half a 1 Hz
     monitoring poll on average, per barrier one sleep(1) in its loop plus one sleep(1)
     after it, and one sleep(1) before starting behaviours."""
     barriers = 2 if with_expansion else 1
@@ -980,7 +980,7 @@ def render(results: dict) -> str:
                       "a process, not leaner code in them."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
-              f"Fixed waits of the original per vote transition (BITE-SPEC §6): "
+              f"Fixed waits of the original per vote transition (its sleeps, from the project book): "
               f"{ref['vote_then_leaf']} s when the new node is a leaf, "
               f"{ref['vote_then_expansion']} s when it expands; its measured median was "
               f"{ref['measured_by_ROS-ON-DEBIAN_median']} s.", ""]

@@ -1,6 +1,6 @@
 """What each robot answered at its decisions, as its heartbeats tell teammates.
 
-ALLOCATE and VOTE answer for the robot whose service answers (BITE-SPEC §4), so nothing
+ALLOCATE and VOTE answer for the robot whose service answers (docs/algorithm.md §3), so nothing
 but the method's own care makes the members of a sub-team agree. Every robot therefore
 announces, for its recent decisions, the entry it pushed: the barrier that decided it, the
 entry's identity, its node and its sub-team (never its params: those are each robot's

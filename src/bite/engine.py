@@ -1,4 +1,4 @@
-"""One robot's BITE (BITE-SPEC §2) as a state machine: events in, actions out.
+"""One robot's BITE (docs/algorithm.md §2) as a state machine: events in, actions out.
 
 The engine never sleeps and never does I/O. Its shell (the ROS node `BITE.py`, or
 `bite.sim`) feeds it what happened (a team message, a condition fact from the knowledge

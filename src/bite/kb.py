@@ -1,4 +1,4 @@
-"""One robot's knowledge base (lines 21-25 of BITE-SPEC §2): RECEIVE, FUSE, INFORM.
+"""One robot's knowledge base (lines 21-25 of docs/algorithm.md): RECEIVE, FUSE, INFORM.
 
 What makes it exact (the original looped, duplicated and dropped updates):
 - every update is a new version (`bite.knowledge.Fact`); duplicates are recognised by the

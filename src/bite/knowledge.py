@@ -141,7 +141,7 @@ class KnowledgeStore:
         return fact.ident in self._seen
 
     def value(self, key: str) -> str:
-        """The believed value; an unknown key reads as 'False' (BITE-SPEC §1)."""
+        """The believed value; an unknown key reads as 'False' (docs/algorithm.md §1)."""
         fact = self._believed.get(key)
         return fact.value if fact else FALSE
 

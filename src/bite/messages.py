@@ -48,7 +48,7 @@ class Entry:
     """A stack entry <node, team, params>, with an identity every teammate computes alike.
 
     The identity is what the entry's sub-team shares (the barrier that decided it, the
-    node, the sorted team); params are this robot's own (BITE-SPEC §4: ALLOCATE and VOTE
+    node, the sorted team); params are this robot's own (docs/algorithm.md §3: ALLOCATE and VOTE
     answer for the robot whose service answers), so they never enter it."""
 
     ident: str

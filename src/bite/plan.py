@@ -1,6 +1,6 @@
 """The plan model: plan.xml and dependencies.xml, parsed and validated.
 
-A plan is P = <B, H, N, b0> (BITE-SPEC §1): nodes, hierarchical edges (decomposition),
+A plan is P = <B, H, N, b0> (docs/algorithm.md §1): nodes, hierarchical edges (decomposition),
 sequential edges (possible followers) and the root, which is the first node of plan.xml.
 Validation reports every problem at once, each with file, line and what to do, because a
 user fixing a plan wants the whole list, not one traceback per run.

@@ -1,4 +1,4 @@
-"""The standard allocation and vote methods (BITE-SPEC §5) as pure functions.
+"""The standard allocation and vote methods (docs/algorithm.md §3) as pure functions.
 
 The service nodes (`Allocate.py`, `Vote.py`) and the simulation both call these, so a
 decision taken in a unit test is the decision taken on ROS. Every function sorts the team

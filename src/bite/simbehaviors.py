@@ -1,4 +1,4 @@
-"""The sample mission's behaviours (BITE-SPEC §5) as scripts on the simulation's clock.
+"""The sample mission's behaviours (docs/algorithm.md §4) as scripts on the simulation's clock.
 
 They tell the same story as `src/sample/*.py` on ROS, with the same random timings (in
 plan seconds, divided by the time scale), so the engine meets the same schedules in a unit

@@ -1,4 +1,4 @@
-"""The sample mission's behaviours (BITE-SPEC §5), race-free at any time scale.
+"""The sample mission's behaviours (docs/algorithm.md §4), race-free at any time scale.
 
 Each resets what a later condition test depends on before the update that leads to that
 test: MoveToDestination clears EnemyDestroyed before reporting; the AttackFromSide that

@@ -1,4 +1,4 @@
-"""The main node of one robot: the engine on ROS (lines 1-18 and 26-44 of BITE-SPEC §2).
+"""The main node of one robot: the engine on ROS (docs/algorithm.md, lines 1-18, 26-44).
 
 One thread owns the engine: every callback only puts an item on a queue, and the main
 loop takes items, feeds the engine and carries out its actions. The loop waits on the

@@ -1,4 +1,4 @@
-"""The knowledge-base node of one robot (lines 21-25 of BITE-SPEC §2) on ROS.
+"""The knowledge-base node of one robot (lines 21-25 of docs/algorithm.md) on ROS.
 
 Serves the robot's behaviours (`knowledge/get`, `knowledge/update`, `knowledge/attach`,
 and the `knowledge/deliveries` stream for their onReceive), feeds the main node the

@@ -5,7 +5,7 @@ ns="robot1">`), and every per-robot name is relative: `bite/events` is
 `/robot1/bite/events`. Launch files written for the original BITE start every robot's
 nodes in the root namespace (`bite_r0_main_node`, the robot only in `args`); there the
 same relative names would be shared by all robots. So in the root namespace a robot's
-names live under `/bite/<robot>/`, the original's own convention (BITE-SPEC §4b), and its
+names live under `/bite/<robot>/`, the original's own convention, and its
 behaviour processes are launched in that namespace, where their relative names meet the
 knowledge base's. Two robots never share a name, whatever their nodes are called.
 """
