@@ -305,7 +305,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
 
     def on_event(msg: Event) -> None:
         with lock:
-            if msg.kind == "DECISION" and msg.detail.startswith("next:"):
+            if msg.kind == "DECISION" and msg.barrier.startswith("next:"):
                 decisions[msg.robot].append(msg.stamp.to_sec())
             elif msg.kind == "HALT":
                 halted.add(msg.robot)

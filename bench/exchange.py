@@ -137,7 +137,8 @@ class _Rounds:
     def on_decided(self, team: List[str]) -> None:
         self.events.publish(self._event(stamp=self._now(), robot=self.robot,
                                         kind="DECISION", node="b", behavior="Toggler",
-                                        team=team, params="", entry="e", detail="next:e"))
+                                        team=team, params="", entry="e", detail="next:e",
+                                        barrier="next:e"))
         self.count += 1
         self.controls[self.count % 2].publish(self._string(data="assign"))
         self.stack.publish(self._status(stamp=self._now(), robot=self.robot,

@@ -1,5 +1,6 @@
 # One stack event of one robot, published on <robot>/bite/events.
-# kind: START, STOP, DECISION, FAILURE, DISAGREEMENT, HALT, MASTER_LOST, MASTER_BACK.
+# kind: START, STOP, DECISION, FAILURE, DISAGREEMENT, HALT, READMIT, MERGE, MASTER_LOST,
+# MASTER_BACK.
 time stamp
 string robot
 string kind
@@ -8,4 +9,6 @@ string behavior
 string[] team
 string params
 string entry            # the stack entry's identity
-string detail           # free text: the decision's barrier, the failure's cause
+string detail           # prose for people: what happened and why
+string cause            # for programs: a word of bite.causes (robot_silent, no_follower..)
+string barrier          # the barrier the event concerns, if any

@@ -24,6 +24,8 @@ class BagEvent:
     params: str
     entry: str
     detail: str
+    cause: str = ""       # (bags recorded before events had these read them as empty)
+    barrier: str = ""
 
 
 @dataclass(frozen=True)
@@ -77,7 +79,9 @@ def read_bag(path: str) -> BagRun:
             if kind == "Event":
                 run.events.append(BagEvent(_stamp(msg.stamp), msg.robot, msg.kind, msg.node,
                                            msg.behavior, tuple(msg.team), msg.params,
-                                           msg.entry, msg.detail))
+                                           msg.entry, msg.detail,
+                                           getattr(msg, "cause", ""),
+                                           getattr(msg, "barrier", "")))
             elif kind == "TeamMessage":
                 run.team.append(BagTeamMessage(
                     _stamp(msg.stamp), msg.sender, msg.kind, msg.barrier,

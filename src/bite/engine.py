@@ -55,6 +55,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
+from bite import causes
 from bite.answers import Answer, disagree, parse_answers
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
@@ -307,7 +308,7 @@ class Engine:
         elif restarted and msg.kind == HEARTBEAT:
             self._event("READMIT", Entry("", "", (msg.sender,)),
                         f"robot '{msg.sender}' started again (incarnation "
-                        f"{msg.incarnation}): it rejoins")
+                        f"{msg.incarnation}): it rejoins", causes.RESTARTED)
             self._unsettled.add(msg.sender)
             self._restarted.add(msg.sender)
         if msg.kind not in ENGINE_KINDS:
@@ -414,25 +415,26 @@ class Engine:
         behavior = self.plan.node(entry.node).behavior
         if code == 0:
             self._event("FAILURE", entry, "behaviour returned by itself; the entry stays "
-                        "on the stack until its termination conditions hold")
+                        "on the stack until its termination conditions hold",
+                        causes.BEHAVIOUR_RETURNED)
             return self._flush()
         tries = self._restarts.get(entry_id, 0)
         if tries < self.config.max_restarts:
             self._restarts[entry_id] = tries + 1
             self._event("FAILURE", entry, f"behaviour crashed (exit {code}); restart "
-                        f"{tries + 1} of {self.config.max_restarts}")
+                        f"{tries + 1} of {self.config.max_restarts}", causes.BEHAVIOUR_CRASHED)
             self._out.append(StartEntry(entry, behavior))
         else:
             self._event("FAILURE", entry, f"behaviour crashed (exit {code}); gave up "
-                        f"after {tries} restarts")
+                        f"after {tries} restarts", causes.BEHAVIOUR_GAVE_UP)
         return self._flush()
 
-    def on_abandon(self, reason: str, now: float) -> List[object]:
-        """The shell cannot go on (the ROS master is gone for good): halt, not ok,
-        stopping every running entry."""
+    def on_abandon(self, reason: str, cause: str, now: float) -> List[object]:
+        """The shell cannot go on (the ROS master is gone for good: causes.MASTER_LOST):
+        halt, not ok, stopping every running entry."""
         self._advance(now)
         if self.phase != HALTED:
-            self._halt(Halt(False, reason))
+            self._halt(Halt(False, reason, cause))
         return self._flush()
 
     def on_tick(self, now: float) -> List[object]:
@@ -695,20 +697,21 @@ class Engine:
         """No child qualifies: the entry runs as a leaf. No follower: line 42 or Halt."""
         if barrier.kind == "expand":
             self._event("DECISION", barrier.subject, f"{barrier.ident}: no child's "
-                        "preconditions hold; the entry runs without children")
+                        "preconditions hold; the entry runs without children",
+                        causes.NO_CHILD, barrier.ident)
             self._settle()
             return
         self._event("DECISION", barrier.subject, f"{barrier.ident}: no follower's "
-                    "preconditions hold")
+                    "preconditions hold", causes.NO_FOLLOWER, barrier.ident)
         if self.stack:
             self._settle()
         else:
-            self._halt(Halt(True, "plan finished"))
+            self._halt(Halt(True, "plan finished", causes.PLAN_FINISHED))
 
     def _decided(self, barrier: _Barrier, entry: Entry) -> None:
         """This robot's answer at `barrier` is `entry`: push it (goto 4), then compare
         the answer with those teammates already announced for the same barrier."""
-        self._event("DECISION", entry, barrier.ident)
+        self._event("DECISION", entry, barrier.ident, barrier=barrier.ident)
         self.barrier = None
         asked = barrier.outcome[0] if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
@@ -750,7 +753,8 @@ class Engine:
         self._event("DISAGREEMENT", entry,
                     f"the {kind} answers at barrier '{mine.barrier}' disagree: "
                     f"{mine.describe(self.robot)}; {theirs.describe(peer)}; each robot "
-                    f"keeps its own answer: {rule}")
+                    f"keeps its own answer: {rule}",
+                    causes.ALLOCATION if kind == "allocation" else causes.VOTE, mine.barrier)
         if peer in mine.team:
             self._leave_out(mine.ident, peer)
 
@@ -770,8 +774,9 @@ class Engine:
     def _method_failed(self, message: str) -> List[object]:
         """A method gave no usable answer: report it and halt this robot (non-zero)."""
         self._event("FAILURE", self.stack[-1] if self.stack else
-                    Entry("", "", self.team), message)
-        self._halt(Halt(False, message))
+                    Entry("", "", self.team), message, causes.METHOD_FAILED,
+                    self.barrier.ident if self.barrier is not None else "")
+        self._halt(Halt(False, message, causes.METHOD_FAILED))
         return self._flush()
 
     def _halt(self, halt: Halt) -> None:
@@ -780,7 +785,7 @@ class Engine:
         self.stack.clear()
         self.barrier = None
         self.phase = HALTED
-        self._event("HALT", Entry("", "", self.team), halt.reason)
+        self._event("HALT", Entry("", "", self.team), halt.reason, halt.cause)
         self._heartbeat()
         self._out.append(halt)
 
@@ -918,7 +923,8 @@ class Engine:
                     self.departed.add(member)
                     continue
                 self._declare_failed(member, f"robot '{member}' silent for more than "
-                                             f"{timeout:g} s: declared failed")
+                                             f"{timeout:g} s: declared failed",
+                                     causes.ROBOT_SILENT)
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             for member in self.waiting_for():
@@ -927,7 +933,8 @@ class Engine:
                     self._declare_failed(
                         member, f"robot '{member}' is heard but has been at barrier "
                                 f"'{elsewhere or 'none'}', not '{barrier.ident}', for "
-                                f"more than {DIVERGED * timeout:g} s: declared failed")
+                                f"more than {DIVERGED * timeout:g} s: declared failed",
+                        causes.ROBOT_DIVERGED)
         if self.barrier is not None:
             self._try_complete(self.barrier)
 
@@ -958,7 +965,7 @@ class Engine:
         else:
             self.declared_me.add(sender)
 
-    def _declare_failed(self, member: str, detail: str) -> None:
+    def _declare_failed(self, member: str, detail: str, cause: str) -> None:
         """`member` is out of the team until it is heard again (_readmit): report,
         repair, and tell the team at once by a heartbeat (teammates may be waiting for
         it at a barrier)."""
@@ -969,7 +976,8 @@ class Engine:
             barrier.left_out_by.discard(member)
             barrier.mine = replace(barrier.mine, team=tuple(
                 m for m in barrier.mine.team if m != member))
-        self._event("FAILURE", Entry("", "", (member,)), detail)
+        self._event("FAILURE", Entry("", "", (member,)), detail, cause,
+                    barrier.ident if barrier is not None else "")
         self._next_heartbeat = min(self._next_heartbeat, self._now)
         self._repair(member)
 
@@ -1057,7 +1065,7 @@ class Engine:
         self._unsettled.add(member)
         self._event("READMIT", Entry("", "", (member,)),
                     f"robot '{member}' is heard again (incarnation {incarnation}) and "
-                    "hears this robot: readmitted")
+                    "hears this robot: readmitted", causes.HEARD_AGAIN)
         self._next_heartbeat = min(self._next_heartbeat, self._now)
 
     def _reconcile(self, member: str) -> bool:
@@ -1154,7 +1162,7 @@ class Engine:
         kept = self._set_team(index, members)
         barrier = f"expand:{entry.ident}.{generation}"
         self._event("MERGE", kept, f"{barrier}: the team expands '{entry.node}' again "
-                    f"as one, with {list(members)}")
+                    f"as one, with {list(members)}", causes.MERGE_ENTRY, barrier)
         self.phase = EXPANDING
         subject = Entry(barrier.split(":", 1)[1], entry.node, members, entry.params)
         self._enter_barrier("expand", subject, self.plan.children.get(entry.node, ()),
@@ -1177,7 +1185,8 @@ class Engine:
         self.stack.clear()
         self._event("MERGE", Entry("", self.plan.root, members),
                     f"next:{ROOT}.{generation}: the team chooses the root's node again "
-                    f"as one, with {list(members)}")
+                    f"as one, with {list(members)}", causes.MERGE_ROOT,
+                    f"next:{ROOT}.{generation}")
         self.phase = VOTING
         subject = Entry(f"{ROOT}.{generation}", self.plan.root, members)
         self._enter_barrier("next", subject, self.root_chain, members, merge=True,
@@ -1190,8 +1199,9 @@ class Engine:
         if self.phase == HALTED or 2 * len(self.halted_peers) <= len(self.team):
             return
         self._event("MERGE", Entry("", "", self.team), f"robot '{peer}' and most of the "
-                    "team finished the plan while this robot was apart: so does it")
-        self._halt(Halt(True, "plan finished"))
+                    "team finished the plan while this robot was apart: so does it",
+                    causes.FINISHED_APART)
+        self._halt(Halt(True, "plan finished", causes.PLAN_FINISHED))
 
     def _widen_merge(self, prefix: str, members: Sequence[str], generation: int) -> bool:
         """This robot already waits at an undecided merge of the same entry: the new
@@ -1250,10 +1260,11 @@ class Engine:
         self._out.append(StopEntry(entry, self.plan.node(entry.node).behavior, reason))
         self._event("STOP", entry, reason)
 
-    def _event(self, kind: str, entry: Entry, detail: str = "") -> None:
+    def _event(self, kind: str, entry: Entry, detail: str = "", cause: str = "",
+               barrier: str = "") -> None:
         behavior = self.plan.node(entry.node).behavior if entry.node else ""
         self._out.append(EngineEvent(kind, entry.node, behavior, entry.team, entry.params,
-                                     entry.ident, detail))
+                                     entry.ident, detail, cause, barrier))
 
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1

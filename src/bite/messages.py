@@ -48,8 +48,8 @@ class Entry:
     """A stack entry <node, team, params>, with an identity every teammate computes alike.
 
     The identity is what the entry's sub-team shares (the barrier that decided it, the
-    node, the sorted team); params are this robot's own (docs/algorithm.md §3: ALLOCATE and VOTE
-    answer for the robot whose service answers), so they never enter it."""
+    node, the sorted team); params are this robot's own (docs/algorithm.md §3: ALLOCATE
+    and VOTE answer for the robot whose service answers), so they never enter it."""
 
     ident: str
     node: str
@@ -101,7 +101,8 @@ class Inform:
 
 @dataclass(frozen=True)
 class EngineEvent:
-    """START, STOP, DECISION, FAILURE or HALT, as published on bite/events."""
+    """START, STOP, DECISION, FAILURE, HALT and the team's repairs, as published on
+    bite/events: `cause` (bite.causes) and `barrier` for programs, `detail` for people."""
 
     kind: str
     node: str = ""
@@ -110,14 +111,17 @@ class EngineEvent:
     params: str = ""
     entry: str = ""
     detail: str = ""
+    cause: str = ""
+    barrier: str = ""
 
 
 @dataclass(frozen=True)
 class Halt:
-    """The plan is finished for this robot."""
+    """The plan is finished for this robot: `reason` in prose, `cause` from bite.causes."""
 
     ok: bool = True
     reason: str = ""
+    cause: str = ""
 
 
 @dataclass

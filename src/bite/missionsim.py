@@ -114,7 +114,7 @@ def disagreement_problems(got: SimRun, traitor: str) -> List[str]:
     for line in reports:
         if f"robot {traitor}:" not in line.detail:
             problems.append(f"{line.robot}: DISAGREEMENT without {traitor}: {line.detail}")
-        barrier = line.detail.split("'")[1]
+        barrier = line.barrier
         for other in sorted(got.sim.robots):
             if other != line.robot and f"robot {other}:" in line.detail and not any(
                     r.robot == other and f"'{barrier}'" in r.detail and

@@ -11,6 +11,8 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Deque, Dict, List, Sequence, Tuple
 
+from bite import causes
+
 
 @dataclass
 class RobotRow:
@@ -43,11 +45,11 @@ class TeamView:
         self.row(robot).heard = stamp
 
     def event(self, stamp: float, robot: str, kind: str, node: str, team: Sequence[str],
-              params: str, detail: str) -> None:
+              params: str, detail: str, cause: str = "") -> None:
         at = stamp - self.start
         if kind == "DECISION":
             what = f"{node}[{','.join(team)}]" + (f"({params})" if params else "")
-            if "no follower" in detail or "no child" in detail:
+            if cause in (causes.NO_FOLLOWER, causes.NO_CHILD):
                 what = detail.split(": ", 1)[-1]
             self.decisions.append(f"{at:8.2f}s {robot:>8} {what}")
         elif kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "MASTER_LOST",

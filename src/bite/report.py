@@ -64,14 +64,16 @@ def bars_of(events: List[BagEvent]) -> List[Bar]:
 
 
 def barrier_of(e: BagEvent) -> str:
-    return e.detail.split(" ", 1)[0].rstrip(":")
+    """The event's barrier (in a bag recorded before events had the field, the first
+    word of the detail, where decisions put it)."""
+    return e.barrier or e.detail.split(" ", 1)[0].rstrip(":")
 
 
 def agreement_spreads(events: List[BagEvent]) -> List[float]:
     """Per vote barrier: from the first to the last robot's DECISION."""
     times: Dict[str, List[float]] = defaultdict(list)
     for e in events:
-        if e.kind == "DECISION" and e.detail.startswith("next:"):
+        if e.kind == "DECISION" and barrier_of(e).startswith("next:"):
             times[barrier_of(e)].append(e.stamp)
     return [max(t) - min(t) for t in times.values() if len(t) > 1]
 
@@ -165,7 +167,7 @@ def render(run: BagRun, title: str) -> str:
     for bar in bars_of(run.events):
         colour(bar.node)
     decisions = [e for e in run.events if e.kind == "DECISION"]
-    votes = {barrier_of(e) for e in decisions if e.detail.startswith("next:")}
+    votes = {barrier_of(e) for e in decisions if barrier_of(e).startswith("next:")}
     spreads = agreement_spreads(run.events)
     kinds: Dict[str, int] = defaultdict(int)
     for msg in run.team:

@@ -15,7 +15,7 @@ import random
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type
 
-from bite import protocols
+from bite import causes, protocols
 from bite.actions import carry_out
 from bite.engine import HALTED, Engine, EngineConfig
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
@@ -50,6 +50,8 @@ class TraceLine:
     team: Tuple[str, ...] = ()
     params: str = ""
     detail: str = ""
+    cause: str = ""        # bite.causes
+    barrier: str = ""
 
     def __str__(self) -> str:
         team = ",".join(self.team)
@@ -313,8 +315,9 @@ class Simulation:
 
     def _event(self, robot: SimRobot, action: EngineEvent) -> None:
         self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
-                                    action.team, action.params, action.detail))
-        if action.kind == "FAILURE" and "declared failed" in action.detail:
+                                    action.team, action.params, action.detail,
+                                    action.cause, action.barrier))
+        if action.kind == "FAILURE" and action.cause in causes.DECLARED_FAILED:
             for behavior, ctx in list(robot.behaviors.values()):
                 if not ctx.stopped and getattr(behavior, "attached", False):
                     behavior.on_teammate_failed(action.team[0])

@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections import defaultdict
 from typing import Dict, Iterable, List, Sequence, Set, Tuple
 
+from bite import causes
+
 Triple = Tuple[str, Tuple[str, ...], str]
 
 
@@ -67,13 +69,10 @@ def check_agreement(events: Iterable[object]) -> List[str]:
     child qualifies" is unanimous."""
     decided: Dict[str, Dict[str, object]] = defaultdict(dict)
     for e in events:
-        if e.kind != "DECISION" or not e.detail:
+        if e.kind != "DECISION" or not e.barrier:
             continue
-        parts = e.detail.split(":")
-        if len(parts) < 2:
-            continue
-        barrier = f"{parts[0]}:{parts[1].split(' ')[0]}"
-        none = "no follower" in e.detail or "no child" in e.detail
+        barrier = e.barrier
+        none = e.cause in (causes.NO_FOLLOWER, causes.NO_CHILD)
         decided[barrier][e.robot] = "none" if none else (e.node, tuple(e.team), e.params)
     problems = []
     for barrier, by_robot in decided.items():

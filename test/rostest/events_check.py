@@ -14,6 +14,7 @@ import unittest
 
 import rospy
 import rostest
+from bite import causes
 from bite.msg import Event
 
 ARGS = argparse.Namespace()
@@ -31,7 +32,8 @@ class EventsCheck(unittest.TestCase):
 
         def finished(robot):
             mine = [e for e in events if e.robot == robot]
-            if ARGS.expect == "stubborn" and not any("killed" in e.detail for e in mine):
+            if ARGS.expect == "stubborn" and not any(e.cause == causes.BEHAVIOUR_KILLED
+                                                     for e in mine):
                 return False
             return any(e.kind == "HALT" for e in mine)
 
@@ -55,7 +57,8 @@ class EventsCheck(unittest.TestCase):
                 self.assertTrue(any("gave up after 2 restarts" in f for f in failures),
                                 failures)
             elif ARGS.expect == "stubborn":
-                killed = [e for e in mine if e.kind == "FAILURE" and "killed" in e.detail]
+                killed = [e for e in mine if e.kind == "FAILURE" and
+                          e.cause == causes.BEHAVIOUR_KILLED]
                 self.assertEqual([e.node for e in killed], ["stubborn"], failures)
                 stop = [e for e in mine if e.kind == "STOP" and e.node == "stubborn"][0]
                 waited = killed[0].stamp.to_sec() - stop.stamp.to_sec()

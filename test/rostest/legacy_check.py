@@ -14,6 +14,7 @@ import unittest
 import rospy
 import rostest
 
+from bite import causes
 from bite.bagtrace import read_bag
 from bite.story import check_balanced, starts_of
 
@@ -43,8 +44,8 @@ class LegacyCheck(unittest.TestCase):
                              common + [("side", ("r1", "r2"), "right")])
         self.assertEqual([(e.robot, e.detail) for e in run.events if e.kind == "FAILURE"],
                          [], "nobody was taken for failed, no behaviour crashed")
-        self.assertEqual({e.robot: e.detail for e in run.events if e.kind == "HALT"},
-                         {r: "plan finished" for r in TEAM})
+        self.assertEqual({e.robot: e.cause for e in run.events if e.kind == "HALT"},
+                         {r: causes.PLAN_FINISHED for r in TEAM})
         self.assertEqual(check_balanced(run.events), [])
         hellos = {fact[1] for msg in run.team if msg.kind == "FACT"
                   for fact in msg.facts if fact[0] == "Hello"}

@@ -18,6 +18,7 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
+from bite import causes
 from bite.msg import Event
 from std_msgs.msg import String
 
@@ -57,7 +58,7 @@ def robot_pids(robot: str) -> dict:
     """The process of each of the robot's own nodes (not its behaviour processes)."""
     pids = {}
     master = rosgraph.Master("/mission_check")
-    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base", "allocate", "vote")]:
+    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base", "standard_methods")]:
         uri = master.lookupNode(node)
         _code, _msg, pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
     return pids
@@ -167,7 +168,7 @@ class MissionCheck(unittest.TestCase):
                                  "and the whole team's")
                 self.assertEqual(check_agreement(run.events), [])
                 declared = [e for e in run.events if e.robot == ARGS.killed and
-                            e.kind == "FAILURE" and "declared failed" in e.detail]
+                            e.kind == "FAILURE" and e.cause in causes.DECLARED_FAILED]
                 self.assertEqual(declared, [], f"{ARGS.killed} did not take its own "
                                  "pause for its teammates' silence")
         else:

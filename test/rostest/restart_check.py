@@ -21,6 +21,7 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
+from bite import causes
 from bite.msg import Event
 from bite.srv import GetKnowledge
 
@@ -138,7 +139,7 @@ class RestartCheck(unittest.TestCase):
             # its main node lived on: nobody took it for failed, and the story is the
             # one the sample tells undisturbed
             self.assertEqual([m for m in after if m.kind == "READMIT" or (
-                m.kind == "FAILURE" and "declared failed" in m.detail)], [])
+                m.kind == "FAILURE" and m.cause in causes.DECLARED_FAILED)], [])
             self.assertEqual(check_sample([m for _t, m in seen], ROBOTS), [])
             # and every knowledge base ends believing the same (the restarted one was
             # caught up, and what it wrote after the restart reached the others)

@@ -16,6 +16,7 @@ import unittest
 import rospy
 import rostest
 
+from bite import causes
 from bite.bagtrace import read_bag
 from bite.story import check_balanced, starts_of
 
@@ -55,8 +56,8 @@ class ZonesCheck(unittest.TestCase):
                                                        ("guard", ("w5",), "gate")])
         self.assertEqual([(e.robot, e.detail) for e in run.events if e.kind == "FAILURE"],
                          [], "nobody was taken for failed")
-        halts = {e.robot: e.detail for e in run.events if e.kind == "HALT"}
-        self.assertEqual(halts, {r: "plan finished" for r in TEAM})
+        halts = {e.robot: e.cause for e in run.events if e.kind == "HALT"}
+        self.assertEqual(halts, {r: causes.PLAN_FINISHED for r in TEAM})
         self.assertEqual(check_balanced(run.events), [])
         reports = [e for e in run.events if e.kind == "DISAGREEMENT"]
         if not ARGS.inconsistent:

@@ -1,6 +1,7 @@
 """The engine stepped by hand: barriers, stops, halts and method errors."""
 import pytest
 
+from bite import causes
 from bite.engine import Engine, EngineConfig
 from bite.knowledge import Fact
 from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Send,
@@ -91,7 +92,7 @@ def test_no_follower_and_empty_stack_halts_and_stops_everything():
     out = engine.on_allocate_answer(call.request, "attack_from_side", ("r1",), "left", 0.5)
     assert {a.entry.node for a in of(out, StartEntry)} == {"attack", "attack_from_side"}
     out = engine.on_fact(Fact(9, "r1", "EnemyDestroyed", "True"), 0.6)
-    assert of(out, Halt) == [Halt(True, "plan finished")]
+    assert of(out, Halt) == [Halt(True, "plan finished", causes.PLAN_FINISHED)]
     assert {a.entry.node for a in of(out, StopEntry)} == {"attack", "attack_from_side"}
     assert engine.running == {}
 
@@ -117,9 +118,11 @@ def test_a_crashing_behaviour_is_restarted_then_given_up():
     engine.on_allocate_answer(call.request, "move_to_destination", ("r1",), "", 0.1)
     ident = engine.stack[-1].ident
     first = engine.on_behavior_exit(ident, 1, 1.0)
-    assert of(first, StartEntry) and "restart 1 of 1" in of(first, EngineEvent)[0].detail
+    assert of(first, StartEntry) and \
+        of(first, EngineEvent)[0].cause == causes.BEHAVIOUR_CRASHED
     second = engine.on_behavior_exit(ident, 1, 2.0)
-    assert not of(second, StartEntry) and "gave up" in of(second, EngineEvent)[0].detail
+    assert not of(second, StartEntry) and \
+        of(second, EngineEvent)[0].cause == causes.BEHAVIOUR_GAVE_UP
 
 
 def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
@@ -130,7 +133,8 @@ def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
     for step in range(1, 26):            # ticked as the shell does, at every deadline
         out += engine.on_tick(step / 10)
     failures = [a for a in of(out, EngineEvent) if a.kind == "FAILURE"]
-    assert failures and "r2" in failures[0].detail
+    assert failures and failures[0].team == ("r2",) and \
+        failures[0].cause == causes.ROBOT_SILENT
     assert of(out, CallAllocate), "the barrier completes with the survivor"
 
 
@@ -261,7 +265,7 @@ def test_facts_that_end_every_follower_at_once_do_not_make_the_team_vote_forever
     decided, halts = answer_methods(engine, out, 1.0)
     assert decided[0] == "attack", "the attack is chosen, as before (and ends at once)"
     assert "initialize" not in decided, "not initialize again: it would end at once"
-    assert [h.reason for h in halts] == ["plan finished"]
+    assert [h.cause for h in halts] == [causes.PLAN_FINISHED]
 
 
 def test_a_follower_that_ends_at_once_is_still_chosen_the_first_time():
@@ -273,7 +277,7 @@ def test_a_follower_that_ends_at_once_is_still_chosen_the_first_time():
     out += engine.on_fact(Fact(11, "r1", "Attack", "True"), 1.0)
     decided, halts = answer_methods(engine, out, 1.0)
     assert decided[0] == "attack", "chosen though EnemyDestroyed already ends it"
-    assert [h.reason for h in halts] == ["plan finished"], "then no follower (odd false)"
+    assert [h.cause for h in halts] == [causes.PLAN_FINISHED], "then no follower (odd false)"
 
 
 def test_a_config_that_cannot_work_is_refused_with_what_to_change():

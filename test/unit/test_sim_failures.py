@@ -3,6 +3,7 @@ import random
 
 import pytest
 
+from bite import causes
 from bite.engine import EngineConfig
 from bite.faults import Fault, healed_problems
 from bite.sim import NetConfig, Simulation
@@ -68,7 +69,7 @@ def test_the_lonely_waiter_dies_and_a_searcher_takes_over():
     takeover = [t for t in sim.lines("robot2", "DECISION")
                 if t.node == "wait_for_information" and t.time > 20.0]
     assert takeover and takeover[0].team == ("robot2",)
-    assert "expand:" in takeover[0].detail
+    assert takeover[0].barrier.startswith("expand:")
     for robot in ("robot2", "robot3"):
         assert attack_rounds(sim.trace, robot) == 2
 
@@ -88,8 +89,8 @@ def test_a_one_way_cut_is_declared_then_healed_into_one_team():
     # the three finish the plan as one team
     sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
     assert finished and sim.halted_ok()
-    assert [t.detail for t in sim.lines("robot1", "FAILURE")][0] == \
-        "robot 'robot2' silent for more than 2 s: declared failed"
+    first = sim.lines("robot1", "FAILURE")[0]
+    assert (first.cause, first.team) == (causes.ROBOT_SILENT, ("robot2",))
     readmits = [t for t in sim.lines("robot1", "READMIT") if t.team == ("robot2",)]
     assert readmits and readmits[0].time >= 26.0
     assert {name: robot.engine.failed for name, robot in sim.robots.items()} == \

@@ -3,6 +3,7 @@ restarts, at random moments; once the last has ended the team finishes the plan 
 team."""
 import pytest
 
+from bite import causes
 from bite.faults import Fault, draw, healed_problems
 from bite.sim import NetConfig, Simulation
 from helpers import sample_plan
@@ -54,7 +55,7 @@ def test_a_paused_robot_is_readmitted_and_rejoins_where_the_team_repaired():
     assert {t.node for t in merges} == {"patrol"}
     assert all(t.team == ("robot1", "robot2", "robot3") for t in merges)
     assert sim.lines("robot1", "FAILURE") == [], "its own pause is not the others' silence"
-    assert sim.lines("robot1", "HALT")[0].detail == "plan finished"
+    assert sim.lines("robot1", "HALT")[0].cause == causes.PLAN_FINISHED
 
 
 def test_a_two_way_split_runs_in_two_parts_then_merges():
@@ -75,7 +76,7 @@ def test_a_restarted_robot_rejoins_where_the_team_is_not_at_the_root():
     assert back[0].kind == "RESTARTED"
     [first] = [t for t in back if t.kind == "DECISION"][:1]
     assert first.node == "search_enemy", "it is allocated a child of patrol, as the team"
-    assert "root" not in first.detail and first.detail.startswith("expand:")
+    assert first.barrier.startswith("expand:") and "root" not in first.barrier
     starts = [t.node for t in back if t.kind == "START"][:3]
     assert starts == ["initialize", "patrol", "search_enemy"], "it took the team's stack"
     for robot in ("robot1", "robot3"):
@@ -97,7 +98,7 @@ def test_a_robot_restarted_as_the_team_finishes_hears_that_it_finished():
         "the others finished first"
     back = [t for t in sim.trace if t.robot == "robot2" and t.time >= end + 1.7]
     assert [t.kind for t in back][:3] == ["RESTARTED", "MERGE", "HALT"]
-    assert back[2].detail == "plan finished"
+    assert back[2].cause == causes.PLAN_FINISHED
     assert not [t for t in back if t.kind == "START"], "it started nothing alone"
 
 

@@ -21,6 +21,7 @@ import rospy
 from bite.msg import Counters as CountersMsg, Event, FactList, Status
 from std_msgs.msg import String
 
+from bite import causes
 from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.engine import HALTED, Engine
@@ -199,11 +200,12 @@ class BiteNode:
                         "FAILURE", entry.node, self.behaviors.get(entry.node, ""), entry.team,
                         entry.params, entry.ident,
                         f"behaviour ignored the stop message for {self.settings.grace:g} s; "
-                        "its process was killed"))
+                        "its process was killed", causes.BEHAVIOUR_KILLED))
             if self._master_lost_at is not None and self.halt is None and \
                     now - self._master_lost_at > self.settings.master_timeout:
                 self._held_starts.clear()
-                self._execute(self.engine.on_abandon("ROS master lost", now))
+                self._execute(self.engine.on_abandon("ROS master lost", causes.MASTER_LOST,
+                                                       now))
             if now >= deadline:
                 self._execute(self.engine.on_tick(now))
             if now >= self._next_counters:

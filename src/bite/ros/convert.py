@@ -45,7 +45,8 @@ def team_from_ros(msg: TeamMessage) -> TeamMsg:
 def event_to_ros(robot: str, event: EngineEvent) -> Event:
     return Event(stamp=rospy.Time.now(), robot=robot, kind=event.kind, node=event.node,
                  behavior=event.behavior, team=list(event.team), params=event.params,
-                 entry=event.entry, detail=event.detail)
+                 entry=event.entry, detail=event.detail, cause=event.cause,
+                 barrier=event.barrier)
 
 
 def stack_to_ros(stack: Iterable[Entry], running: Iterable[str],

@@ -20,12 +20,12 @@ from typing import Dict, List, Optional, Set
 import rospy
 from bite.msg import Event, Status
 
+from bite import causes
 from bite.ros.names import ORIGINAL_ROOT
 from bite.ros.master_watch import publishers_answer
 from bite.ros.reregister import keep_registered
 from bite.story import check_sample
 
-FAILED_MARK = "declared failed"
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
 QUIET = (0.3, 2.0, 5.0)   # the end: at least, without a new event, at most (seconds)
@@ -53,8 +53,8 @@ class Mission:
             self.events.append(msg)
             self.last_event = time.time()
             if msg.kind == "HALT":
-                self.halted[msg.robot] = msg.detail == "plan finished"
-            elif msg.kind == "FAILURE" and FAILED_MARK in msg.detail and msg.team:
+                self.halted[msg.robot] = msg.cause == causes.PLAN_FINISHED
+            elif msg.kind == "FAILURE" and msg.cause in causes.DECLARED_FAILED and msg.team:
                 self.failed.add(msg.team[0])
             elif msg.kind == "READMIT" and msg.team:
                 self.failed.discard(msg.team[0])   # heard again: waited for again
@@ -143,7 +143,7 @@ class Mission:
         if msg.kind == "DECISION":
             what = f"{msg.node} [{','.join(msg.team)}]" + (f" ({msg.params})" if msg.params
                                                            else "")
-            if "no follower" in msg.detail or "no child" in msg.detail:
+            if msg.cause in (causes.NO_FOLLOWER, causes.NO_CHILD):
                 what = f"{msg.detail.split(': ', 1)[-1]} [{','.join(msg.team)}]"
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
         elif msg.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT",

@@ -39,7 +39,7 @@ def replay(path: str, speed: float, rate: float) -> int:
             view.status(robot, phase, stack, barrier, waiting, failed)
         elif kind == "event":
             view.event(item.stamp, item.robot, item.kind, item.node, item.team, item.params,
-                       item.detail)
+                       item.detail, item.cause)
         else:
             view.heartbeat(item.sender, item.stamp)
             for key, value, origin, _clock in (item.facts if item.kind == "FACT" else ()):
@@ -66,7 +66,7 @@ def live(robots: List[str], rate: float, duration: float) -> int:
     def on_event(msg: Event) -> None:
         with lock:
             view.event(msg.stamp.to_sec(), msg.robot, msg.kind, msg.node, msg.team,
-                       msg.params, msg.detail)
+                       msg.params, msg.detail, msg.cause)
 
     def on_team(msg: TeamMessage) -> None:
         with lock:
