@@ -71,8 +71,16 @@ HALTED = "HALTED"
 IDLE = "IDLE"
 JOINING = "JOINING"   # restarted: waiting for the team to take it back (Engine.start)
 
-# (members whose READY counted, C, the merged condition facts C was computed from)
-Outcome = Tuple[Tuple[str, ...], Tuple[str, ...], Tuple[Fact, ...]]
+@dataclass(frozen=True)
+class Outcome:
+    """What a completed barrier decided from, alike on every member that counted."""
+
+    team: Tuple[str, ...]          # the members whose READY counted
+    candidates: Tuple[str, ...]    # C: the options whose preconditions hold
+    facts: Tuple[Fact, ...]        # the merged condition facts C was computed from
+
+
+NO_OUTCOME = Outcome((), (), ())
 
 
 @dataclass(frozen=True)
@@ -306,9 +314,9 @@ class Engine:
                 return self._drop("from_failed")
             self._readmit(msg.sender, msg.incarnation)
         elif restarted and msg.kind == HEARTBEAT:
-            self._event("READMIT", Entry("", "", (msg.sender,)),
-                        f"robot '{msg.sender}' started again (incarnation "
-                        f"{msg.incarnation}): it rejoins", causes.RESTARTED)
+            self._event("READMIT", None, f"robot '{msg.sender}' started again (incarnation "
+                        f"{msg.incarnation}): it rejoins", causes.RESTARTED,
+                        team=(msg.sender,))
             self._unsettled.add(msg.sender)
             self._restarted.add(msg.sender)
         if msg.kind not in ENGINE_KINDS:
@@ -362,7 +370,8 @@ class Engine:
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "expand":
             return self._flush()
-        asked, candidates, _facts = barrier.outcome or ((), (), ())
+        outcome = barrier.outcome or NO_OUTCOME
+        asked, candidates = outcome.team, outcome.candidates
         new_team = tuple(sorted(set(team)))
         problem = answer_problem(self.robot, node, candidates, asked, new_team)
         if problem:
@@ -385,7 +394,8 @@ class Engine:
         barrier = self.barrier
         if barrier is None or barrier.request != request or barrier.kind != "next":
             return self._flush()
-        team, candidates, _facts = barrier.outcome or ((), (), ())
+        outcome = barrier.outcome or NO_OUTCOME
+        team, candidates = outcome.team, outcome.candidates
         problem = answer_problem(self.robot, node, candidates)
         if problem:
             return self._method_failed(
@@ -641,7 +651,7 @@ class Engine:
             going_on = {n for m in team for n in barrier.nodes.get(m, ())}
             candidates = tuple(n for n in self.root_chain
                                if n in candidates or n in going_on)
-        return team, candidates, tuple(merged[k] for k in sorted(merged))
+        return Outcome(team, candidates, tuple(merged[k] for k in sorted(merged)))
 
     def _ends(self, node: str, holds: Callable[[str], bool]) -> bool:
         """Whether `node`'s termination conditions all hold (it has some) by `holds`."""
@@ -661,14 +671,14 @@ class Engine:
         outcome = self._completed.get(entry.origin)
         if outcome is None:
             return False
-        chosen = {f.key: f.value for f in outcome[2]}
+        chosen = {f.key: f.value for f in outcome.facts}
         return self._ends(entry.node, lambda key: chosen.get(key) == TRUE)
 
     def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
         """The barrier completed: call the method on C, or handle an empty C."""
         barrier.outcome = outcome
         self._remember(self._completed, barrier.ident, outcome)
-        team, candidates, facts = outcome
+        team, candidates, facts = outcome.team, outcome.candidates, outcome.facts
         # Hold what the decision was computed from: a member that decided by COMMIT
         # must not act on an older belief than its teammates (INFORM of the barrier).
         new = self.facts.fuse_all(facts)
@@ -713,7 +723,7 @@ class Engine:
         the answer with those teammates already announced for the same barrier."""
         self._event("DECISION", entry, barrier.ident, barrier=barrier.ident)
         self.barrier = None
-        asked = barrier.outcome[0] if barrier.outcome else entry.team
+        asked = barrier.outcome.team if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
         self._remember(self._answers, barrier.ident, mine)
         self._push(entry)
@@ -773,9 +783,9 @@ class Engine:
 
     def _method_failed(self, message: str) -> List[object]:
         """A method gave no usable answer: report it and halt this robot (non-zero)."""
-        self._event("FAILURE", self.stack[-1] if self.stack else
-                    Entry("", "", self.team), message, causes.METHOD_FAILED,
-                    self.barrier.ident if self.barrier is not None else "")
+        self._event("FAILURE", self.stack[-1] if self.stack else None, message,
+                    causes.METHOD_FAILED,
+                    self.barrier.ident if self.barrier is not None else "", team=self.team)
         self._halt(Halt(False, message, causes.METHOD_FAILED))
         return self._flush()
 
@@ -785,7 +795,7 @@ class Engine:
         self.stack.clear()
         self.barrier = None
         self.phase = HALTED
-        self._event("HALT", Entry("", "", self.team), halt.reason, halt.cause)
+        self._event("HALT", None, halt.reason, halt.cause, team=self.team)
         self._heartbeat()
         self._out.append(halt)
 
@@ -837,7 +847,8 @@ class Engine:
             return
         self._commit_sent[key] = self._now
         self._send(TeamMsg(sender=self.robot, kind=COMMIT, barrier=msg.barrier,
-                           team=outcome[0], nodes=outcome[1], facts=outcome[2]))
+                           team=outcome.team, nodes=outcome.candidates,
+                           facts=outcome.facts))
 
     def _on_commit(self, msg: TeamMsg) -> None:
         barrier = self.barrier
@@ -850,7 +861,7 @@ class Engine:
                 # has finished: so does this robot (it ends the plan, or runs the
                 # entry as a leaf)
                 facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
-                self._decide(barrier, (tuple(msg.team), (), facts))
+                self._decide(barrier, Outcome(tuple(msg.team), (), facts))
             elif msg.sender in self.halted_peers:
                 # it went on without this robot and has finished since: nothing to
                 # merge with, nor wait for
@@ -864,7 +875,7 @@ class Engine:
             self._drop("bad_commit")
             return
         facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
-        outcome: Outcome = (tuple(msg.team), tuple(msg.nodes), facts)
+        outcome = Outcome(tuple(msg.team), tuple(msg.nodes), facts)
         if barrier is not None and barrier.ident == msg.barrier:
             if barrier.outcome is None:
                 self._decide(barrier, outcome)
@@ -976,8 +987,8 @@ class Engine:
             barrier.left_out_by.discard(member)
             barrier.mine = replace(barrier.mine, team=tuple(
                 m for m in barrier.mine.team if m != member))
-        self._event("FAILURE", Entry("", "", (member,)), detail, cause,
-                    barrier.ident if barrier is not None else "")
+        self._event("FAILURE", None, detail, cause,
+                    barrier.ident if barrier is not None else "", team=(member,))
         self._next_heartbeat = min(self._next_heartbeat, self._now)
         self._repair(member)
 
@@ -1063,9 +1074,9 @@ class Engine:
         self._repaired = {(e, m) for e, m in self._repaired if m != member}
         self.readmitted += 1
         self._unsettled.add(member)
-        self._event("READMIT", Entry("", "", (member,)),
+        self._event("READMIT", None,
                     f"robot '{member}' is heard again (incarnation {incarnation}) and "
-                    "hears this robot: readmitted", causes.HEARD_AGAIN)
+                    "hears this robot: readmitted", causes.HEARD_AGAIN, team=(member,))
         self._next_heartbeat = min(self._next_heartbeat, self._now)
 
     def _reconcile(self, member: str) -> bool:
@@ -1183,10 +1194,9 @@ class Engine:
             if entry.ident in self.running:
                 self._stop(entry, "merging the team at the root")
         self.stack.clear()
-        self._event("MERGE", Entry("", self.plan.root, members),
-                    f"next:{ROOT}.{generation}: the team chooses the root's node again "
-                    f"as one, with {list(members)}", causes.MERGE_ROOT,
-                    f"next:{ROOT}.{generation}")
+        self._event("MERGE", None, f"next:{ROOT}.{generation}: the team chooses the "
+                    f"root's node again as one, with {list(members)}", causes.MERGE_ROOT,
+                    f"next:{ROOT}.{generation}", team=members, node=self.plan.root)
         self.phase = VOTING
         subject = Entry(f"{ROOT}.{generation}", self.plan.root, members)
         self._enter_barrier("next", subject, self.root_chain, members, merge=True,
@@ -1198,9 +1208,9 @@ class Engine:
         apart with it, and finish alike): it finishes too."""
         if self.phase == HALTED or 2 * len(self.halted_peers) <= len(self.team):
             return
-        self._event("MERGE", Entry("", "", self.team), f"robot '{peer}' and most of the "
-                    "team finished the plan while this robot was apart: so does it",
-                    causes.FINISHED_APART)
+        self._event("MERGE", None, f"robot '{peer}' and most of the team finished the "
+                    "plan while this robot was apart: so does it", causes.FINISHED_APART,
+                    team=self.team)
         self._halt(Halt(True, "plan finished", causes.PLAN_FINISHED))
 
     def _widen_merge(self, prefix: str, members: Sequence[str], generation: int) -> bool:
@@ -1260,11 +1270,17 @@ class Engine:
         self._out.append(StopEntry(entry, self.plan.node(entry.node).behavior, reason))
         self._event("STOP", entry, reason)
 
-    def _event(self, kind: str, entry: Entry, detail: str = "", cause: str = "",
-               barrier: str = "") -> None:
-        behavior = self.plan.node(entry.node).behavior if entry.node else ""
-        self._out.append(EngineEvent(kind, entry.node, behavior, entry.team, entry.params,
-                                     entry.ident, detail, cause, barrier))
+    def _event(self, kind: str, entry: Optional[Entry], detail: str = "", cause: str = "",
+               barrier: str = "", team: Tuple[str, ...] = (), node: str = "") -> None:
+        """An event about the stack entry `entry`; one about robots (a failure, a
+        readmission, the halt) has no entry and names them in `team`, and a merge at
+        the root names the root's `node` and the members, before any entry exists."""
+        if entry is not None:
+            node, team = entry.node, entry.team
+        behavior = self.plan.node(node).behavior if node else ""
+        self._out.append(EngineEvent(
+            kind, node, behavior, team, entry.params if entry else "",
+            entry.ident if entry else "", detail, cause, barrier))
 
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1
