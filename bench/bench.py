@@ -330,7 +330,7 @@ def probe_team(n: int, observed: int, transitions: int) -> dict:
     def on_team(msg: TeamMessage) -> None:
         with lock:
             traffic[msg.kind] = traffic.get(msg.kind, 0) + 1
-            if msg.kind == "FACT" and "catchup" not in msg.nodes:
+            if msg.kind == "FACT" and not msg.catchup:
                 recipients.append(len(msg.recipients))
                 live_facts[0] += 1
                 versions.update((f.origin, f.clock) for f in msg.facts)
@@ -479,7 +479,7 @@ def probe_few(n: int, updates: int) -> dict:
             FEW_KEY in plan.dependency_keys(node) for node in running(r)))
 
     def on_team(msg: TeamMessage) -> None:
-        if msg.kind != "FACT" or "catchup" in msg.nodes:
+        if msg.kind != "FACT" or msg.catchup:
             return
         with lock:
             for fact in msg.facts:

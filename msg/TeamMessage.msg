@@ -9,10 +9,15 @@ string barrier          # READY/COMMIT: the barrier identity (which decision of 
 string[] team           # READY: the barrier's members; COMMIT: members whose READY was used;
                         # HEARTBEAT: the members the sender counts, once it declared any
                         # failed (empty: it counts the whole team)
-string[] nodes          # READY: candidates the sender found; COMMIT: one 'robot=n1|n2' per member
+string[] nodes          # READY: candidates the sender found; COMMIT: the candidates the
+                        # decision was taken on
+string phase            # HEARTBEAT: the sender's phase (EXPANDING, MONITORING, HALTED, ...)
+bool catchup            # FACT: versions a restarted knowledge base is caught up with, not
+                        # news for the behaviours
 Fact[] facts            # READY: sender's condition facts; FACT: the versions sent
 string[] recipients     # FACT: robots that should take the versions; NACK: the origin asked
-uint64[] seqs           # FACT: per-recipient channel sequence; NACK/DIGEST: sequences
+uint64[] seqs           # FACT, DIGEST: per recipient, its channel sequence (DIGEST: the
+                        # last one sent); NACK: the sequences asked for again
 string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
 string[] answers        # HEARTBEAT: the sender's answers at its recent decisions, one
                         # 'barrier@entry@node@member+member' each (bite.answers)

@@ -43,7 +43,8 @@ def load_key_file(path: str) -> bytes:
 def canonical(msg: TeamMsg) -> bytes:
     """Every field but the tag, in a fixed order."""
     body = [msg.sender, msg.kind, msg.counter, msg.barrier, list(msg.team),
-            list(msg.nodes), [[f.key, f.value, f.origin, f.clock] for f in msg.facts],
+            list(msg.nodes), msg.phase, msg.catchup,
+            [[f.key, f.value, f.origin, f.clock] for f in msg.facts],
             list(msg.recipients), list(msg.seqs), list(msg.stack), list(msg.answers),
             list(msg.heard), msg.incarnation, round(msg.stamp, 6)]
     return json.dumps(body, separators=(",", ":"), ensure_ascii=True).encode("ascii")

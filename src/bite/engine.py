@@ -327,7 +327,7 @@ class Engine:
             known = self.peer_barriers.get(msg.sender)
             since = known[1] if known is not None and known[0] == msg.barrier else now
             self.peer_barriers[msg.sender] = (msg.barrier, since, now)
-            if msg.nodes[:1] == (HALTED,):
+            if msg.phase == HALTED:
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
             self._on_view(msg.sender, msg.team)
@@ -901,7 +901,7 @@ class Engine:
         view = tuple(m for m in self.team if m not in self.failed) if self.failed else ()
         self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
                            barrier=self.barrier.ident if self.barrier else "",
-                           nodes=(self.phase,), answers=self._recent_answers(),
+                           phase=self.phase, answers=self._recent_answers(),
                            heard=self._heard()))
 
     def _heard(self) -> Tuple[str, ...]:

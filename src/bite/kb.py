@@ -30,8 +30,7 @@ from bite.messages import (DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Count
                            TeamMsg)
 from bite.plan import Plan
 from bite.stackinfo import StackItem, parse_stack
-
-CATCHUP = "catchup"
+from bite.validate import sequences_fit
 
 
 @dataclass(frozen=True)
@@ -174,7 +173,7 @@ class KnowledgeBase:
             return self._flush()
         if msg.kind not in KNOWLEDGE_KINDS:
             return self._flush()
-        if len(msg.recipients) != len(msg.seqs):
+        if not sequences_fit(msg):
             return self._drop("bad_fields")
         known = self._peer_incarnations.get(msg.sender)
         if known is not None and msg.incarnation < known:
@@ -211,7 +210,7 @@ class KnowledgeBase:
                     continue
                 self._nacked[origin] = now
                 self._send(TeamMsg(sender=self.robot, kind=NACK, recipients=(origin,),
-                                   seqs=(0,), nodes=tuple(str(s) for s in missing[:64])))
+                                   seqs=tuple(missing[:64])))
         return self._flush()
 
     def next_deadline(self) -> float:
@@ -260,8 +259,7 @@ class KnowledgeBase:
             self._sent.setdefault(peer, {})[seq] = (facts, catchup)
             seqs.append(seq)
         self._send(TeamMsg(sender=self.robot, kind=FACT, recipients=tuple(recipients),
-                           seqs=tuple(seqs), facts=facts,
-                           nodes=(CATCHUP,) if catchup else ()))
+                           seqs=tuple(seqs), facts=facts, catchup=catchup))
 
     def _on_fact(self, msg: TeamMsg) -> None:
         if self.robot not in msg.recipients:
@@ -281,9 +279,8 @@ class KnowledgeBase:
             self._gap_since.setdefault(msg.sender, self._now)
         else:
             self._gap_since.pop(msg.sender, None)
-        catchup = CATCHUP in msg.nodes
         for fact in msg.facts:
-            if self.store.fuse(fact) and not catchup:
+            if self.store.fuse(fact) and not msg.catchup:
                 self._took(fact)
 
     def _missing(self, origin: str) -> List[int]:
@@ -297,17 +294,11 @@ class KnowledgeBase:
         if msg.recipients != (self.robot,):
             return
         sent = self._sent.get(msg.sender, {})
-        for text in msg.nodes:
-            try:
-                seq = int(text)
-            except ValueError:
-                self.counters.count(self.counters.dropped, "bad_fields")
-                continue
+        for seq in msg.seqs:
             if seq in sent:
                 facts, catchup = sent[seq]
                 self._send(TeamMsg(sender=self.robot, kind=FACT, recipients=(msg.sender,),
-                                   seqs=(seq,), facts=facts,
-                                   nodes=(CATCHUP,) if catchup else ()))
+                                   seqs=(seq,), facts=facts, catchup=catchup))
 
     def _on_digest(self, msg: TeamMsg) -> None:
         """The origin's last sequence for us: a lost tail shows up as a gap."""
@@ -374,10 +365,8 @@ class KnowledgeBase:
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1
         self.counters.count(self.counters.sent, msg.kind)
-        self._out.append(Send(TeamMsg(sender=msg.sender, kind=msg.kind,
-                                      counter=self._counter, recipients=msg.recipients,
-                                      seqs=msg.seqs, facts=msg.facts, nodes=msg.nodes,
-                                      stamp=self._now, incarnation=self.incarnation)))
+        self._out.append(Send(replace(msg, counter=self._counter, stamp=self._now,
+                                      incarnation=self.incarnation)))
 
     def _drop(self, cause: str) -> List[object]:
         self.counters.count(self.counters.dropped, cause)

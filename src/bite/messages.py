@@ -32,6 +32,8 @@ class TeamMsg:
     barrier: str = ""
     team: Tuple[str, ...] = ()
     nodes: Tuple[str, ...] = ()
+    phase: str = ""
+    catchup: bool = False
     facts: Tuple[Fact, ...] = ()
     recipients: Tuple[str, ...] = ()
     seqs: Tuple[int, ...] = ()

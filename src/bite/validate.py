@@ -20,13 +20,23 @@ MAX_VALUE = 65536
 MAX_STACK_ITEM = MAX_TEXT * 64
 
 
+def sequences_fit(msg: TeamMsg) -> bool:
+    """A knowledge message's sequences match its recipients: FACT and DIGEST one per
+    recipient, NACK some asked of its one recipient (the origin). Other kinds: True."""
+    if msg.kind in (FACT, DIGEST):
+        return len(msg.recipients) == len(msg.seqs)
+    if msg.kind == NACK:
+        return len(msg.recipients) == 1 and bool(msg.seqs)
+    return True
+
+
 def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
     """Why `msg` is refused (a short cause), or None when it is acceptable."""
     if msg.kind not in ALL_KINDS:
         return "unknown_kind"
     if msg.sender not in team:
         return "foreign_sender"
-    texts = [msg.barrier, *msg.team, *msg.nodes, *msg.recipients, *msg.heard]
+    texts = [msg.barrier, msg.phase, *msg.team, *msg.nodes, *msg.recipients, *msg.heard]
     if any(len(t) > MAX_TEXT for t in texts) or \
             any(len(t) > MAX_STACK_ITEM for t in (*msg.stack, *msg.answers)):
         return "oversized"
@@ -41,7 +51,7 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
         return "missing_barrier"
     if msg.kind == READY and msg.sender not in msg.team:
         return "bad_fields"
-    if msg.kind in (FACT, NACK, DIGEST) and len(msg.recipients) != len(msg.seqs):
+    if not sequences_fit(msg):
         return "bad_fields"
     if msg.kind == FACT and not msg.facts:
         return "bad_fields"

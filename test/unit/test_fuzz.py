@@ -22,6 +22,8 @@ messages = st.builds(
     counter=st.integers(0, 2**40), barrier=st.one_of(text, st.just("expand:x")),
     team=st.lists(st.sampled_from(list(TEAM) + ["z"]), max_size=5).map(tuple),
     nodes=st.lists(st.one_of(text, st.sampled_from(list(PLAN.nodes))), max_size=5).map(tuple),
+    phase=st.one_of(text, st.sampled_from(["HALTED", "MONITORING", "VOTING"])),
+    catchup=st.booleans(),
     facts=st.lists(facts, max_size=4).map(tuple),
     recipients=st.lists(st.sampled_from(list(TEAM) + ["q"]), max_size=4).map(tuple),
     seqs=st.lists(st.integers(0, 2**20), max_size=4).map(tuple),

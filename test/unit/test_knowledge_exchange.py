@@ -248,3 +248,23 @@ def test_a_running_entry_whose_team_changes_hears_its_new_team():
     held = kb.on_local_stack([StackItem("initialize", "e1", robots(3), 0.0)], 3.0,
                              failed=["robot3"])
     assert [a.fact.value for a in held if isinstance(a, Deliver)] == ["robot1,robot2"]
+
+
+def test_a_lost_version_is_asked_for_by_its_sequence_and_sent_again():
+    """robot2 misses robot1's second update: the third shows the gap, robot2's NACK names
+    sequence 2 in its seqs, and robot1 sends that version again, not as a catch-up."""
+    kbs = kb_team(2, lambda: None)
+    one, two = kbs["robot1"], kbs["robot2"]
+    sent = [next(a.msg for a in one.local_update("EnemyFound", str(i), 1.0 + i)
+                 if isinstance(a, Send)) for i in range(3)]
+    assert [m.seqs for m in sent] == [(1,), (2,), (3,)]
+    two.on_message(sent[0], 2.0)
+    two.on_message(sent[2], 2.1)
+    nacks = [a.msg for a in two.on_tick(2.5) if isinstance(a, Send) and a.msg.kind == "NACK"]
+    assert [(m.recipients, m.seqs) for m in nacks] == [(("robot1",), (2,))]
+    again = [a.msg for a in one.on_message(nacks[0], 2.6) if isinstance(a, Send)]
+    assert [(m.kind, m.seqs, m.facts, m.catchup) for m in again] == \
+        [("FACT", (2,), sent[1].facts, False)]
+    two.on_message(again[0], 2.7)
+    assert not [a for a in two.on_tick(3.5) if isinstance(a, Send) and a.msg.kind == "NACK"], \
+        "the gap is closed: nothing more is asked"

@@ -26,6 +26,7 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
     return TeamMessage(stamp=rospy.Time.from_sec(msg.stamp) if msg.stamp else rospy.Time(),
                        sender=msg.sender, kind=msg.kind, counter=msg.counter,
                        barrier=msg.barrier, team=list(msg.team), nodes=list(msg.nodes),
+                       phase=msg.phase, catchup=msg.catchup,
                        facts=[fact_to_ros(f) for f in msg.facts],
                        recipients=list(msg.recipients), seqs=list(msg.seqs),
                        stack=list(msg.stack), answers=list(msg.answers),
@@ -36,6 +37,7 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
 def team_from_ros(msg: TeamMessage) -> TeamMsg:
     return TeamMsg(sender=msg.sender, kind=msg.kind, counter=int(msg.counter),
                    barrier=msg.barrier, team=tuple(msg.team), nodes=tuple(msg.nodes),
+                   phase=msg.phase, catchup=bool(msg.catchup),
                    facts=facts_from_ros(msg.facts), recipients=tuple(msg.recipients),
                    seqs=tuple(int(s) for s in msg.seqs), stack=tuple(msg.stack),
                    answers=tuple(msg.answers), heard=tuple(msg.heard),

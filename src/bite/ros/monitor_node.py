@@ -71,7 +71,7 @@ def live(robots: List[str], rate: float, duration: float) -> int:
     def on_team(msg: TeamMessage) -> None:
         with lock:
             view.heartbeat(msg.sender, time.time())
-            if msg.kind == "FACT" and "catchup" not in msg.nodes:
+            if msg.kind == "FACT" and not msg.catchup:
                 for fact in msg.facts:
                     view.fact(time.time(), fact.key, fact.value, fact.origin)
 
