@@ -1,8 +1,9 @@
 """N robots in one process: engines and knowledge bases on a faulty, seeded network.
 
-Each robot is an `Engine` plus a `KnowledgeBase` wired the way the ROS nodes are: both hear
-the team channel, the knowledge base forwards condition facts to the engine, the engine
-informs the knowledge base of barrier facts and of its running entries. The network delays
+Each robot is an `Engine` plus a `KnowledgeBase` wired the way the ROS nodes are: the engine
+hears the team channel and its knowledge base the messages bite.kbfeed picks for it, the
+knowledge base forwards condition facts to the engine, and the engine informs the knowledge
+base of barrier facts and, when bite.stackfeed says so, of its running entries. The network delays
 (with jitter, hence reordering), drops and duplicates each copy of a message independently,
 and robots can be killed. Everything runs on a virtual clock from one seeded random source,
 so a seed always gives the same trace.
@@ -19,12 +20,13 @@ from bite import causes, protocols
 from bite.actions import carry_out
 from bite.engine import HALTED, Engine, EngineConfig
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.kbfeed import KnowledgeFeed
 from bite.knowledge import FusePolicy
 from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inform, Send,
                            StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.simbehaviors import SAMPLE, SimBehavior, SimContext
-from bite.stackinfo import StackItem
+from bite.stackfeed import StackFeed
 from bite.validate import refusal
 
 
@@ -73,6 +75,13 @@ class SimRobot:
     halted: Optional[Halt] = None
     halted_at: float = 0.0
     behaviors: Dict[str, Tuple[SimBehavior, SimContext]] = field(default_factory=dict)
+    # what its knowledge base is given, by the same rules as on ROS (the main node's
+    # relay and its status on knowledge/stack)
+    feed: KnowledgeFeed = field(default_factory=lambda: KnowledgeFeed(""))
+    stacks: StackFeed = field(default_factory=StackFeed)
+
+    def __post_init__(self) -> None:
+        self.feed = KnowledgeFeed(self.name)
 
 
 class Simulation:
@@ -154,6 +163,7 @@ class Simulation:
             old = robot.engine
             robot.engine = Engine(name, self.plan, old.team, old.config, self._policy(),
                                   incarnation=old.incarnation + 1)
+            robot.feed, robot.stacks = KnowledgeFeed(name), StackFeed()   # a new process
             robot.alive = True
             self.trace.append(TraceLine(self.now, name, "RESTARTED"))
             self._apply(robot, robot.engine.start(self.now, rejoin=True))
@@ -174,7 +184,8 @@ class Simulation:
                                      incarnation=max(old.incarnation + 1,
                                                      int(self.now * 1000)))
             self.trace.append(TraceLine(self.now, name, "KB_RESTARTED"))
-            self._local_stack(robot)
+            robot.stacks = StackFeed()    # (on ROS: the latched knowledge/stack)
+            self._apply(robot, [])
             self._schedule_tick(robot)
         heapq.heappush(self._queue, (at, next(self._seq), again))
 
@@ -277,7 +288,8 @@ class Simulation:
             # what the ROS channel would not take in (bite.validate), the robot never sees
             self.refused += 1
             return
-        self._apply(robot, robot.kb.on_message(msg, self.now))
+        if robot.feed.wants(msg, self.now):
+            self._apply(robot, robot.kb.on_message(msg, self.now))
         self._apply(robot, robot.engine.on_message(msg, self.now))
         self._schedule_tick(robot)
 
@@ -286,6 +298,9 @@ class Simulation:
         if not robot.alive:
             return
         carry_out(self._handlers, actions, "bite.sim", robot)
+        news = robot.stacks.news(robot.engine)
+        if news is not None:
+            self._apply(robot, robot.kb.on_local_stack(news.items, self.now, news.failed))
         self._schedule_tick(robot)
 
     def _send(self, robot: SimRobot, action: Send) -> None:
@@ -311,7 +326,6 @@ class Simulation:
         pair = robot.behaviors.pop(action.entry.ident, None)
         if pair is not None:
             pair[1].stopped = True
-        self._local_stack(robot)
 
     def _event(self, robot: SimRobot, action: EngineEvent) -> None:
         self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
@@ -326,11 +340,6 @@ class Simulation:
         robot.halted = action
         robot.halted_at = self.now
 
-    def _local_stack(self, robot: SimRobot) -> None:
-        items = [StackItem(e.node, e.ident, e.team, 0.0)
-                 for e in robot.engine.stack if e.ident in robot.engine.running]
-        self._apply(robot, robot.kb.on_local_stack(items, self.now))
-
     def _start(self, robot: SimRobot, entry: Entry, behavior: str) -> None:
         cls = self.behavior_classes.get(behavior, SimBehavior)
         ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
@@ -344,7 +353,6 @@ class Simulation:
         if old is not None:
             old[1].stopped = True
         robot.behaviors[entry.ident] = (instance, ctx)
-        self._local_stack(robot)
 
         def spawned() -> None:
             if ctx.stopped or not robot.alive:

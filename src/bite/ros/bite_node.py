@@ -24,10 +24,11 @@ from std_msgs.msg import String
 from bite import causes
 from bite.actions import carry_out
 from bite.auth import Authenticator
-from bite.engine import HALTED, Engine
+from bite.engine import Engine
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
+from bite.stackfeed import StackFeed
 from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
@@ -144,7 +145,7 @@ class BiteNode:
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
         self._last_status: Optional[tuple] = None
-        self._last_stack: Optional[tuple] = None
+        self._stack_feed = StackFeed()
         self._next_counters = 0.0
         self._install_signal_handlers()
 
@@ -370,18 +371,8 @@ class BiteNode:
             stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
             barrier=key[3], waiting_for=list(key[4]), failed=list(key[5]))
         self.status_pub.publish(status)
-        # The knowledge base hears of the running entries once the robot settled (or
-        # halted), not at every step of a transition (the pop, each expansion): it needs
-        # the new entries before their behaviours attach, and a stopped behaviour
-        # ignores what it is still sent. One wake-up per robot less while the team
-        # decides.
-        if engine.barrier is not None and engine.phase != HALTED:
-            return
-        # (whom it holds failed too: a behaviour counting its teammates must not wait
-        # for one, bite.kb)
-        stack = (engine.phase == HALTED, key[1], key[2], key[5])
-        if stack != self._last_stack:
-            self._last_stack = stack
+        # the knowledge base reads the same status, when bite.stackfeed says it needs it
+        if self._stack_feed.news(engine) is not None:
             self.stack_pub.publish(status)
 
     # ------------------------------------------------------------- signals
