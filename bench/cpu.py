@@ -17,7 +17,6 @@ from __future__ import annotations
 import bisect
 import os
 import threading
-import time
 import urllib.parse
 from typing import Callable, Dict, List, Optional, Set, Tuple
 
