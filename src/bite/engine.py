@@ -58,6 +58,7 @@ from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tupl
 from bite import causes
 from bite.answers import Answer, disagree, parse_answers
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
+from bite.liveness import DIVERGED, Liveness
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
                            CallAllocate, CallVote, Counters, EngineEvent, Entry, Halt,
                            Inform, Send, StartEntry, StopEntry, TeamMsg)
@@ -126,7 +127,6 @@ def config_problems(config: EngineConfig) -> List[str]:
 
 ROOT = "root"        # merges at the root level are named after it
 RECENT_ANSWERS = 4   # decisions a heartbeat repeats beyond those behind the stack
-DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier (see _diverged)
 
 
 def answer_problem(robot: str, node: str, candidates: Sequence[str],
@@ -229,8 +229,8 @@ class Engine:
         self._merges: Dict[str, int] = {}   # entry -> the latest merge generation joined
         self.counters = Counters()
         self.peer_stacks: Dict[str, Tuple[str, ...]] = {}
-        # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
-        self.peer_barriers: Dict[str, Tuple[str, float, float]] = {}
+        # when each teammate was last heard and at which barrier (bite.liveness)
+        self.liveness = Liveness(robot, self.team, config.failure_timeout)
         self.declared_me: Set[str] = set()   # teammates whose heartbeats leave this robot out
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
@@ -245,7 +245,6 @@ class Engine:
         self._early: "OrderedDict[str, _Early]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
         self._commit_sent: Dict[Tuple[str, str], float] = {}
-        self._last_heard: Dict[str, float] = {}
         self._restarts: Dict[str, int] = {}
         self._started: Dict[str, float] = {}
         self._requests = 0
@@ -265,9 +264,7 @@ class Engine:
         entry they ran with it, and it takes the stack below that entry from their
         heartbeats. Heard by nobody within the startup grace, it starts at the root."""
         self._now = now
-        for member in self.team:
-            self._last_heard[member] = now + max(0.0, self.config.startup_grace -
-                                                 self.config.failure_timeout)
+        self.liveness.expect_all(now, self.config.startup_grace)
         if rejoin:
             self.phase = JOINING
             self._join_by = now + self.config.startup_grace
@@ -292,7 +289,7 @@ class Engine:
         if msg.kind == FACT:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
-        self._last_heard[msg.sender] = now
+        self.liveness.heard(msg.sender, now)
         known_start = self._incarnations.get(msg.sender, 0)
         # (0: a sender that does not say. Knowledge messages carry their knowledge
         # base's incarnation, not the main node's, and say nothing of this one's start.)
@@ -324,9 +321,7 @@ class Engine:
         self.counters.count(self.counters.received, msg.kind)
         if msg.kind == HEARTBEAT:
             self.peer_stacks[msg.sender] = tuple(msg.stack)
-            known = self.peer_barriers.get(msg.sender)
-            since = known[1] if known is not None and known[0] == msg.barrier else now
-            self.peer_barriers[msg.sender] = (msg.barrier, since, now)
+            self.liveness.at_barrier(msg.sender, msg.barrier, now)
             if msg.phase == HALTED:
                 # still waited for at barriers: it answers late READYs with COMMIT
                 self.halted_peers.add(msg.sender)
@@ -471,8 +466,7 @@ class Engine:
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
-        watch = [self._last_heard.get(m, self._now) + self.config.failure_timeout
-                 for m in self.team if m != self.robot and m not in self.failed
+        watch = [self.liveness.silent_at(m, self._now) for m in self.team if m != self.robot and m not in self.failed
                  and m not in self.departed]
         return min([deadline] + watch)
 
@@ -485,11 +479,7 @@ class Engine:
         meanwhile."""
         gap = now - self._now
         if gap > self.config.failure_timeout / 2:
-            for member in self._last_heard:
-                self._last_heard[member] += gap
-            # the divergence clocks too: a member elsewhere before the gap may be here now
-            self.peer_barriers = {m: (b, since + gap, heard + gap)
-                                  for m, (b, since, heard) in self.peer_barriers.items()}
+            self.liveness.shift(gap)
             if self.barrier is not None:
                 self.barrier.entered += gap
         self._now = now
@@ -909,12 +899,7 @@ class Engine:
         empty when it hears everyone (the usual case, so heartbeats stay short). A robot
         declared failed is readmitted only once it hears its declarer again: a one-way
         link must not make a robot count a teammate that cannot hear it."""
-        limit = self._now - self.config.failure_timeout
-        heard = [m for m in self.team if m != self.robot and
-                 self._last_heard.get(m, self._now) >= limit]
-        if len(heard) == len(self.team) - 1:
-            return ()
-        return (self.robot, *heard)
+        return self.liveness.hears(self._now)
 
     def _recent_answers(self) -> Tuple[str, ...]:
         """The answers behind the entries on the stack and the last few decisions, so a
@@ -929,7 +914,7 @@ class Engine:
         for member in self.team:
             if member == self.robot or member in self.failed or member in self.departed:
                 continue
-            if self._now - self._last_heard.get(member, self._now) > timeout:
+            if self.liveness.silent(member, self._now):
                 if member in self.halted_peers:
                     self.departed.add(member)
                     continue
@@ -958,14 +943,10 @@ class Engine:
         for its method or a COMMIT). Ahead of this robot, it answers its READYs with a
         COMMIT within a few retries; the wait is long enough for that on a lossy
         network."""
-        if member in self.halted_peers or member not in self.peer_barriers:
+        if member in self.halted_peers:
             return None
-        theirs, since, heard = self.peer_barriers[member]
-        if theirs == barrier.ident or theirs in self._completed or heard < barrier.entered:
-            return None
-        if self._now - max(since, barrier.entered) <= DIVERGED * self.config.failure_timeout:
-            return None
-        return theirs
+        return self.liveness.elsewhere(member, barrier.ident, barrier.entered,
+                                       self._completed, self._now)
 
     def _on_view(self, sender: str, view: Sequence[str]) -> None:
         """`sender` counts the members in `view` (empty: the whole team). A teammate
@@ -1089,15 +1070,15 @@ class Engine:
             return self.phase != JOINING
         if member in self._restarted:
             return self._take_back(member)
-        known = self.peer_barriers.get(member)
-        if known is not None and self._join_merge(known[0], ()):
+        known = self.liveness.barrier_of(member)
+        if known is not None and self._join_merge(known, ()):
             return True
         items = parse_stack(self.peer_stacks.get(member, ())) or []
         if not self.stack:
             return False                   # judged once this robot runs something
         if not items:
-            if known is None or known[0] == "" or known[0] in self._completed or \
-                    (self.barrier is not None and self.barrier.ident == known[0]):
+            if known is None or known == "" or known in self._completed or \
+                    (self.barrier is not None and self.barrier.ident == known):
                 return False
             # it decides at a barrier this robot never came to, with nothing below it
             self._start_root_merge(self._merges.get(ROOT, 0) + 1, ())
