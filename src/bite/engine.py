@@ -57,6 +57,7 @@ from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tupl
 
 from bite import causes
 from bite.answers import Answer, disagree, parse_answers
+from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome, remember
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
 from bite.liveness import DIVERGED, Liveness
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
@@ -71,17 +72,6 @@ MONITORING = "MONITORING"
 HALTED = "HALTED"
 IDLE = "IDLE"
 JOINING = "JOINING"   # restarted: waiting for the team to take it back (Engine.start)
-
-@dataclass(frozen=True)
-class Outcome:
-    """What a completed barrier decided from, alike on every member that counted."""
-
-    team: Tuple[str, ...]          # the members whose READY counted
-    candidates: Tuple[str, ...]    # C: the options whose preconditions hold
-    facts: Tuple[Fact, ...]        # the merged condition facts C was computed from
-
-
-NO_OUTCOME = Outcome((), (), ())
 
 
 @dataclass(frozen=True)
@@ -194,15 +184,6 @@ class _Barrier:
     request: int = 0
 
 
-@dataclass
-class _Early:
-    """READYs for a barrier this robot has not come to yet."""
-
-    readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
-    counts: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
-    nodes: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
-
-
 class Engine:
     """BITE for one robot. Public methods return the actions to carry out, in order."""
 
@@ -241,10 +222,8 @@ class Engine:
         self._unsettled: Set[str] = set()   # readmitted: compare stacks at its heartbeat
         self._pending_repairs: Set[str] = set()
         self._repaired: Set[Tuple[str, str]] = set()
-        self._completed: "OrderedDict[str, Outcome]" = OrderedDict()
-        self._early: "OrderedDict[str, _Early]" = OrderedDict()
-        self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
-        self._commit_sent: Dict[Tuple[str, str], float] = {}
+        # completed barriers, READYs and COMMITs ahead of this robot (bite.barrierbook)
+        self.book = BarrierBook(config.remember_barriers)
         self._restarts: Dict[str, int] = {}
         self._started: Dict[str, float] = {}
         self._requests = 0
@@ -558,7 +537,7 @@ class Engine:
                        facts=self._my_facts())
         barrier = _Barrier(ident, kind, subject, members, mine, tuple(options),
                            entered=self._now, merge=merge, excluded=excluded)
-        early = self._early.pop(ident, None)
+        early = self.book.take_early(ident)
         if early is not None:
             barrier.readies.update(early.readies)
             barrier.counts.update(early.counts)
@@ -568,7 +547,7 @@ class Engine:
         self.barrier = barrier
         if len(members) > 1:
             self._send_ready(barrier)
-        commit = self._early_commits.pop(ident, None)
+        commit = self.book.take_early_commit(ident)
         if commit is not None:
             self._decide(barrier, commit)
         else:
@@ -658,7 +637,7 @@ class Engine:
         forever, as the original would; with it, the chain stops after one such entry
         and goes on, or ends, from what the facts allow. Every member decides alike:
         both facts are those of completed barriers, the same on each."""
-        outcome = self._completed.get(entry.origin)
+        outcome = self.book.outcome(entry.origin)
         if outcome is None:
             return False
         chosen = {f.key: f.value for f in outcome.facts}
@@ -667,7 +646,7 @@ class Engine:
     def _decide(self, barrier: _Barrier, outcome: Outcome) -> None:
         """The barrier completed: call the method on C, or handle an empty C."""
         barrier.outcome = outcome
-        self._remember(self._completed, barrier.ident, outcome)
+        self.book.complete(barrier.ident, outcome)
         team, candidates, facts = outcome.team, outcome.candidates, outcome.facts
         # Hold what the decision was computed from: a member that decided by COMMIT
         # must not act on an older belief than its teammates (INFORM of the barrier).
@@ -715,7 +694,7 @@ class Engine:
         self.barrier = None
         asked = barrier.outcome.team if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
-        self._remember(self._answers, barrier.ident, mine)
+        remember(self._answers, barrier.ident, mine, self.config.remember_barriers)
         self._push(entry)
         for peer, answers in list(self.peer_answers.items()):
             theirs = answers.get(barrier.ident)
@@ -795,7 +774,7 @@ class Engine:
         new = self.facts.fuse_all(facts)
         if new:
             self._out.append(Inform(tuple(new)))
-        if msg.barrier in self._completed:
+        if msg.barrier in self.book:
             self._answer_late_ready(msg)
         elif self.barrier is not None and self.barrier.ident == msg.barrier:
             if self.barrier.merge and self.barrier.outcome is None and \
@@ -813,13 +792,8 @@ class Engine:
             else:
                 self._drop("not_a_member")
         else:
-            early = self._early.get(msg.barrier)
-            if early is None:
-                early = _Early()
-                self._remember(self._early, msg.barrier, early)
-            early.readies.setdefault(msg.sender, facts)
-            early.nodes.setdefault(msg.sender, tuple(msg.nodes))
-            early.counts[msg.sender] = tuple(msg.team)
+            self.book.early_ready(msg.barrier, msg.sender, facts, tuple(msg.nodes),
+                                  tuple(msg.team))
             if self._repair_from_ready(msg.barrier) or \
                     self._join_merge(msg.barrier, msg.team):
                 return
@@ -829,13 +803,10 @@ class Engine:
             self._try_complete(self.barrier)
 
     def _answer_late_ready(self, msg: TeamMsg) -> None:
-        outcome = self._completed.get(msg.barrier)
-        if outcome is None:
+        outcome = self.book.outcome(msg.barrier)
+        if outcome is None or not self.book.answer_due(msg.barrier, msg.sender, self._now,
+                                                       self.config.retry_period):
             return
-        key = (msg.barrier, msg.sender)
-        if self._now - self._commit_sent.get(key, -1e9) < self.config.retry_period:
-            return
-        self._commit_sent[key] = self._now
         self._send(TeamMsg(sender=self.robot, kind=COMMIT, barrier=msg.barrier,
                            team=outcome.team, nodes=outcome.candidates,
                            facts=outcome.facts))
@@ -869,8 +840,8 @@ class Engine:
         if barrier is not None and barrier.ident == msg.barrier:
             if barrier.outcome is None:
                 self._decide(barrier, outcome)
-        elif msg.barrier not in self._completed:
-            self._remember(self._early_commits, msg.barrier, outcome)
+        elif msg.barrier not in self.book:
+            self.book.early_commit(msg.barrier, outcome)
 
     # ------------------------------------------------------------ liveness
     def _announce_stack(self) -> None:
@@ -946,7 +917,7 @@ class Engine:
         if member in self.halted_peers:
             return None
         return self.liveness.elsewhere(member, barrier.ident, barrier.entered,
-                                       self._completed, self._now)
+                                       self.book, self._now)
 
     def _on_view(self, sender: str, view: Sequence[str]) -> None:
         """`sender` counts the members in `view` (empty: the whole team). A teammate
@@ -981,7 +952,7 @@ class Engine:
         judged; otherwise it judges from the member's last heartbeat, once monitoring."""
         for index, entry in enumerate(self.stack):
             if member in entry.team and \
-                    self._repair_ident(entry, member) in self._early:
+                    self.book.has_early(self._repair_ident(entry, member)):
                 self._start_repair(index, member)
                 return
         if self.phase != MONITORING:
@@ -1077,7 +1048,7 @@ class Engine:
         if not self.stack:
             return False                   # judged once this robot runs something
         if not items:
-            if known is None or known == "" or known in self._completed or \
+            if known is None or known == "" or known in self.book or \
                     (self.barrier is not None and self.barrier.ident == known):
                 return False
             # it decides at a barrier this robot never came to, with nothing below it
@@ -1273,12 +1244,6 @@ class Engine:
     def _drop(self, cause: str) -> List[object]:
         self.counters.count(self.counters.dropped, cause)
         return self._flush()
-
-    def _remember(self, table: "OrderedDict", key: str, value: object) -> None:
-        table[key] = value
-        table.move_to_end(key)
-        while len(table) > self.config.remember_barriers:
-            table.popitem(last=False)
 
     def _flush(self) -> List[object]:
         out, self._out = self._out, []
