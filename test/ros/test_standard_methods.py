@@ -4,6 +4,7 @@ starts. Each answers the robot's calls with the sample's semantics; started in t
 namespace, as launch files written for the original do, they serve at
 /bite/<robot>/<method>."""
 import os
+import pathlib
 import signal
 import subprocess
 import time
@@ -49,6 +50,18 @@ def master(tmp_path, free_port):
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
+    # roscore's master and rosout, and roslaunch's nodes, run in process groups of
+    # their own: each names this test's directory in its log argument
+    for pid in [int(p.name) for p in pathlib.Path("/proc").iterdir() if p.name.isdigit()]:
+        try:
+            args = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+        except OSError:
+            continue
+        if str(tmp_path) in args and pid != os.getpid():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass                                   # it ended meanwhile
 
 
 def call(env, service, nodes, team):
