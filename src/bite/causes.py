@@ -23,6 +23,7 @@ METHOD_FAILED = "method_failed"
 # DECISION without a new entry
 NO_CHILD = "no_child"                        # no child's preconditions hold: a leaf
 NO_FOLLOWER = "no_follower"                  # no follower's preconditions hold
+NO_NEW_ENTRY: FrozenSet[str] = frozenset({NO_CHILD, NO_FOLLOWER})   # nothing pushed
 # HALT
 PLAN_FINISHED = "plan_finished"
 MASTER_LOST = "master_lost"                  # the ROS master stayed away

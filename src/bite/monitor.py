@@ -49,7 +49,7 @@ class TeamView:
         at = stamp - self.start
         if kind == "DECISION":
             what = f"{node}[{','.join(team)}]" + (f"({params})" if params else "")
-            if cause in (causes.NO_FOLLOWER, causes.NO_CHILD):
+            if cause in causes.NO_NEW_ENTRY:
                 what = detail.split(": ", 1)[-1]
             self.decisions.append(f"{at:8.2f}s {robot:>8} {what}")
         elif kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "MASTER_LOST",

@@ -72,7 +72,7 @@ def check_agreement(events: Iterable[object]) -> List[str]:
         if e.kind != "DECISION" or not e.barrier:
             continue
         barrier = e.barrier
-        none = e.cause in (causes.NO_FOLLOWER, causes.NO_CHILD)
+        none = e.cause in causes.NO_NEW_ENTRY
         decided[barrier][e.robot] = "none" if none else (e.node, tuple(e.team), e.params)
     problems = []
     for barrier, by_robot in decided.items():

@@ -143,7 +143,7 @@ class Mission:
         if msg.kind == "DECISION":
             what = f"{msg.node} [{','.join(msg.team)}]" + (f" ({msg.params})" if msg.params
                                                            else "")
-            if msg.cause in (causes.NO_FOLLOWER, causes.NO_CHILD):
+            if msg.cause in causes.NO_NEW_ENTRY:
                 what = f"{msg.detail.split(': ', 1)[-1]} [{','.join(msg.team)}]"
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
         elif msg.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT",
