@@ -141,8 +141,19 @@ class MissionCheck(unittest.TestCase):
             for robot in survivors:
                 kinds = [e.kind for e in run.events if e.robot == robot]
                 self.assertIn("HALT", kinds, f"{robot} halted")
-                self.assertEqual(attack_rounds(run.events, robot), 2,
-                                 f"{robot} went through two attack rounds")
+                rounds = attack_rounds(run.events, robot)
+                if ARGS.pause:
+                    # where the others are when the paused robot is heard again decides
+                    # the merge: in the patrol, the patrol is allocated again; further on,
+                    # the team votes on the root's node, and may run an attack again
+                    # (one per merge at most)
+                    merges = kinds.count("MERGE")
+                    self.assertTrue(2 <= rounds <= 2 + merges,
+                                    f"{robot} went through two attack rounds, and one "
+                                    f"more at most per merge: {rounds} rounds, "
+                                    f"{merges} merges")
+                else:
+                    self.assertEqual(rounds, 2, f"{robot} went through two attack rounds")
                 failures = [e for e in run.events if e.robot == robot and
                             e.kind == "FAILURE" and ARGS.killed in e.team]
                 self.assertTrue(failures, f"{robot} declared {ARGS.killed} failed")
