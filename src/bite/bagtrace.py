@@ -26,6 +26,7 @@ class BagEvent:
     detail: str
     cause: str = ""       # (bags recorded before events had these read them as empty)
     barrier: str = ""
+    peer: str = ""
 
 
 @dataclass(frozen=True)
@@ -81,7 +82,8 @@ def read_bag(path: str) -> BagRun:
                                            msg.behavior, tuple(msg.team), msg.params,
                                            msg.entry, msg.detail,
                                            getattr(msg, "cause", ""),
-                                           getattr(msg, "barrier", "")))
+                                           getattr(msg, "barrier", ""),
+                                           getattr(msg, "peer", "")))
             elif kind == "TeamMessage":
                 run.team.append(BagTeamMessage(
                     _stamp(msg.stamp), msg.sender, msg.kind, msg.barrier,

@@ -727,13 +727,17 @@ class Engine:
         kind = "allocation" if mine.barrier.startswith("expand:") else "vote"
         rule = (f"'{self.robot}' goes on without '{peer}' in '{mine.node}'"
                 if peer in mine.team else f"'{self.robot}' goes on in '{mine.node}'")
-        entry = next((e for e in self.stack if e.ident == mine.ident),
-                     Entry(mine.ident, mine.node, mine.team, origin=mine.barrier))
+        # the event names this robot's answer as it gave it (its entry on the stack
+        # may have gone on without someone since), with its params
+        pushed = next((e for e in self.stack if e.ident == mine.ident), None)
+        entry = Entry(mine.ident, mine.node, mine.team, pushed.params if pushed else "",
+                      origin=mine.barrier)
         self._event("DISAGREEMENT", entry,
                     f"the {kind} answers at barrier '{mine.barrier}' disagree: "
                     f"{mine.describe(self.robot)}; {theirs.describe(peer)}; each robot "
                     f"keeps its own answer: {rule}",
-                    causes.ALLOCATION if kind == "allocation" else causes.VOTE, mine.barrier)
+                    causes.ALLOCATION if kind == "allocation" else causes.VOTE, mine.barrier,
+                    peer=peer)
         if peer in mine.team:
             self._leave_out(mine.ident, peer)
 
@@ -1223,16 +1227,18 @@ class Engine:
         self._event("STOP", entry, reason)
 
     def _event(self, kind: str, entry: Optional[Entry], detail: str = "", cause: str = "",
-               barrier: str = "", team: Tuple[str, ...] = (), node: str = "") -> None:
+               barrier: str = "", team: Tuple[str, ...] = (), node: str = "",
+               peer: str = "") -> None:
         """An event about the stack entry `entry`; one about robots (a failure, a
         readmission, the halt) has no entry and names them in `team`, and a merge at
-        the root names the root's `node` and the members, before any entry exists."""
+        the root names the root's `node` and the members, before any entry exists. A
+        disagreement names the teammate whose answer contradicts this robot's, `peer`."""
         if entry is not None:
             node, team = entry.node, entry.team
         behavior = self.plan.node(node).behavior if node else ""
         self._out.append(EngineEvent(
             kind, node, behavior, team, entry.params if entry else "",
-            entry.ident if entry else "", detail, cause, barrier))
+            entry.ident if entry else "", detail, cause, barrier, peer))
 
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1

@@ -93,7 +93,7 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
     last = {}
     for line in sim.trace:
         if line.kind == "DECISION" and line.robot in late:
-            last[line.robot] = (line.detail.split(" ")[0].rstrip(":"), line.team)
+            last[line.robot] = (line.barrier, line.team)
     if late and (len(set(last.values())) != 1 or
                  not set(late) <= set(next(iter(last.values()))[1])):
         problems.append(f"the last decisions are not one team's: {last}")

@@ -115,6 +115,7 @@ class EngineEvent:
     detail: str = ""
     cause: str = ""
     barrier: str = ""
+    peer: str = ""          # a DISAGREEMENT's other side; node, team, params: own answer
 
 
 @dataclass(frozen=True)

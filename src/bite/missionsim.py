@@ -112,15 +112,12 @@ def disagreement_problems(got: SimRun, traitor: str) -> List[str]:
     if reports and traitor not in {line.robot for line in reports}:
         problems.append(f"{traitor}, whose answer differed, reported no DISAGREEMENT")
     for line in reports:
-        if f"robot {traitor}:" not in line.detail:
+        if traitor not in (line.robot, line.peer):
             problems.append(f"{line.robot}: DISAGREEMENT without {traitor}: {line.detail}")
-        barrier = line.barrier
-        for other in sorted(got.sim.robots):
-            if other != line.robot and f"robot {other}:" in line.detail and not any(
-                    r.robot == other and f"'{barrier}'" in r.detail and
-                    f"robot {line.robot}:" in r.detail for r in reports):
-                problems.append(f"{line.robot} reported a disagreement with {other} at "
-                                f"{barrier}, {other} did not")
+        if not any(r.robot == line.peer and r.peer == line.robot and
+                   r.barrier == line.barrier for r in reports):
+            problems.append(f"{line.robot} reported a disagreement with {line.peer} at "
+                            f"{line.barrier}, {line.peer} did not")
     problems += [f"{line.robot}: FAILURE {line.detail}" for line in got.events("FAILURE")]
     problems += [f"{r} halted not ok: {got.sim.robots[r].halted}" for r in got.sim.robots
                  if got.sim.robots[r].halted is not None and not got.halted[r]]

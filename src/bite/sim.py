@@ -54,6 +54,7 @@ class TraceLine:
     detail: str = ""
     cause: str = ""        # bite.causes
     barrier: str = ""
+    peer: str = ""         # a DISAGREEMENT's other side
 
     def __str__(self) -> str:
         team = ",".join(self.team)
@@ -330,7 +331,7 @@ class Simulation:
     def _event(self, robot: SimRobot, action: EngineEvent) -> None:
         self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
                                     action.team, action.params, action.detail,
-                                    action.cause, action.barrier))
+                                    action.cause, action.barrier, action.peer))
         if action.kind == "FAILURE" and action.cause in causes.DECLARED_FAILED:
             for behavior, ctx in list(robot.behaviors.values()):
                 if not ctx.stopped and getattr(behavior, "attached", False):

@@ -44,18 +44,20 @@ class EventsCheck(unittest.TestCase):
                     halted.set()
         subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event) for r in robots]
         self.assertTrue(halted.wait(ARGS.timeout), "every robot halts (and reports its kill)")
-        time.sleep(0.5)
+        # (a robot's events come in the order it published them: its HALT is its last)
         for robot in robots:
-            mine = [e for e in events if e.robot == robot]
+            with lock:
+                mine = [e for e in events if e.robot == robot]
             halt = [e for e in mine if e.kind == "HALT"]
-            self.assertEqual(halt[0].detail, "plan finished", f"{robot} halted normally")
+            self.assertEqual(halt[0].cause, causes.PLAN_FINISHED, f"{robot} halted normally")
             failures = [e.detail for e in mine if e.kind == "FAILURE"]
             if ARGS.expect == "crash":
-                self.assertEqual(len([f for f in failures if "crashed" in f]), 3, failures)
-                self.assertTrue(any("restart 1 of 2" in f for f in failures), failures)
-                self.assertTrue(any("restart 2 of 2" in f for f in failures), failures)
-                self.assertTrue(any("gave up after 2 restarts" in f for f in failures),
-                                failures)
+                # started again twice (max_restarts), then given up
+                crashes = (causes.BEHAVIOUR_CRASHED, causes.BEHAVIOUR_GAVE_UP)
+                self.assertEqual([(e.node, e.cause) for e in mine
+                                  if e.kind == "FAILURE" and e.cause in crashes],
+                                 [("crasher", causes.BEHAVIOUR_CRASHED)] * 2 +
+                                 [("crasher", causes.BEHAVIOUR_GAVE_UP)], failures)
             elif ARGS.expect == "stubborn":
                 killed = [e for e in mine if e.kind == "FAILURE" and
                           e.cause == causes.BEHAVIOUR_KILLED]

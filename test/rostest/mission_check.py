@@ -162,9 +162,9 @@ class MissionCheck(unittest.TestCase):
             if ARGS.pause:
                 # it ran on after the pause: heard again, it was readmitted, and the
                 # three finished the plan as one team
-                halts = [e.detail for e in run.events
+                halts = [e.cause for e in run.events
                          if e.robot == ARGS.killed and e.kind == "HALT"]
-                self.assertEqual(halts, ["plan finished"], f"{ARGS.killed} finished")
+                self.assertEqual(halts, [causes.PLAN_FINISHED], f"{ARGS.killed} finished")
                 for robot in survivors:
                     readmitted = [e for e in run.events if e.robot == robot and
                                   e.kind == "READMIT" and tuple(e.team) == (ARGS.killed,)]

@@ -128,13 +128,11 @@ class RestartCheck(unittest.TestCase):
             # restart took longer): its first decision is at a merge barrier its
             # teammates started, not at the root's expansion of the run's start
             first = back[0]
-            barrier = first.detail.split(" ")[0].rstrip(":")
-            merges = {m.detail.split(": ")[0] for m in after
-                      if m.kind == "MERGE" and m.robot != victim}
-            self.assertIn(barrier, merges, f"{victim} rejoined at the team's merge: {first}")
+            merges = {m.barrier for m in after if m.kind == "MERGE" and m.robot != victim}
+            self.assertIn(first.barrier, merges,
+                          f"{victim} rejoined at the team's merge: {first}")
             start = next(m for _t, m in seen if m.kind == "DECISION")
-            self.assertNotEqual(barrier, start.detail.split(" ")[0].rstrip(":"),
-                                "not at the root")
+            self.assertNotEqual(first.barrier, start.barrier, "not at the root")
         else:
             # its main node lived on: nobody took it for failed, and the story is the
             # one the sample tells undisturbed
@@ -149,12 +147,12 @@ class RestartCheck(unittest.TestCase):
             self.assertNotIn("error", first)
             for robot in ROBOTS[1:]:
                 self.assertEqual(events.beliefs[robot], first, f"{robot} and {ROBOTS[0]}")
-        halts = {m.robot: m.detail for _t, m in seen if m.kind == "HALT"}
-        self.assertEqual(halts, {r: "plan finished" for r in ROBOTS})
+        halts = {m.robot: m.cause for _t, m in seen if m.kind == "HALT"}
+        self.assertEqual(halts, {r: causes.PLAN_FINISHED for r in ROBOTS})
         last = {}
         for _t, m in seen:
             if m.kind == "DECISION":
-                last[m.robot] = (m.detail.split(" ")[0].rstrip(":"), tuple(m.team))
+                last[m.robot] = (m.barrier, tuple(m.team))
         self.assertEqual(len(set(last.values())), 1, f"one last decision: {last}")
         self.assertEqual(next(iter(last.values()))[1], tuple(ROBOTS))
         run_id = rospy.get_param("/run_id")

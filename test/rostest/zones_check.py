@@ -67,15 +67,16 @@ class ZonesCheck(unittest.TestCase):
         for event in run.events:
             if event.kind == "DECISION" and event.node in ("pick", "guard"):
                 decided.setdefault(event.robot, event.stamp)
-        guard = "robot w5: guard [w5]"
         for robot in PICKERS:
-            mine = f"robot {robot}: pick [{','.join(TEAM)}]"
+            # each side names its own answer and the teammate that answered otherwise
             [named] = [e for e in reports if e.robot == robot]
-            self.assertIn(f"{mine}; {guard}", named.detail)
+            self.assertEqual((named.node, named.team, named.peer), ("pick", TEAM, "w5"))
+            self.assertEqual(named.cause, causes.ALLOCATION)
             self.assertLessEqual(0, named.stamp - decided[robot])
             self.assertLessEqual(named.stamp - decided[robot], FAILURE_TIMEOUT)
-            [seen] = [e for e in reports if e.robot == "w5" and mine in e.detail]
-            self.assertIn(f"{guard}; {mine}", seen.detail)
+            [seen] = [e for e in reports if e.robot == "w5" and e.peer == robot]
+            self.assertEqual((seen.node, seen.team), ("guard", ("w5",)))
+            self.assertEqual(seen.barrier, named.barrier)
             self.assertLessEqual(0, seen.stamp - decided["w5"])
             self.assertLessEqual(seen.stamp - decided["w5"], FAILURE_TIMEOUT)
         self.assertEqual(len(reports), 2 * len(PICKERS), "each disagreement named once")

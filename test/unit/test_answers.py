@@ -1,5 +1,6 @@
 """Per-robot params, checked answers and named disagreements, engine by engine and in
 the simulation (the mission the issue found broken: each picker its own zone)."""
+from bite import causes
 from bite.engine import Engine
 from bite.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
                            StartEntry, TeamMsg)
@@ -99,8 +100,9 @@ def test_a_disagreement_is_named_once_and_the_sub_team_goes_on_without_the_other
         events += of(w1.on_message(beat, now), EngineEvent)
         events += of(w1.on_tick(now), EngineEvent)
     [named] = [e for e in events if e.kind == "DISAGREEMENT"]
-    assert "robot w1: pick [w1,w2,w3,w4]; robot w4: guard [w4]" in named.detail
-    assert "'w1' goes on without 'w4' in 'pick'" in named.detail
+    # its own answer, and the teammate whose answer contradicts it
+    assert (named.node, named.team, named.peer) == ("pick", ROBOTS[:4], "w4")
+    assert named.cause == causes.ALLOCATION and named.barrier.startswith("expand:")
     # (w2, w3 and w5 say nothing here: after the startup grace they are declared failed)
     assert [e for e in events if e.kind == "FAILURE" and "w4" in e.team] == []
     assert w1.stack[1].team == ("w1", "w2", "w3") and "w4" not in w1.barrier.members
@@ -116,7 +118,7 @@ def test_the_robot_left_out_names_the_disagreement_too_and_fails_nobody():
     named = [e for e in of(w4.on_message(beat, 0.3), EngineEvent)
              if e.kind == "DISAGREEMENT"]
     assert len(named) == 1
-    assert "robot w4: guard [w4]; robot w1: pick [w1,w2,w3,w4]" in named[0].detail
+    assert (named[0].node, named[0].team, named[0].peer) == ("guard", ("w4",), "w1")
     assert w4.stack[-1].team == ("w4",)
 
 
