@@ -26,7 +26,7 @@ from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inf
                            StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.simbehaviors import SAMPLE, SimBehavior, SimContext
-from bite.stackfeed import StackFeed
+from bite.stackfeed import StackFeed, status_view
 from bite.validate import refusal
 
 
@@ -299,7 +299,7 @@ class Simulation:
         if not robot.alive:
             return
         carry_out(self._handlers, actions, "bite.sim", robot)
-        news = robot.stacks.news(robot.engine)
+        news = robot.stacks.news(status_view(robot.engine))
         if news is not None:
             self._apply(robot, robot.kb.on_local_stack(news.items, self.now, news.failed))
         self._schedule_tick(robot)

@@ -15,7 +15,29 @@ from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from bite.engine import HALTED, Engine
+from bite.messages import Entry
 from bite.stackinfo import StackItem
+
+
+@dataclass(frozen=True)
+class StatusView:
+    """What a robot's status says (ROS: bite/status): its phase, its stack and which of
+    its entries run, the barrier it is at and whom it waits for there, the teammates it
+    holds failed. Two equal views publish the same status, so a shell publishes one only
+    when the view changed; the knowledge base's news is a part of it."""
+
+    phase: str
+    stack: Tuple[Entry, ...]
+    running: Tuple[str, ...]         # idents of the running entries, sorted
+    barrier: str
+    waiting_for: Tuple[str, ...]
+    failed: Tuple[str, ...]          # sorted
+
+
+def status_view(engine: Engine) -> StatusView:
+    return StatusView(engine.phase, tuple(engine.stack), tuple(sorted(engine.running)),
+                      engine.barrier.ident if engine.barrier else "",
+                      engine.waiting_for(), tuple(sorted(engine.failed)))
 
 
 @dataclass(frozen=True)
@@ -28,16 +50,16 @@ class StackFeed:
     def __init__(self) -> None:
         self._last: Optional[tuple] = None
 
-    def news(self, engine: Engine) -> Optional[StackNews]:
+    def news(self, view: StatusView) -> Optional[StackNews]:
         """What the knowledge base should hear now, or None (unsettled, or unchanged)."""
-        if engine.barrier is not None and engine.phase != HALTED:
+        halted = view.phase == HALTED
+        if view.barrier and not halted:
             return None
-        running = [e for e in engine.stack if e.ident in engine.running]
-        failed = tuple(sorted(engine.failed))
-        key = (engine.phase == HALTED, tuple((e.ident, e.team) for e in engine.stack),
-               tuple(e.ident for e in running), failed)
+        running = [e for e in view.stack if e.ident in view.running]
+        key = (halted, tuple((e.ident, e.team) for e in view.stack),
+               tuple(e.ident for e in running), view.failed)
         if key == self._last:
             return None
         self._last = key
         return StackNews(tuple(StackItem(e.node, e.ident, e.team, 0.0) for e in running),
-                         failed)
+                         view.failed)

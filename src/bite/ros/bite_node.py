@@ -28,7 +28,7 @@ from bite.engine import Engine
 from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
-from bite.stackfeed import StackFeed
+from bite.stackfeed import StackFeed, StatusView, status_view
 from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
@@ -144,7 +144,7 @@ class BiteNode:
         self._held_starts: List[StartEntry] = []   # behaviour starts while it is lost
         self.halt: Optional[Halt] = None
         self._halt_time = 0.0
-        self._last_status: Optional[tuple] = None
+        self._last_status: Optional[StatusView] = None
         self._stack_feed = StackFeed()
         self._next_counters = 0.0
         self._install_signal_handlers()
@@ -359,20 +359,18 @@ class BiteNode:
         self.outbox.call(functools.partial(log, text))
 
     def _publish_status(self) -> None:
-        engine = self.engine
-        key = (engine.phase, tuple((e.ident, e.team) for e in engine.stack),
-               tuple(sorted(engine.running)), engine.barrier.ident if engine.barrier else "",
-               engine.waiting_for(), tuple(sorted(engine.failed)))
-        if key == self._last_status:
+        view = status_view(self.engine)
+        if view == self._last_status:
             return
-        self._last_status = key
+        self._last_status = view
         status = Status(
-            stamp=rospy.Time.now(), robot=self.settings.robot, phase=engine.phase,
-            stack=stack_to_ros(engine.stack, engine.running, self.behaviors),
-            barrier=key[3], waiting_for=list(key[4]), failed=list(key[5]))
+            stamp=rospy.Time.now(), robot=self.settings.robot, phase=view.phase,
+            stack=stack_to_ros(view.stack, view.running, self.behaviors),
+            barrier=view.barrier, waiting_for=list(view.waiting_for),
+            failed=list(view.failed))
         self.status_pub.publish(status)
         # the knowledge base reads the same status, when bite.stackfeed says it needs it
-        if self._stack_feed.news(engine) is not None:
+        if self._stack_feed.news(view) is not None:
             self.stack_pub.publish(status)
 
     # ------------------------------------------------------------- signals
