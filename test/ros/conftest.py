@@ -1,11 +1,11 @@
 """Tests that need the built workspace and ROS (make test sources both)."""
 import os
-import socket
 import sys
 
 import pytest
 
 import bite
+from rosprocs import free_port
 
 
 def _see_generated_messages() -> None:
@@ -22,8 +22,7 @@ def _see_generated_messages() -> None:
 _see_generated_messages()
 
 
-@pytest.fixture
-def free_port():
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
+@pytest.fixture(name="free_port")
+def free_port_fixture():
+    """A TCP port nobody listens on, for a master of the test's own."""
+    return free_port()

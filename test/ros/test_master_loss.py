@@ -10,12 +10,12 @@ with `plan finished`.
 """
 import os
 import signal
-import socket
 import subprocess
 import time
 from contextlib import contextmanager
 
-import rosgraph
+from rosprocs import free_port, kill_group, kill_naming, processes_naming, start_roscore, \
+    wait_until
 
 TIMEOUT = 5.0     # /bite/master_timeout for the run
 
@@ -41,41 +41,20 @@ def exceptions(log):
     return found + ["a traceback cut off at the end of the log"] * inside
 
 
-def free_port():
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def wait_until(what, deadline, step=0.1):
-    while time.time() < deadline:
-        if what():
-            return True
-        time.sleep(step)
-    return False
-
-
-def run_processes(marker):
-    out = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
-    return [line for line in out.splitlines() if marker in line and "ps -eo" not in line]
-
-
 def kill_master(core, port, home):
     """The roscore, and the rosmaster and rosout it started (in groups of their own)."""
-    masters = run_processes(f"rosmaster --core -p {port}") + [
-        line for line in run_processes(str(home)) if "__name:=rosout" in line]
-    os.killpg(core.pid, signal.SIGKILL)
-    for line in masters:
-        os.kill(int(line.split()[0]), signal.SIGKILL)
-    core.wait(timeout=10)
+    masters = processes_naming(f"rosmaster --core -p {port}") + [
+        (pid, args) for pid, args in processes_naming(str(home)) if "__name:=rosout" in args]
+    kill_group(core)
+    for pid, _args in masters:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass                                       # it ended meanwhile
 
 
 def start_core(port, env):
-    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
-    master = rosgraph.Master("/test_master_loss", master_uri=env["ROS_MASTER_URI"])
-    assert wait_until(master.is_online, time.time() + 30), "roscore did not start"
-    return core
+    return start_roscore(port, env, "/test_master_loss")
 
 
 class Run:
@@ -96,7 +75,7 @@ class Run:
             ["roslaunch", "bite", "sample.launch", "robots:=3", "time_scale:=2",
              "output:=screen"], env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
             start_new_session=True)
-        assert wait_until(lambda: self.text().count("decided") >= 6, time.time() + 90), \
+        assert wait_until(lambda: self.text().count("decided") >= 6, 90), \
             self.text()
 
     def text(self):
@@ -107,7 +86,7 @@ class Run:
         kill_master(self.core, self.port, self.home)
 
     def ended(self, seconds):
-        return wait_until(lambda: self.launch.poll() is not None, time.time() + seconds)
+        return wait_until(lambda: self.launch.poll() is not None, seconds)
 
     def tracebacks(self):
         """Each traceback in the run's logs (file and exception) but rospy's own of a
@@ -123,12 +102,11 @@ class Run:
                 if exception not in PEER_ENDING]
 
     def clean_up(self):
-        if self.launch is not None and self.launch.poll() is None:
-            os.killpg(self.launch.pid, signal.SIGKILL)
+        if self.launch is not None:
+            kill_group(self.launch)
         if self.core.poll() is None:
             self.kill_master()
-        for line in run_processes(str(self.home)):
-            os.kill(int(line.split()[0]), signal.SIGKILL)
+        kill_naming(str(self.home))
 
 
 @contextmanager
@@ -151,7 +129,7 @@ def test_the_team_halts_cleanly_when_the_master_does_not_come_back(tmp_path):
         def halted():
             return sum("ROS master lost" in line and " halt " in line
                        for line in run.text().splitlines()) == 3
-        assert wait_until(halted, killed + TIMEOUT + 5), \
+        assert wait_until(halted, killed + TIMEOUT + 5 - time.time()), \
             "every robot halts within the master timeout plus 5 s\n" + run.text()
         assert run.ended(60), "the launch did not end by itself\n" + run.text()
         out = run.text()
@@ -160,8 +138,8 @@ def test_the_team_halts_cleanly_when_the_master_does_not_come_back(tmp_path):
             assert any(robot in line and "master_lost" in line for line in
                        out.splitlines()), f"{robot} said MASTER_LOST\n{out}"
             assert any(robot in line and "ROS master lost" in line for line in halts), out
-        assert wait_until(lambda: not run_processes(str(run.home)), time.time() + 20), \
-            run_processes(str(run.home))
+        assert wait_until(lambda: not processes_naming(str(run.home)), 20), \
+            processes_naming(str(run.home))
         assert "Traceback" not in out and run.tracebacks() == [], run.tracebacks() or out
 
 

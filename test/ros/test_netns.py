@@ -21,6 +21,7 @@ from contextlib import contextmanager
 import pytest
 
 from bite.bagtrace import read_bag
+from rosprocs import wait_until
 
 NET = "10.213.0"
 HOSTS = {"a": f"{NET}.1", "b": f"{NET}.2"}
@@ -138,15 +139,6 @@ def launch_file(path, host, bag, result):
                   f'--result {result}"/>']
     path.write_text("\n".join(parts + ["</launch>", ""]))
     return path
-
-
-def wait_until(what, seconds, step=0.2):
-    end = time.time() + seconds
-    while time.time() < end:
-        if what():
-            return True
-        time.sleep(step)
-    return False
 
 
 def mission(hosts, tmp_path, name, during=None):

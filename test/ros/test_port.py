@@ -9,10 +9,11 @@ after the author's own Python 3 conversion of what it listed, the package runs.
 import hashlib
 import os
 import shutil
-import socket
 import subprocess
 
 import pytest
+
+from rosprocs import free_port
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -100,12 +101,6 @@ def test_port_writes_the_two_files_keeps_backups_and_touches_nothing_else(origin
                                                  os.X_OK)
     assert len((original / "src" / "BehaviorBase.py").read_text().splitlines()) < 12
     assert "rewrote" not in port(str(original)).stdout, "a second run has nothing to do"
-
-
-def free_port():
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def test_the_ported_package_runs_after_its_python_3_conversion(original, tmp_path):

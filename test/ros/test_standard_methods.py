@@ -4,36 +4,23 @@ starts. Each answers the robot's calls with the sample's semantics; started in t
 namespace, as launch files written for the original do, they serve at
 /bite/<robot>/<method>."""
 import os
-import pathlib
-import signal
 import subprocess
-import time
 
 import pytest
 import rosgraph
 import yaml
 
+from rosprocs import kill_group, kill_naming, start_roscore, wait_until
+
 TEAM = ["robot1", "robot2", "robot3", "robot4"]
-
-
-def wait_until(what, seconds):
-    deadline = time.time() + seconds
-    while time.time() < deadline:
-        if what():
-            return True
-        time.sleep(0.1)
-    return False
 
 
 @pytest.fixture
 def master(tmp_path, free_port):
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port}",
                ROS_HOME=str(tmp_path))
-    core = subprocess.Popen(["roscore", "-p", str(free_port)], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    core = start_roscore(free_port, env, "/test_standard_methods")
     api = rosgraph.Master("/test_standard_methods", master_uri=env["ROS_MASTER_URI"])
-    assert wait_until(api.is_online, 30), "roscore did not start"
     started = []
 
     def launch(scripts, robot):
@@ -47,21 +34,8 @@ def master(tmp_path, free_port):
                                         start_new_session=True))
     yield env, api, launch
     for process in started + [core]:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-    # roscore's master and rosout, and roslaunch's nodes, run in process groups of
-    # their own: each names this test's directory in its log argument
-    for pid in [int(p.name) for p in pathlib.Path("/proc").iterdir() if p.name.isdigit()]:
-        try:
-            args = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
-        except OSError:
-            continue
-        if str(tmp_path) in args and pid != os.getpid():
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass                                   # it ended meanwhile
+        kill_group(process)
+    kill_naming(str(tmp_path))       # the master, rosout and the nodes (rosprocs)
 
 
 def call(env, service, nodes, team):

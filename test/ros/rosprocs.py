@@ -1,0 +1,74 @@
+"""What the script-driven ROS tests share: waiting for an event with a deadline, a
+roscore of a test's own on a free port, and ending every process a test started.
+
+roscore's rosmaster and rosout, and the nodes roslaunch starts, each run in a process
+group of their own, so killing the group a test started leaves them running; they are
+found instead by a marker in their arguments (the test's ROS_HOME, which each names in
+its log path)."""
+import os
+import pathlib
+import signal
+import socket
+import subprocess
+import time
+from typing import Callable, Dict, List, Tuple
+
+import rosgraph
+
+
+def wait_until(what: Callable[[], bool], seconds: float, step: float = 0.1) -> bool:
+    """Whether `what()` came true within `seconds`, asking every `step` seconds."""
+    end = time.time() + seconds
+    while time.time() < end:
+        if what():
+            return True
+        time.sleep(step)
+    return False
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def start_roscore(port: int, env: Dict[str, str], caller: str) -> subprocess.Popen:
+    """A roscore on `port`, returned once its master answers (30 s at most)."""
+    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    master = rosgraph.Master(caller, master_uri=env["ROS_MASTER_URI"])
+    assert wait_until(master.is_online, 30), "roscore did not start"
+    return core
+
+
+def processes_naming(marker: str) -> List[Tuple[int, str]]:
+    """(pid, arguments) of every process but this one whose arguments contain `marker`."""
+    found = []
+    for entry in pathlib.Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            args = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(
+                errors="replace")
+        except OSError:
+            continue                                   # it ended meanwhile
+        if marker in args:
+            found.append((int(entry.name), args))
+    return found
+
+
+def kill_naming(marker: str) -> None:
+    """SIGKILL every process whose arguments contain `marker`."""
+    for pid, _args in processes_naming(marker):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass                                       # it ended meanwhile
+
+
+def kill_group(process: subprocess.Popen) -> None:
+    """SIGKILL the process group `process` leads (started with start_new_session), and
+    reap it."""
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=10)
