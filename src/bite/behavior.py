@@ -1,48 +1,19 @@
-"""BehaviorBase, the class a BITE behaviour subclasses, and the process that runs it.
+"""The behaviour process on ROS: the host that runs one BehaviorBase subclass for BITE.
 
 Your package's `src/BehaviorBase.py` is a few lines that import this module, so the
 machinery (the launcher protocol, deliveries, teardown) comes with the bite package and
-an upgrade of bite never asks you to copy a file again.
+an upgrade of bite never asks you to copy a file again. The class itself and its
+lifecycle are in bite.behaviorbase; this module is what its framework methods reach on
+ROS: the knowledge base's services, rospy's clock, log and parameters.
 
-Lifecycle of one behaviour process (BITE starts one per stack entry ⟨node, team, params⟩):
-
-====================  ===================  =============================================
-callback              thread               when
-====================  ===================  =============================================
-``__init__``          main                 first; ROS and the knowledge base are ready
-                                           once ``BehaviorBase.__init__`` returns, so
-                                           ``update``, ``getKnowledge`` and
-                                           ``rospy.sleep`` work here (as in the original)
-``onReceive(k, v)``   delivery thread      once per fact version this robot took in
-                                           after the entry started (teammates' updates
-                                           and this robot's own, repeats of a value
-                                           included); never twice for one version, never
-                                           two at a time; may run while ``run`` runs.
-                                           Also ``onReceive('Team', 'a,b')`` when the
-                                           entry's sub-team changes while it runs (a
-                                           teammate declared failed, readmitted, or two
-                                           parts merged); ``team`` is already the new one
-``run()``             main                 once, after the versions made so far were
-                                           delivered; return when done (the process then
-                                           only listens, until it is stopped)
-``onTerminate()``     terminate thread     once, when BITE stops the entry (or the
-                                           robot's BITE node is gone): stop actuators here
-====================  ===================  =============================================
-
-Framework methods, callable from any callback: ``getKnowledge(key)`` (a string; ``'False'``
-for an unknown key; ``'Team'`` is the entry's sub-team, comma-separated, as the original
-gave it), ``update(key, value)``, ``broadcast(to, key, value)`` (an update that the listed
-robots receive too, whether or not their behaviours depend on the key),
-``sleep(seconds)`` (plan seconds, divided by the global parameter ``/bite/time_scale``;
-returns False at once when the entry is stopped; ``rospy.sleep`` works too, but a stop
-then ends the process up to a second later), ``isStopped()``, ``log(text)``. Attributes: ``robotName``, ``behaviorName``,
-``params`` (list of strings from the allocation), ``team`` (the entry's sub-team),
-``node`` (the plan node). After ``onTerminate`` returns the process ends (0.3 s later,
-at most a quarter of BITE's stop grace period); one still busy after BITE's grace period
-is killed, so long loops should check ``isStopped()``. It ends at once once rospy is shut
-down (``os._exit``, after flushing its output and logs), not through the interpreter's
-own exit, which waited on rospy's threads for seconds under load and made stops count as
-ignored: stop what the behaviour drives in ``onTerminate``, not in ``atexit`` handlers.
+Threads: ``__init__`` and ``run()`` on the main thread, ``onReceive`` on the delivery
+thread, ``onTerminate`` on the terminate thread. After ``onTerminate`` returns the
+process ends (0.3 s later, at most a quarter of BITE's stop grace period); one still
+busy after BITE's grace period is killed, so long loops should check ``isStopped()``. It
+ends at once once rospy is shut down (``os._exit``, after flushing its output and logs),
+not through the interpreter's own exit, which waited on rospy's threads for seconds
+under load and made stops count as ignored: stop what the behaviour drives in
+``onTerminate``, not in ``atexit`` handlers.
 """
 from __future__ import annotations
 
@@ -57,19 +28,18 @@ import sys
 import threading
 import time
 import traceback
-from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
+from typing import Dict, List, Optional, Sequence, Set, Tuple
 
 import bite.ros  # noqa: F401  (before rospy: it imports without numpy, bite.ros.lean)
 import rospy
 from std_msgs.msg import String
 
-from bite.knowledge import TEAM_KEY, TEAM_ORIGIN
+from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
 from bite.ros.reregister import keep_registered
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
-_CURRENT: List["_Process"] = []   # the process a behaviour being constructed belongs to
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
 
 
@@ -82,71 +52,6 @@ def _teardown_delay() -> float:
     except ValueError:
         grace = float("inf")
     return max(0.0, min(TEARDOWN_DELAY, grace / 4))
-
-
-class BehaviorBase:
-    """Subclass me; override run(), onReceive() and/or onTerminate()."""
-
-    def __init__(self, robotName: str, behaviorName: str,
-                 params: Union[Sequence[str], str] = ()) -> None:
-        self.robotName = robotName
-        self.behaviorName = behaviorName
-        if isinstance(params, str):
-            params = [p.strip() for p in params.split(",") if p.strip()]
-        self.params: List[str] = list(params)
-        self.team: List[str] = [robotName]
-        self.node = ""
-        self.entry = ""
-        self._stopped = threading.Event()
-        self._time_scale = 1.0
-        self._get: Optional["_Service"] = None
-        self._update: Optional["_Service"] = None
-        self._broadcast: Optional["_Service"] = None
-        if _CURRENT:       # made by its launcher: connected, and assigned its entry
-            _CURRENT[-1].adopt(self)
-
-    # ------------------------------------------------------ user callbacks
-    def run(self) -> None:
-        """The behaviour's main work (main thread). The default does nothing."""
-
-    def onReceive(self, key: str, value: str) -> None:
-        """A fact version arrived (delivery thread). The default ignores it."""
-
-    def onTerminate(self) -> None:
-        """The entry was stopped (terminate thread): stop what the behaviour drives."""
-
-    # --------------------------------------------------- framework methods
-    def getKnowledge(self, key: str) -> str:
-        """The robot's current belief about `key`, as a string ('False' when unknown);
-        `Team` is this entry's sub-team, comma-separated (the original's key)."""
-        if key == TEAM_KEY:
-            return ",".join(self.team)
-        assert self._get is not None, "getKnowledge needs the process BITE started"
-        return str(self._get(key).value)
-
-    def update(self, key: str, value: object) -> None:
-        """Tell the robot's knowledge base key := value (a new version, even if equal)."""
-        assert self._update is not None, "update needs the process BITE started"
-        self._update(str(key), str(value))
-
-    def broadcast(self, to: Sequence[str], key: str, value: object) -> None:
-        """The original's INFORM to listed robots: an update (as `update`) that the
-        robots in `to` receive as well, even where no behaviour depends on the key;
-        the teammates that do depend on it receive it anyway."""
-        if self._broadcast is None:
-            self._broadcast = _Service("knowledge/broadcast", Broadcast)
-        self._broadcast(str(key), str(value), [str(r) for r in to])
-
-    def sleep(self, seconds: float) -> bool:
-        """Wait `seconds` plan seconds; False (at once) if the entry is stopped."""
-        return not self._stopped.wait(max(0.0, seconds) / self._time_scale)
-
-    def isStopped(self) -> bool:
-        return self._stopped.is_set()
-
-    def log(self, text: str) -> None:
-        rospy.loginfo("[%s %s] %s", self.robotName, self.behaviorName, text)
-
 
 
 class _Service:
@@ -182,8 +87,9 @@ class _Process:
         self.assignment: Tuple[str, List[str], str] = ("", [], "")
         self.time_scale = float(rospy.get_param("/bite/time_scale", 1.0)) or 1.0
         rospy.wait_for_service("knowledge/update", timeout=30.0)
-        self.get = _Service("knowledge/get", GetKnowledge)
-        self.update = _Service("knowledge/update", Update)
+        self.get_service = _Service("knowledge/get", GetKnowledge)
+        self.update_service = _Service("knowledge/update", Update)
+        self.broadcast_service: Optional[_Service] = None
         rospy.wait_for_service("knowledge/attach", timeout=30.0)
         self.attach = _Service("knowledge/attach", Attach)
         if standby:
@@ -207,26 +113,46 @@ class _Process:
         master and makes the knowledge base accept a connection, at the very moment the
         entry starts and the whole team is busy with the transition."""
         self.attach("")         # the backlog of no entry: empty
-        self.get("")            # the value of no key
+        self.get_service("")    # the value of no key
         try:
-            self.update("", "")  # refused (an empty key), after the connection is open
+            self.update_service("", "")  # refused (an empty key), once connected
         except rospy.ServiceException:
             pass
 
     def assign(self, entry: str, team: Sequence[str], node: str) -> None:
         """The entry this process runs, known before its behaviour is constructed."""
         self.assignment = (entry, list(team), node)
-        _CURRENT.append(self)
+        ADOPTERS.append(self.adopt)
 
     def adopt(self, behavior: BehaviorBase) -> None:
-        """`behavior` is being constructed in this process: give it its entry and the
-        knowledge base's connections, so its own __init__ may use them."""
+        """`behavior` is being constructed in this process: give it its entry and make
+        this process its host, so its own __init__ may use the knowledge base."""
         entry, team, node = self.assignment
         behavior.entry, behavior.node = entry, node
         behavior.team = list(team) or [behavior.robotName]
-        behavior._time_scale = self.time_scale
-        behavior._get, behavior._update = self.get, self.update
+        behavior._host = self
         self.behavior = behavior
+
+    # ------------------------------------ the host of its behaviour (BehaviorHost)
+    def get(self, key: str) -> str:
+        return str(self.get_service(key).value)
+
+    def update(self, key: str, value: str) -> None:
+        self.update_service(key, value)
+
+    def broadcast(self, key: str, value: str, to: List[str]) -> None:
+        if self.broadcast_service is None:
+            self.broadcast_service = _Service("knowledge/broadcast", Broadcast)
+        self.broadcast_service(key, value, to)
+
+    def sleep(self, behavior: BehaviorBase, seconds: float) -> bool:
+        return not behavior._stopped.wait(seconds / self.time_scale)
+
+    def log(self, behavior: BehaviorBase, text: str) -> None:
+        rospy.loginfo("[%s %s] %s", behavior.robotName, behavior.behaviorName, text)
+
+    def param(self, name: str, default: object) -> object:
+        return rospy.get_param(name, default)
 
     def run(self, behavior: BehaviorBase) -> int:
         if self.behavior is not behavior:
@@ -312,11 +238,8 @@ class _Deliveries:
             if (origin, clock) in self.seen:
                 continue
             self.seen.add((origin, clock))
-            if origin == TEAM_ORIGIN and key == TEAM_KEY:
-                team = [t for t in value.split(",") if t]
-                if not team or team == behavior.team:
-                    continue              # the team it started with, or had already
-                behavior.team = team
+            if not is_news(behavior, key, value, origin):
+                continue
             try:
                 behavior.onReceive(key, value)
             except Exception:  # noqa: BLE001 - a crash is reported by exit code

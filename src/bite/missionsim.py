@@ -2,7 +2,7 @@
 reference interpreter (bite.reference).
 
 The same engine and knowledge base as on ROS run the mission in `bite.sim`: its
-behaviours are scripts of each node's writes and delay, its allocation and vote methods
+behaviours are BehaviorBase classes made from each node's writes and delay, its allocation and vote methods
 the mission's strategies. What each robot started, in order, with which team and params,
 is read from the trace and compared with the reference; so are the halts, and a consistent
 mission must show no FAILURE and no DISAGREEMENT at all.
@@ -10,14 +10,14 @@ mission must show no FAILURE and no DISAGREEMENT at all.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Type
+from typing import Dict, List, Optional
 
+from bite.behaviorbase import BehaviorBase
 from bite.engine import EngineConfig
 from bite.knowledge import TRUE
 from bite.missions import STEP, Mission, NodeSpec
 from bite.reference import ReferenceRun, Run, run_reference
 from bite.sim import NetConfig, Simulation, TraceLine
-from bite.simbehaviors import SimBehavior
 
 # Three networks the property tests run every mission on: clean but jittery; lossy,
 # duplicating and reordering; slow and reordering.
@@ -32,7 +32,7 @@ NETWORKS = (
 MISSION_CONFIG = EngineConfig(heartbeat_period=0.2, failure_timeout=2.0)
 
 
-class Scripted(SimBehavior):
+class Scripted(BehaviorBase):
     """A generated node's behaviour: its start writes at once, then its termination
     keys after its delay."""
 
@@ -40,16 +40,13 @@ class Scripted(SimBehavior):
 
     def run(self) -> None:
         for key, value in self.spec.writes:
-            self.ctx.write(key, value)
-        if self.spec.delay is not None:
-            self.ctx.after(self.spec.delay, self._end)
-
-    def _end(self) -> None:
-        for key in self.spec.termconds:
-            self.ctx.write(key, TRUE)
+            self.update(key, value)
+        if self.spec.delay is not None and self.sleep(self.spec.delay):
+            for key in self.spec.termconds:
+                self.update(key, TRUE)
 
 
-def behaviors(mission: Mission) -> Dict[str, Type[SimBehavior]]:
+def behaviors(mission: Mission) -> Dict[str, type]:
     return {node.behavior: type(node.behavior, (Scripted,), {"spec": node})
             for node in mission.nodes}
 

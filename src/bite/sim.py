@@ -3,7 +3,9 @@
 Each robot is an `Engine` plus a `KnowledgeBase` wired the way the ROS nodes are: the engine
 hears the team channel and its knowledge base the messages bite.kbfeed picks for it, the
 knowledge base forwards condition facts to the engine, and the engine informs the knowledge
-base of barrier facts and, when bite.stackfeed says so, of its running entries. The network delays
+base of barrier facts and, when bite.stackfeed says so, of its running entries. Behaviours
+are the BehaviorBase classes a BehaviorLauncher.py registers (the sample's by default), run
+by bite.simhost on the virtual clock. The network delays
 (with jitter, hence reordering), drops and duplicates each copy of a message independently,
 and robots can be killed. Everything runs on a virtual clock from one seeded random source,
 so a seed always gives the same trace.
@@ -14,9 +16,9 @@ import heapq
 import itertools
 import random
 from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Type
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
-from bite import causes, protocols
+from bite import protocols
 from bite.actions import carry_out
 from bite.engine import HALTED, Engine, EngineConfig
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
@@ -25,7 +27,8 @@ from bite.knowledge import FusePolicy
 from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inform, Send,
                            StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
-from bite.simbehaviors import SAMPLE, SimBehavior, SimContext
+from bite.behaviorbase import BehaviorBase
+from bite.simhost import SimProcess, sample_behaviors
 from bite.stackfeed import StackFeed, status_view
 from bite.validate import refusal
 
@@ -75,7 +78,7 @@ class SimRobot:
     alive: bool = True
     halted: Optional[Halt] = None
     halted_at: float = 0.0
-    behaviors: Dict[str, Tuple[SimBehavior, SimContext]] = field(default_factory=dict)
+    behaviors: Dict[str, SimProcess] = field(default_factory=dict)   # by entry
     # what its knowledge base is given, by the same rules as on ROS (the main node's
     # relay and its status on knowledge/stack)
     feed: KnowledgeFeed = field(default_factory=lambda: KnowledgeFeed(""))
@@ -90,12 +93,17 @@ class Simulation:
 
     def __init__(self, plan: Plan, robots: Sequence[str], seed: int = 0,
                  net: NetConfig = NetConfig(), time_scale: float = 1.0,
-                 behaviors: Mapping[str, Type[SimBehavior]] = SAMPLE,
+                 behaviors: Optional[Mapping[str, type]] = None,
                  engine_config: EngineConfig = EngineConfig(),
                  policy: Callable[[], Optional[FusePolicy]] = lambda: None,
                  spawn_delay: Tuple[float, float] = (0.05, 0.3),
                  method_delay: float = 0.001,
-                 methods: Optional[Mapping[str, Callable[..., object]]] = None) -> None:
+                 methods: Optional[Mapping[str, Callable[..., object]]] = None,
+                 params: Optional[Mapping[str, object]] = None) -> None:
+        """`behaviors`: BehaviorBase classes by behaviour name (default: those of bite's
+        own BehaviorLauncher.py); a name missing there runs BehaviorBase itself, which
+        does nothing. `params`: global parameters the behaviours read with getParam,
+        beside `/bite/seed` (the seed) and `/bite/time_scale`."""
         self.plan = plan
         self._policy = policy
         self._handlers = {Send: self._send, ToEngine: self._to_engine, Inform: self._inform,
@@ -106,7 +114,10 @@ class Simulation:
         self.rng = random.Random(seed)
         self.net = net
         self.time_scale = time_scale
-        self.behavior_classes = behaviors
+        self.behavior_classes: Mapping[str, type] = (
+            behaviors if behaviors is not None else sample_behaviors())
+        self.params: Dict[str, object] = {"/bite/seed": seed, "/bite/time_scale": time_scale,
+                                          **(params or {})}
         self.spawn_delay = spawn_delay
         self.method_delay = method_delay
         # allocation and vote methods by name, as plan.xml names them; by default the
@@ -191,8 +202,8 @@ class Simulation:
         heapq.heappush(self._queue, (at, next(self._seq), again))
 
     def _end_behaviors(self, robot: SimRobot) -> None:
-        for _behavior, ctx in robot.behaviors.values():
-            ctx.stopped = True
+        for process in robot.behaviors.values():
+            process.end()
         robot.behaviors.clear()
 
     def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
@@ -315,61 +326,59 @@ class Simulation:
 
     def _deliver(self, robot: SimRobot, action: Deliver) -> None:
         for ident in action.entries:
-            pair = robot.behaviors.get(ident)
-            if pair is not None and getattr(pair[0], "attached", False) and \
-                    pair[1].first_time(action.fact):
-                pair[0].on_receive(action.fact.key, action.fact.value)
+            process = robot.behaviors.get(ident)
+            if process is not None:
+                process.deliver(action.fact)
 
     def _start_action(self, robot: SimRobot, action: StartEntry) -> None:
         self._start(robot, action.entry, action.behavior)
 
     def _stop(self, robot: SimRobot, action: StopEntry) -> None:
-        pair = robot.behaviors.pop(action.entry.ident, None)
-        if pair is not None:
-            pair[1].stopped = True
+        process = robot.behaviors.pop(action.entry.ident, None)
+        if process is not None:
+            process.stop()
 
     def _event(self, robot: SimRobot, action: EngineEvent) -> None:
         self.trace.append(TraceLine(self.now, robot.name, action.kind, action.node,
                                     action.team, action.params, action.detail,
                                     action.cause, action.barrier, action.peer))
-        if action.kind == "FAILURE" and action.cause in causes.DECLARED_FAILED:
-            for behavior, ctx in list(robot.behaviors.values()):
-                if not ctx.stopped and getattr(behavior, "attached", False):
-                    behavior.on_teammate_failed(action.team[0])
 
     def _halt(self, robot: SimRobot, action: Halt) -> None:
         robot.halted = action
         robot.halted_at = self.now
 
     def _start(self, robot: SimRobot, entry: Entry, behavior: str) -> None:
-        cls = self.behavior_classes.get(behavior, SimBehavior)
-        ctx = SimContext(robot.name, entry.team, protocols.split_params(entry.params),
-                         read=lambda k, r=robot: r.kb.value(k),   # (a restarted kb too)
-                         write=lambda k, v, r=robot: self._write(r, k, v),
-                         schedule=lambda d, a, r=robot: self.at(d, self._when_running(r, a)),
-                         rng=self.rng, time_scale=self.time_scale,
-                         failed=lambda r=robot: set(r.engine.failed))
-        instance = cls(ctx)
+        """A behaviour process for `entry`, up after the spawn delay (as ROSLaunch's)."""
+        process = SimProcess(
+            robot.name, entry.ident, entry.team, entry.node, behavior, entry.params,
+            self.behavior_classes.get(behavior, BehaviorBase), self.time_scale, self.params,
+            read=lambda k, r=robot: r.kb.value(k),   # (a restarted kb too)
+            write=lambda k, v, to, r=robot: self._write(r, k, v, to),
+            at=lambda d, a, r=robot: self.at(d, self._when_running(r, a)),
+            exited=lambda code, r=robot, e=entry: self._exited(r, e, code))
         old = robot.behaviors.get(entry.ident)
         if old is not None:
-            old[1].stopped = True
-        robot.behaviors[entry.ident] = (instance, ctx)
+            old.end()
+        robot.behaviors[entry.ident] = process
 
         def spawned() -> None:
-            if ctx.stopped or not robot.alive:
-                return
-            setattr(instance, "attached", True)
-            for fact in robot.kb.attach(entry.ident):
-                if ctx.stopped:
-                    return
-                if ctx.first_time(fact):
-                    instance.on_receive(fact.key, fact.value)
-            instance.run()
+            if robot.alive and robot.behaviors.get(entry.ident) is process:
+                process.spawn(robot.kb.attach(entry.ident))
         self.at(self.rng.uniform(*self.spawn_delay), self._when_running(robot, spawned))
 
-    def _write(self, robot: SimRobot, key: str, value: str) -> None:
+    def _exited(self, robot: SimRobot, entry: Entry, code: int) -> None:
+        """A behaviour crashed: the engine hears its exit code, as from the spawner."""
+        def told() -> None:
+            if robot.alive and robot.behaviors.get(entry.ident) is not None and \
+                    robot.behaviors[entry.ident].ended:
+                del robot.behaviors[entry.ident]
+                self._apply(robot, robot.engine.on_behavior_exit(entry.ident, code,
+                                                                 self.now))
+        self.at(0.0, self._when_running(robot, told))
+
+    def _write(self, robot: SimRobot, key: str, value: str, to: Sequence[str] = ()) -> None:
         if robot.alive and robot.halted is None:
-            self._apply(robot, robot.kb.local_update(key, value, self.now))
+            self._apply(robot, robot.kb.local_update(key, value, self.now, to))
 
     def _call_method(self, robot: SimRobot, call: object) -> None:
         def answer() -> None:

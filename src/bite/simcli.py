@@ -8,6 +8,9 @@ equals the reference interpreter's; `--inconsistent` makes one of its methods di
 and then exits 0 only when the disagreement is reported by both sides and nobody fails.
 With `--faults-seed N` the sample meets the partitions and pauses the healing tests draw
 for seed N (bite.faults), and exits 0 only when the team finished it as one team.
+With `--package-dir DIR` it runs another package's plan.xml with the behaviours its
+src/BehaviorLauncher.py registers (or `--launcher FILE`'s), and exits 0 when every robot
+halted ok: the sample's story is checked only for bite's own sample.
 """
 from __future__ import annotations
 
@@ -21,6 +24,7 @@ from bite.missions import generate, generate_inconsistent
 from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
 from bite.plan import PlanError, load_plan, package_plan_paths
 from bite.sim import NetConfig, Simulation
+from bite.simhost import BehaviorClasses
 from bite.story import attack_rounds, check_sample
 
 PACKAGE_ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -38,6 +42,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="kill a robot at a virtual time (repeatable)")
     parser.add_argument("--package-dir", default=PACKAGE_ROOT,
                         help="package whose plan.xml/dependencies.xml to run")
+    parser.add_argument("--launcher", default=None, metavar="FILE",
+                        help="the BehaviorLauncher.py whose BEHAVIORS run (default: the "
+                             "package directory's src/BehaviorLauncher.py)")
     parser.add_argument("--quiet", action="store_true", help="summary line only")
     parser.add_argument("--mission-seed", type=int, default=None, metavar="N",
                         help="replay generated mission N against the reference instead")
@@ -90,7 +97,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     robots = [f"robot{i}" for i in range(1, args.robots + 1)]
     net = NetConfig(delay=args.delay / 1000.0, jitter=args.delay / 1000.0,
                     drop=args.drop, duplicate=args.duplicate)
-    sim = Simulation(plan, robots, seed=args.seed, net=net)
+    launcher = args.launcher or os.path.join(args.package_dir, "src", "BehaviorLauncher.py")
+    try:
+        behaviors = BehaviorClasses(launcher)
+    except (OSError, ValueError, SyntaxError) as error:
+        print(f"bite_sim: {error}")
+        return 2
+    sample = os.path.realpath(launcher) == os.path.join(PACKAGE_ROOT, "src",
+                                                        "BehaviorLauncher.py")
+    sim = Simulation(plan, robots, seed=args.seed, net=net, behaviors=behaviors)
     for item in args.kill:
         name, _, when = item.partition("@")
         if name not in sim.robots:
@@ -112,6 +127,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     survivors = sim.survivors()
     if faults:
         problems = healed_problems(sim, faults)
+    elif not sample:
+        problems = []                 # another package's mission: halting ok is the check
     elif args.kill:
         problems = [f"{r}: {attack_rounds(sim.trace, r)} attack rounds, expected 2"
                     for r in survivors if attack_rounds(sim.trace, r) != 2]

@@ -1,8 +1,6 @@
 """Behaviours for the failure tests: one crashes, one ignores the stop message."""
 import time
 
-import rospy
-
 from BehaviorBase import BehaviorBase
 
 
@@ -29,5 +27,5 @@ class Finish(BehaviorBase):
     """Sets Done after /bite/finish_after plan seconds (default 3): ends the test plans."""
 
     def run(self):
-        if self.sleep(float(rospy.get_param("/bite/finish_after", 3.0))):
+        if self.sleep(float(self.getParam("/bite/finish_after", 3.0))):
             self.update("Done", "True")

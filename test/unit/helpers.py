@@ -26,16 +26,16 @@ def counting_wait_for_information(record):
     behaviour that ended is freed, and the next one can get its address (a CI run read
     one instance counting 1, 2 and a later one 1..5 as one behaviour counting twice)."""
     import itertools
-    from bite.simbehaviors import WaitForInformation
+    from bite.simhost import sample_behaviors
     made = itertools.count(1)
 
-    class Counting(WaitForInformation):
+    class Counting(sample_behaviors()["WaitForInformation"]):
         def __init__(self, *args, **kwargs):
             super().__init__(*args, **kwargs)
             self.instance = next(made)
 
-        def on_receive(self, key, value):
-            super().on_receive(key, value)
+        def onReceive(self, key, value):
+            super().onReceive(key, value)
             if key == "EnemyFound":
                 record(self.instance, self.reports)
     return Counting

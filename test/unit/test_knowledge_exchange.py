@@ -8,7 +8,7 @@ from bite.kb import Deliver, KnowledgeBase
 from bite.knowledge import Latest, Priority, TrustAll
 from bite.messages import FACT, HEARTBEAT, Send, TeamMsg
 from bite.sim import NetConfig, Simulation
-from bite.simbehaviors import SAMPLE
+from bite.simhost import sample_behaviors
 from bite.stackinfo import StackItem
 from helpers import counting_wait_for_information, sample_plan
 
@@ -41,8 +41,8 @@ class Recorder:
         kb = robot.kb
         local_update = kb.local_update
 
-        def recorded(key, value, now):
-            actions = local_update(key, value, now)
+        def recorded(key, value, now, to=()):
+            actions = local_update(key, value, now, to)
             sends = [a.msg for a in actions if isinstance(a, Send) and a.msg.kind == FACT]
             recipients = [r for m in sends for r in m.recipients]
             fact = kb.store.believed(key)
@@ -109,8 +109,8 @@ def test_every_report_is_delivered_exactly_once_despite_loss(seed):
 def test_two_robots_wait_for_information_counts_five_once_each():
     counts = []
     counting = counting_wait_for_information(lambda instance, n: counts.append((instance, n)))
-    sim = Simulation(PLAN, robots(2), seed=11, behaviors=dict(SAMPLE,
-                                                              WaitForInformation=counting))
+    sim = Simulation(PLAN, robots(2), seed=11, behaviors=dict(sample_behaviors(),
+                                                                        WaitForInformation=counting))
     assert sim.run()
     per_instance = collections.defaultdict(list)
     for instance, n in counts:

@@ -1,9 +1,11 @@
 """Random valid plans on random faulty networks: every robot halts, all members agree."""
+import random
+
 from hypothesis import given, settings, strategies as st
 
+from bite.behaviorbase import BehaviorBase
 from bite.plan import Plan, PlanNode
 from bite.sim import NetConfig, Simulation
-from bite.simbehaviors import SimBehavior
 from bite.story import check_agreement
 
 ALLOCATE = ["allocate_all", "allocate_separate", "allocate_half"]
@@ -41,15 +43,15 @@ def plans(draw):
                            for i in range(size)})
 
 
-class Timer(SimBehavior):
-    """Sets 'go' at once and its node's termination condition after a random delay."""
-
-    key = ""   # done<i> of the node it runs, set when started
+class Timer(BehaviorBase):
+    """Sets 'go' at once and its node's termination condition (done<i> of node n<i>)
+    after a random delay, drawn from the run's seed and its entry."""
 
     def run(self):
-        self.ctx.write("go", "True")
-        delay = self.ctx.rng.uniform(0.5, 20.0)
-        self.ctx.after(delay, lambda: self.ctx.write(self.key, "True"))
+        self.update("go", "True")
+        rng = random.Random(f"{self.getParam('/bite/seed')}:{self.robotName}:{self.entry}")
+        if self.sleep(rng.uniform(0.5, 20.0)):
+            self.update(f"done{self.node[1:]}", "True")
 
 
 def test_random_plans_halt_with_agreement():
@@ -66,13 +68,6 @@ def test_random_plans_halt_with_agreement():
         net = NetConfig(delay=0.003, jitter=jitter, drop=drop, duplicate=duplicate)
 
         sim = Simulation(plan, robots, seed=seed, net=net, behaviors={"Timer": Timer})
-        original = sim._start
-
-        def start(robot, entry, behavior):
-            original(robot, entry, behavior)
-            instance = robot.behaviors[entry.ident][0]
-            instance.key = f"done{entry.node[1:]}"
-        sim._start = start
         assert sim.run(until=5000), "every robot halts"
         assert sim.halted_ok()
         assert check_agreement(sim.trace) == []

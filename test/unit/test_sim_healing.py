@@ -110,10 +110,10 @@ def test_a_restarted_knowledge_base_is_caught_up_and_the_story_holds(at):
     story holds (wait_for_information counts five reports per round, none twice), and it
     believes what its teammates believe."""
     from bite.story import check_sample
-    from bite.simbehaviors import SAMPLE
+    from bite.simhost import sample_behaviors
     from helpers import counting_wait_for_information
     counts = []
-    behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
+    behaviors = dict(sample_behaviors(), WaitForInformation=counting_wait_for_information(
         lambda instance, reports: counts.append((instance, reports))))
     sim = Simulation(PLAN, robots(3), seed=1, net=NET, behaviors=behaviors)
     sim.restart_kb("robot1", at)
@@ -134,12 +134,12 @@ def test_knowledge_made_apart_reaches_the_team_once_and_beliefs_converge():
     versions), for 40 seeds of a split of the robot that waits for information from its
     searchers, at a random moment of the patrol."""
     import random
-    from bite.simbehaviors import SAMPLE
+    from bite.simhost import sample_behaviors
     from helpers import counting_wait_for_information
     bad, merged = [], 0
     for seed in range(40):
         counts = []
-        behaviors = dict(SAMPLE, WaitForInformation=counting_wait_for_information(
+        behaviors = dict(sample_behaviors(), WaitForInformation=counting_wait_for_information(
             lambda instance, reports: counts.append((instance, reports))))
         start = random.Random(seed).uniform(14.0, 30.0)
         split = Fault("two-way", ("robot1",), start, start + random.Random(-seed).uniform(

@@ -61,10 +61,10 @@ def test_no_robot_runs_an_entry_that_left_its_stack():
 
 def test_two_robots_count_exactly_five_reports():
     """The original never left patrol with 2 robots; every report must count once."""
-    from bite.simbehaviors import SAMPLE
+    from bite.simhost import sample_behaviors
     counted = []
     counting = counting_wait_for_information(lambda _b, n: counted.append(n))
-    behaviors = dict(SAMPLE, WaitForInformation=counting)
+    behaviors = dict(sample_behaviors(), WaitForInformation=counting)
     sim = Simulation(PLAN, robots(2), seed=7, behaviors=behaviors)
     assert sim.run()
     assert check_sample(sim.trace, robots(2)) == []
