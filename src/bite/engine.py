@@ -49,7 +49,6 @@ How the team stays live when robots disagree about who failed, and heals:
 """
 from __future__ import annotations
 
-import hashlib
 import itertools
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
@@ -58,6 +57,9 @@ from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tupl
 from bite import causes
 from bite.answers import Answer, disagree, parse_answers
 from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome, remember
+from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
+                               kind_of, merge_prefix, merge_subject, parse_merge,
+                               repair_subject)
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
 from bite.liveness import DIVERGED, Liveness
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
@@ -115,7 +117,6 @@ def config_problems(config: EngineConfig) -> List[str]:
     return problems
 
 
-ROOT = "root"        # merges at the root level are named after it
 RECENT_ANSWERS = 4   # decisions a heartbeat repeats beyond those behind the stack
 
 
@@ -148,23 +149,12 @@ def _root_chain(plan: Plan) -> Tuple[str, ...]:
     return tuple(chain)
 
 
-def _at_root(subject: Entry) -> bool:
-    """Whether a merge barrier's subject is the root level (`root.<generation>`)."""
-    return subject.ident.startswith(f"{ROOT}.")
-
-
-def entry_ident(*parts: object) -> str:
-    """A short identity that every robot computes alike from the same decision."""
-    text = "\x1f".join(str(p) for p in parts)
-    return hashlib.sha1(text.encode("utf-8")).hexdigest()[:12]
-
-
 @dataclass
 class _Barrier:
     """waitForTeam: this robot waits at `ident` for every live member's READY."""
 
     ident: str
-    kind: str                    # "expand" or "next"
+    kind: str                    # EXPAND or NEXT (bite.barriernames)
     subject: Entry               # the entry expanded, or the entry that terminated
     members: Tuple[str, ...]
     mine: TeamMsg
@@ -342,7 +332,7 @@ class Engine:
         """ALLOCATE's answer for this robot (lines 12-13)."""
         self._advance(now)
         barrier = self.barrier
-        if barrier is None or barrier.request != request or barrier.kind != "expand":
+        if barrier is None or barrier.request != request or barrier.kind != EXPAND:
             return self._flush()
         outcome = barrier.outcome or NO_OUTCOME
         asked, candidates = outcome.team, outcome.candidates
@@ -366,7 +356,7 @@ class Engine:
         """VOTE's answer (line 40): the next node for the same team; goto 4."""
         self._advance(now)
         barrier = self.barrier
-        if barrier is None or barrier.request != request or barrier.kind != "next":
+        if barrier is None or barrier.request != request or barrier.kind != NEXT:
             return self._flush()
         outcome = barrier.outcome or NO_OUTCOME
         team, candidates = outcome.team, outcome.candidates
@@ -474,7 +464,7 @@ class Engine:
             self._settle()
             return
         self.phase = EXPANDING
-        self._enter_barrier("expand", entry, children, entry.team)
+        self._enter_barrier(EXPAND, entry, children, entry.team)
 
     def _settle(self) -> None:
         """Lines 14-18: stop what left the stack, start what is new, then monitor."""
@@ -517,14 +507,14 @@ class Engine:
         self.barrier = None
         followers = self.plan.followers.get(done.node, ())
         self.phase = VOTING
-        self._enter_barrier("next", done, followers, done.team)
+        self._enter_barrier(NEXT, done, followers, done.team)
         return True
 
     def _enter_barrier(self, kind: str, subject: Entry, options: Sequence[str],
                        members: Tuple[str, ...], merge: bool = False,
                        going_on: Tuple[str, ...] = ()) -> None:
         """waitForTeam with INFORM: announce candidates and condition facts, then wait."""
-        ident = f"{kind}:{subject.ident}"
+        ident = barrier_name(kind, subject.ident)
         # The READY is a snapshot, fixed once made: retransmissions repeat it exactly, so
         # every member counts the same facts from this robot.
         excluded = set() if merge else set(self.failed) & set(members)
@@ -532,7 +522,7 @@ class Engine:
         # (at a merge of the root, the nodes are the one this robot ran at the bottom)
         mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident,
                        team=tuple(m for m in members if m not in excluded),
-                       nodes=going_on if merge and _at_root(subject)
+                       nodes=going_on if merge and at_root(subject.ident)
                        else self._qualifying(options, self.facts.holds),
                        facts=self._my_facts())
         barrier = _Barrier(ident, kind, subject, members, mine, tuple(options),
@@ -611,9 +601,9 @@ class Engine:
         def holds(key: str) -> bool:
             return key in merged and merged[key].value == TRUE
         candidates = self._qualifying(barrier.options, holds)
-        if barrier.kind == "next" and self._ended_at_once(barrier.subject):
+        if barrier.kind == NEXT and self._ended_at_once(barrier.subject):
             candidates = tuple(c for c in candidates if not self._ends(c, holds))
-        if barrier.merge and _at_root(barrier.subject):
+        if barrier.merge and at_root(barrier.subject.ident):
             # the parts share no entry: each may go on with the root-chain node it ran
             # at the bottom of its stack (the root itself, run without testing its
             # preconditions, or a follower voted when they held), as its READY names
@@ -659,7 +649,7 @@ class Engine:
             return
         self._requests += 1
         barrier.request = self._requests
-        if barrier.kind == "expand":
+        if barrier.kind == EXPAND:
             self._out.append(CallAllocate(barrier.request, subject.allocate_method,
                                           candidates, team))
             return
@@ -674,7 +664,7 @@ class Engine:
 
     def _no_candidates(self, barrier: _Barrier) -> None:
         """No child qualifies: the entry runs as a leaf. No follower: line 42 or Halt."""
-        if barrier.kind == "expand":
+        if barrier.kind == EXPAND:
             self._event("DECISION", barrier.subject, f"{barrier.ident}: no child's "
                         "preconditions hold; the entry runs without children",
                         causes.NO_CHILD, barrier.ident)
@@ -724,7 +714,7 @@ class Engine:
                 (mine.barrier, peer) in self._disagreements:
             return
         self._disagreements.add((mine.barrier, peer))
-        kind = "allocation" if mine.barrier.startswith("expand:") else "vote"
+        kind = "allocation" if kind_of(mine.barrier) == EXPAND else "vote"
         rule = (f"'{self.robot}' goes on without '{peer}' in '{mine.node}'"
                 if peer in mine.team else f"'{self.robot}' goes on in '{mine.node}'")
         # the event names this robot's answer as it gave it (its entry on the stack
@@ -956,7 +946,8 @@ class Engine:
         judged; otherwise it judges from the member's last heartbeat, once monitoring."""
         for index, entry in enumerate(self.stack):
             if member in entry.team and \
-                    self.book.has_early(self._repair_ident(entry, member)):
+                    self.book.has_early(barrier_name(EXPAND,
+                                                     repair_subject(entry.ident, member))):
                 self._start_repair(index, member)
                 return
         if self.phase != MONITORING:
@@ -992,10 +983,6 @@ class Engine:
                           (member,))
         return True
 
-    @staticmethod
-    def _repair_ident(entry: Entry, member: str) -> str:
-        return "expand:" + entry_ident(entry.ident, "repair", member)
-
     def _start_repair(self, index: int, member: str) -> None:
         entry = self.stack[index]
         survivors = tuple(m for m in entry.team if m not in self.failed and m != member)
@@ -1005,15 +992,16 @@ class Engine:
         self._cut_above(index, f"re-allocating '{entry.node}' without '{member}'")
         self._set_team(index, survivors)
         self.phase = EXPANDING
-        subject = Entry(self._repair_ident(entry, member).split(":", 1)[1], entry.node,
-                        survivors, entry.params)
-        self._enter_barrier("expand", subject, self.plan.children[entry.node], survivors)
+        subject = Entry(repair_subject(entry.ident, member), entry.node, survivors,
+                        entry.params)
+        self._enter_barrier(EXPAND, subject, self.plan.children[entry.node], survivors)
 
     def _repair_from_ready(self, barrier: str) -> bool:
         """A READY for a repair barrier we have not entered: join if we can tell which."""
         for index, entry in enumerate(self.stack):
             for member in entry.team:
-                if member in self.failed and self._repair_ident(entry, member) == barrier \
+                if member in self.failed and barrier_name(EXPAND, repair_subject(
+                        entry.ident, member)) == barrier \
                         and (entry.ident, member) not in self._repaired:
                     self._start_repair(index, member)
                     return True
@@ -1081,24 +1069,22 @@ class Engine:
     def _join_merge(self, barrier: str, team: Sequence[str]) -> bool:
         """`barrier` is a merge of an entry on this robot's stack, newer than any it
         joined: join it (True), with the members its READY names."""
-        kind, _colon, rest = barrier.partition(":")
-        ident, dot, generation = rest.rpartition(".")
-        if not dot or not generation.isdigit() or (kind, ident == ROOT) not in \
-                (("expand", False), ("next", True)):
+        merge = parse_merge(barrier)
+        if merge is None:
             return False
-        if ident == ROOT:
-            if int(generation) <= self._merges.get(ROOT, 0) or \
+        if merge.entry == ROOT:
+            if merge.generation <= self._merges.get(ROOT, 0) or \
                     (team and self.robot not in team):
                 return False
-            self._start_root_merge(int(generation), team)
+            self._start_root_merge(merge.generation, team)
             return True
         if self.phase == JOINING:
-            self._adopt_stack(ident)
-        index = next((i for i, e in enumerate(self.stack) if e.ident == ident), None)
-        if index is None or int(generation) <= self._merges.get(ident, 0) or \
+            self._adopt_stack(merge.entry)
+        index = next((i for i, e in enumerate(self.stack) if e.ident == merge.entry), None)
+        if index is None or merge.generation <= self._merges.get(merge.entry, 0) or \
                 (team and self.robot not in team):
             return False
-        self._start_merge(index, int(generation), team)
+        self._start_merge(index, merge.generation, team)
         return True
 
     def _adopt_stack(self, ident: str) -> None:
@@ -1122,17 +1108,18 @@ class Engine:
         members = tuple(sorted(set(others) | (set(entry.team) - self.failed)))
         if self.robot not in members:
             return
-        if self._widen_merge(f"expand:{entry.ident}.", members, generation):
+        if self._widen_merge(merge_prefix(EXPAND, entry.ident), members, generation):
             return
         self._merges[entry.ident] = generation
         self._cut_above(index, f"merging the team at '{entry.node}'")
         kept = self._set_team(index, members)
-        barrier = f"expand:{entry.ident}.{generation}"
+        subject = Entry(merge_subject(entry.ident, generation), entry.node, members,
+                        entry.params)
+        barrier = barrier_name(EXPAND, subject.ident)
         self._event("MERGE", kept, f"{barrier}: the team expands '{entry.node}' again "
                     f"as one, with {list(members)}", causes.MERGE_ENTRY, barrier)
         self.phase = EXPANDING
-        subject = Entry(barrier.split(":", 1)[1], entry.node, members, entry.params)
-        self._enter_barrier("expand", subject, self.plan.children.get(entry.node, ()),
+        self._enter_barrier(EXPAND, subject, self.plan.children.get(entry.node, ()),
                             members, merge=True)
 
     def _start_root_merge(self, generation: int, others: Sequence[str]) -> None:
@@ -1142,7 +1129,7 @@ class Engine:
         members = tuple(sorted(set(others) | {
             m for m in self.team if m not in self.failed and m not in self.halted_peers
             and m not in self.departed}))
-        if self._widen_merge(f"next:{ROOT}.", members, generation):
+        if self._widen_merge(merge_prefix(NEXT, ROOT), members, generation):
             return
         self._merges[ROOT] = generation
         bottom = (self.stack[0].node,) if self.stack else ()
@@ -1150,12 +1137,13 @@ class Engine:
             if entry.ident in self.running:
                 self._stop(entry, "merging the team at the root")
         self.stack.clear()
-        self._event("MERGE", None, f"next:{ROOT}.{generation}: the team chooses the "
-                    f"root's node again as one, with {list(members)}", causes.MERGE_ROOT,
-                    f"next:{ROOT}.{generation}", team=members, node=self.plan.root)
+        subject = Entry(merge_subject(ROOT, generation), self.plan.root, members)
+        barrier = barrier_name(NEXT, subject.ident)
+        self._event("MERGE", None, f"{barrier}: the team chooses the root's node again "
+                    f"as one, with {list(members)}", causes.MERGE_ROOT, barrier,
+                    team=members, node=self.plan.root)
         self.phase = VOTING
-        subject = Entry(f"{ROOT}.{generation}", self.plan.root, members)
-        self._enter_barrier("next", subject, self.root_chain, members, merge=True,
+        self._enter_barrier(NEXT, subject, self.root_chain, members, merge=True,
                             going_on=bottom)
 
     def _finish_with(self, peer: str) -> None:
@@ -1187,9 +1175,9 @@ class Engine:
             barrier.members = wider
             barrier.mine = replace(barrier.mine, team=wider)
             self._send_ready(barrier)
-            merged = barrier.subject.ident.rpartition(".")[0]
+            merge = parse_merge(barrier.ident)
             for index, entry in enumerate(self.stack):
-                if entry.ident == merged:
+                if merge is not None and entry.ident == merge.entry:
                     self._set_team(index, wider)
         return True
 

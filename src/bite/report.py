@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
 from bite.bagtrace import BagEvent, BagRun, read_bag
+from bite.barriernames import NEXT, kind_of
 
 PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1",
            "#ff9da7", "#9c755f", "#86bcb6", "#d37295", "#a0cbe8"]
@@ -73,7 +74,7 @@ def agreement_spreads(events: List[BagEvent]) -> List[float]:
     """Per vote barrier: from the first to the last robot's DECISION."""
     times: Dict[str, List[float]] = defaultdict(list)
     for e in events:
-        if e.kind == "DECISION" and barrier_of(e).startswith("next:"):
+        if e.kind == "DECISION" and kind_of(barrier_of(e)) == NEXT:
             times[barrier_of(e)].append(e.stamp)
     return [max(t) - min(t) for t in times.values() if len(t) > 1]
 
@@ -167,7 +168,7 @@ def render(run: BagRun, title: str) -> str:
     for bar in bars_of(run.events):
         colour(bar.node)
     decisions = [e for e in run.events if e.kind == "DECISION"]
-    votes = {barrier_of(e) for e in decisions if barrier_of(e).startswith("next:")}
+    votes = {barrier_of(e) for e in decisions if kind_of(barrier_of(e)) == NEXT}
     spreads = agreement_spreads(run.events)
     kinds: Dict[str, int] = defaultdict(int)
     for msg in run.team:

@@ -10,6 +10,7 @@ from collections import defaultdict
 from typing import Dict, Iterable, List, Sequence, Set, Tuple
 
 from bite import causes
+from bite.barriernames import NEXT, kind_of
 
 Triple = Tuple[str, Tuple[str, ...], str]
 
@@ -77,7 +78,7 @@ def check_agreement(events: Iterable[object]) -> List[str]:
     problems = []
     for barrier, by_robot in decided.items():
         outcomes = set(by_robot.values())
-        if barrier.startswith("next:") and len(outcomes) > 1:
+        if kind_of(barrier) == NEXT and len(outcomes) > 1:
             problems.append(f"vote {barrier}: members decided differently: {by_robot}")
             continue
         if "none" in outcomes and len(outcomes) > 1:
