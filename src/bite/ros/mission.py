@@ -24,7 +24,7 @@ from bite import causes
 from bite.ros.names import ORIGINAL_ROOT
 from bite.ros.master_watch import publishers_answer
 from bite.ros.reregister import keep_registered
-from bite.story import check_sample
+from bite.story import check_agreement, check_sample
 
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
@@ -199,11 +199,18 @@ def main(argv: Optional[List[str]] = None) -> int:
         ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots
                                            if r not in mission.failed | mission.gone)
         ok = ok and len(mission.gone) < len(robots)
-        problems = check_sample(mission.events, robots) if args.sample and ok and \
-            not mission.failed and not mission.gone else []
+        # a team that healed (a robot declared failed and heard again, parts merged)
+        # tells another story than the sample's, by design: then every barrier must
+        # have agreed, and every robot finished the plan
+        healed = any(e.kind in ("READMIT", "MERGE") for e in mission.events)
+        if healed:
+            problems = check_agreement(mission.events)
+        else:
+            problems = check_sample(mission.events, robots) if args.sample and ok and \
+                not mission.failed and not mission.gone else []
     verdict = "OK" if ok and not problems else "FAILED"
     print(f"mission {verdict}: {len(robots)} robots, {len(mission.failed)} failed, "
-          f"{len(mission.gone)} gone, "
+          f"{len(mission.gone)} gone, " + ("healed, " if healed else "") +
           f"{time.time() - mission.start:.1f} s" +
           (f", bag {args.record}" if args.record else ""), flush=True)
     for problem in problems:
