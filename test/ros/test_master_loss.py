@@ -20,6 +20,11 @@ from rosprocs import free_port, kill_group, kill_naming, processes_naming, start
 TIMEOUT = 5.0     # /bite/master_timeout for the run
 
 
+# rospy's own report of a connection to a peer that failed while it was being set up
+# (tcpros_base's connect): the peer was ending, or reset a second connection to the same
+# publisher that two updates from the master started at once. rospy handles it itself.
+ROSPY_CONNECT = ("Unable to initiate TCP/IP socket to",
+                 "Unknown error initiating TCP/IP socket to")
 # rospy's exceptions for a connection to a node that is shutting down, or ended mid-way
 PEER_ENDING = ("rospy.exceptions.TransportInitError: remote error reported: node shutting "
                "down",
@@ -29,16 +34,23 @@ PEER_ENDING = ("rospy.exceptions.TransportInitError: remote error reported: node
 
 
 def exceptions(log):
-    """The exception line of each traceback in a log: the first line after
-    'Traceback (most recent call last):' that is not indented."""
-    found, inside = [], False
+    """Each traceback in a log, as (the line that opened it, its exception line: the first
+    line after 'Traceback (most recent call last):' that is not indented)."""
+    found, opened = [], None
     for line in log.splitlines():
         if "Traceback (most recent call last):" in line:
-            inside = True
-        elif inside and line and not line[0].isspace():
-            found.append(line)
-            inside = False
-    return found + ["a traceback cut off at the end of the log"] * inside
+            opened = line
+        elif opened is not None and line and not line[0].isspace():
+            found.append((opened, line))
+            opened = None
+    if opened is not None:
+        found.append((opened, "a traceback cut off at the end of the log"))
+    return found
+
+
+def rospy_connect_failure(opened, exception):
+    """Whether a traceback is rospy's report of a failed connection set-up to a peer."""
+    return any(text in opened for text in ROSPY_CONNECT) or exception in PEER_ENDING
 
 
 def kill_master(core, port, home):
@@ -89,17 +101,19 @@ class Run:
         return wait_until(lambda: self.launch.poll() is not None, seconds)
 
     def tracebacks(self):
-        """Each traceback in the run's logs (file and exception) but rospy's own of a
-        connection refused by a peer that is ending: all the robots end within moments,
-        and a node whose connection to a publisher just dropped may be told of that
-        publisher again (the master's update for another node that left) and connect to
-        a node already shutting down (CI: robot3's BITE, to robot2's knowledge base)."""
+        """Each traceback in the run's logs (file and exception) but rospy's own reports
+        of a connection to a peer that failed while being set up: all the robots end
+        within moments, and a node whose connection to a publisher just dropped may be
+        told of that publisher again (the master's update for another node that left)
+        and connect to a node already shutting down (CI: robot3's BITE, to robot2's
+        knowledge base); at the start two updates may connect to one publisher at once,
+        and it resets one (CI: robot1's BITE)."""
         # (a master that lives to the end may log its own tracebacks of nodes that
         # ended before it told them of a publisher: rosmaster's, not the run's)
         return [f"{path}: {exception}" for path in self.home.rglob("*.log")
                 if path.name != "master.log"
-                for exception in exceptions(path.read_text(errors="replace"))
-                if exception not in PEER_ENDING]
+                for opened, exception in exceptions(path.read_text(errors="replace"))
+                if not rospy_connect_failure(opened, exception)]
 
     def clean_up(self):
         if self.launch is not None:
