@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections import OrderedDict
 from dataclasses import dataclass, field
-from typing import Dict, Optional, Tuple
+from typing import Any, Dict, Hashable, Optional, Tuple
 
 from bite.knowledge import Fact
 
@@ -38,7 +38,7 @@ class Early:
     nodes: Dict[str, Tuple[str, ...]] = field(default_factory=dict)
 
 
-def remember(table: "OrderedDict[str, object]", key: str, value: object,
+def remember(table: "OrderedDict[Any, Any]", key: Hashable, value: object,
              limit: int) -> None:
     """table[key] = value as the newest entry, keeping the newest `limit`."""
     table[key] = value

@@ -49,14 +49,13 @@ How the team stays live when robots disagree about who failed, and heals:
 """
 from __future__ import annotations
 
-import itertools
-from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from bite import causes
-from bite.answers import Answer, disagree, parse_answers
-from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome, remember
+from bite.answerbook import AnswerBook
+from bite.answers import Answer
+from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome
 from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
                                kind_of, merge_prefix, merge_subject, parse_merge,
                                repair_subject)
@@ -117,7 +116,6 @@ def config_problems(config: EngineConfig) -> List[str]:
     return problems
 
 
-RECENT_ANSWERS = 4   # decisions a heartbeat repeats beyond those behind the stack
 
 
 def answer_problem(robot: str, node: str, candidates: Sequence[str],
@@ -205,10 +203,7 @@ class Engine:
         self.declared_me: Set[str] = set()   # teammates whose heartbeats leave this robot out
         self.halted_peers: Set[str] = set()
         self.departed: Set[str] = set()     # halted, then went quiet: not a failure
-        self._answers: "OrderedDict[str, Answer]" = OrderedDict()   # barrier -> mine
-        self.peer_answers: Dict[str, Dict[str, Answer]] = {}
-        self._peer_answers_heard: Dict[str, Tuple[str, ...]] = {}
-        self._disagreements: Set[Tuple[str, str]] = set()
+        self.answers = AnswerBook(robot, self.config.remember_barriers)
         self._unsettled: Set[str] = set()   # readmitted: compare stacks at its heartbeat
         self._pending_repairs: Set[str] = set()
         self._repaired: Set[Tuple[str, str]] = set()
@@ -296,7 +291,8 @@ class Engine:
                 self.halted_peers.add(msg.sender)
             self._on_view(msg.sender, msg.team)
             if msg.answers:
-                self._on_answers(msg.sender, msg.answers)
+                for mine, peer, theirs in self.answers.heard(msg.sender, msg.answers):
+                    self._disagreement(mine, peer, theirs)
             if msg.sender in self.halted_peers and (msg.sender in self._unsettled or
                                                     msg.sender in self.declared_me):
                 # it finished apart from this robot (heard again, or it left us out)
@@ -684,36 +680,17 @@ class Engine:
         self.barrier = None
         asked = barrier.outcome.team if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
-        remember(self._answers, barrier.ident, mine, self.config.remember_barriers)
+        contradictions = self.answers.decided(mine)
         self._push(entry)
-        for peer, answers in list(self.peer_answers.items()):
-            theirs = answers.get(barrier.ident)
-            if theirs is not None:
-                self._compare(mine, peer, theirs)
+        for _mine, peer, theirs in contradictions:
+            self._disagreement(mine, peer, theirs)
 
     # ------------------------------------------------------- disagreements
-    def _on_answers(self, peer: str, items: Sequence[str]) -> None:
-        """A teammate's heartbeat told its recent answers: compare those at barriers
-        where this robot decided too."""
-        if self._peer_answers_heard.get(peer) == items:
-            return                         # repeated since its last decision
-        self._peer_answers_heard[peer] = tuple(items)
-        answers = parse_answers(items) or ()
-        self.peer_answers[peer] = {a.barrier: a for a in answers}
-        for theirs in answers:
-            mine = self._answers.get(theirs.barrier)
-            if mine is not None:
-                self._compare(mine, peer, theirs)
-
-    def _compare(self, mine: Answer, peer: str, theirs: Answer) -> None:
-        """Two answers at one barrier that contradict each other are a disagreement of
-        the methods, never a failure: report it once, and each robot keeps its own
-        answer; the entry this robot pushed goes on without `peer`, who did not join
-        it (nor waits for it: its barriers never come)."""
-        if not disagree(mine, self.robot, theirs, peer) or \
-                (mine.barrier, peer) in self._disagreements:
-            return
-        self._disagreements.add((mine.barrier, peer))
+    def _disagreement(self, mine: Answer, peer: str, theirs: Answer) -> None:
+        """Two answers at one barrier that contradict each other (bite.answerbook names
+        each once) are a disagreement of the methods, never a failure: report it, and
+        each robot keeps its own answer; the entry this robot pushed goes on without
+        `peer`, who did not join it (nor waits for it: its barriers never come)."""
         kind = "allocation" if kind_of(mine.barrier) == EXPAND else "vote"
         rule = (f"'{self.robot}' goes on without '{peer}' in '{mine.node}'"
                 if peer in mine.team else f"'{self.robot}' goes on in '{mine.node}'")
@@ -856,7 +833,8 @@ class Engine:
         view = tuple(m for m in self.team if m not in self.failed) if self.failed else ()
         self._send(TeamMsg(sender=self.robot, kind=HEARTBEAT, stack=stack, team=view,
                            barrier=self.barrier.ident if self.barrier else "",
-                           phase=self.phase, answers=self._recent_answers(),
+                           phase=self.phase,
+                           answers=self.answers.recent(e.origin for e in self.stack),
                            heard=self._heard()))
 
     def _heard(self) -> Tuple[str, ...]:
@@ -865,14 +843,6 @@ class Engine:
         declared failed is readmitted only once it hears its declarer again: a one-way
         link must not make a robot count a teammate that cannot hear it."""
         return self.liveness.hears(self._now)
-
-    def _recent_answers(self) -> Tuple[str, ...]:
-        """The answers behind the entries on the stack and the last few decisions, so a
-        teammate that decided at the same barrier can compare within a heartbeat."""
-        barriers = [e.origin for e in self.stack if e.origin in self._answers]
-        barriers += [b for b in itertools.islice(reversed(self._answers), RECENT_ANSWERS)
-                     if b not in barriers]
-        return tuple(self._answers[b].format() for b in barriers)
 
     def _detect_failures(self) -> None:
         timeout = self.config.failure_timeout
@@ -1058,7 +1028,7 @@ class Engine:
                 self._start_merge(index, self._merges.get(entry.ident, 0) + 1, item.team)
                 return True
             above = self.stack[index + 1] if index + 1 < len(self.stack) else None
-            answer = self._answers.get(above.origin) if above is not None else None
+            answer = self.answers.mine(above.origin) if above is not None else None
             if answer is not None and above.ident not in theirs and \
                     member in entry.team and member not in answer.asked:
                 # the level's last decision was taken without it
