@@ -128,9 +128,7 @@ class _Process:
         """`behavior` is being constructed in this process: give it its entry and make
         this process its host, so its own __init__ may use the knowledge base."""
         entry, team, node = self.assignment
-        behavior.entry, behavior.node = entry, node
-        behavior.team = list(team) or [behavior.robotName]
-        behavior._host = self
+        behavior._adopted(self, entry, node, team)
         self.behavior = behavior
 
     # ------------------------------------ the host of its behaviour (BehaviorHost)

@@ -140,6 +140,13 @@ class BehaviorBase:
         """A global parameter (`/bite/seed`, `/bite/time_scale`, one of your own)."""
         return self._hosted("getParam").param(name, default)
 
+    def _adopted(self, host: BehaviorHost, entry: str, node: str,
+                 team: Sequence[str]) -> None:
+        """What a host gives the behaviour it runs: its entry, and itself."""
+        self.entry, self.node = entry, node
+        self.team = list(team) or [self.robotName]
+        self._host = host
+
     def _hosted(self, what: str) -> BehaviorHost:
         if self._host is None:
             raise RuntimeError(f"{type(self).__name__}.{what}() needs the process BITE "

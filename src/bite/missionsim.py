@@ -2,10 +2,11 @@
 reference interpreter (bite.reference).
 
 The same engine and knowledge base as on ROS run the mission in `bite.sim`: its
-behaviours are BehaviorBase classes made from each node's writes and delay, its allocation and vote methods
-the mission's strategies. What each robot started, in order, with which team and params,
-is read from the trace and compared with the reference; so are the halts, and a consistent
-mission must show no FAILURE and no DISAGREEMENT at all.
+behaviours are BehaviorBase classes made from each node's writes and delay, its
+allocation and vote methods the mission's strategies. What each robot started, in
+order, with which team and params, is read from the trace and compared with the
+reference; so are the halts, and a consistent mission must show no FAILURE and no
+DISAGREEMENT at all.
 """
 from __future__ import annotations
 

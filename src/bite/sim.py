@@ -351,7 +351,7 @@ class Simulation:
         """A behaviour process for `entry`, up after the spawn delay (as ROSLaunch's)."""
         process = SimProcess(
             robot.name, entry.ident, entry.team, entry.node, behavior, entry.params,
-            self.behavior_classes.get(behavior, BehaviorBase), self.time_scale, self.params,
+            self.behavior_classes.get(behavior, BehaviorBase), self.params,
             read=lambda k, r=robot: r.kb.value(k),   # (a restarted kb too)
             write=lambda k, v, to, r=robot: self._write(r, k, v, to),
             at=lambda d, a, r=robot: self.at(d, self._when_running(r, a)),

@@ -103,14 +103,14 @@ class SimProcess:
     the behaviour calls the BehaviorHost methods."""
 
     def __init__(self, robot: str, entry: str, team: Tuple[str, ...], node: str,
-                 name: str, params: str, cls: type, time_scale: float,
-                 settings: Mapping[str, object],
+                 name: str, params: str, cls: type, settings: Mapping[str, object],
                  read: Callable[[str], str], write: Callable[[str, str, List[str]], None],
                  at: Callable[[float, Callable[[], None]], None],
                  exited: Callable[[int], None]) -> None:
         self.robot, self.entry, self.team, self.node = robot, entry, team, node
         self.name, self.params, self.cls = name, params, cls
-        self.time_scale = time_scale or 1.0
+        # (as the ROS process reads /bite/time_scale)
+        self.time_scale = float(settings.get("/bite/time_scale", 1.0) or 1.0)
         self.settings = settings
         self._read, self._write, self._at, self._exited = read, write, at, exited
         self.behavior: Optional[BehaviorBase] = None
@@ -207,9 +207,7 @@ class SimProcess:
 
     # ------------------------------------------------------------- inside
     def _adopt(self, behavior: BehaviorBase) -> None:
-        behavior.entry, behavior.node = self.entry, self.node
-        behavior.team = list(self.team) or [self.robot]
-        behavior._host = self
+        behavior._adopted(self, self.entry, self.node, self.team)
         self.behavior = behavior
 
     def _main(self, backlog: List[Fact]) -> None:

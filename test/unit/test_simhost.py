@@ -18,15 +18,18 @@ ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 class Clock:
-    """A virtual clock driven by the test, and a knowledge base that is a dict."""
+    """A virtual clock driven by the test, and a knowledge base that is a dict; with
+    `echo`, each write comes back at once to the process that made it, as the
+    simulation's knowledge base hands a robot's own versions to its entries."""
 
-    def __init__(self):
+    def __init__(self, echo=False):
         self.now = 0.0
         self.queue = []
         self.seq = itertools.count()
         self.kb = {}
         self.writes = []
         self.exits = []
+        self.echo = echo
 
     def at(self, delay, action):
         heapq.heappush(self.queue, (self.now + delay, next(self.seq), action))
@@ -41,9 +44,13 @@ class Clock:
         def write(key, value, to):
             self.kb[key] = value
             self.writes.append((self.now, key, value, tuple(to)))
-        return SimProcess("r1", "e1", team, "node", cls.__name__, "left,up", cls, time_scale,
-                          {"/bite/seed": 7}, read=lambda k: self.kb.get(k, "False"),
-                          write=write, at=self.at, exited=self.exits.append)
+            if self.echo:
+                process.deliver(fact(100 + len(self.writes), key, value, origin="r1"))
+        process = SimProcess("r1", "e1", team, "node", cls.__name__, "left,up", cls,
+                             {"/bite/seed": 7, "/bite/time_scale": time_scale},
+                             read=lambda k: self.kb.get(k, "False"), write=write,
+                             at=self.at, exited=self.exits.append)
+        return process
 
 
 def fact(clock, key, value, origin="r2"):
@@ -89,7 +96,7 @@ def test_run_sleeps_on_the_virtual_clock_and_a_stop_ends_its_sleep():
 
 
 class Counter(BehaviorBase):
-    """Writes in onReceive (its own write comes back to it at once in the simulation)."""
+    """Writes in onReceive; its own write comes back to it at once (Clock(echo=True))."""
 
     def __init__(self, robotName, behaviorName, params=()):
         super().__init__(robotName, behaviorName, params)
@@ -103,17 +110,12 @@ class Counter(BehaviorBase):
         self.got.append((key, value, list(self.team)))
         if key == "Ping":
             self.update("Pong", value)
-            PROCESS[0].deliver(fact(100 + int(value), "Pong", value, origin="r1"))
         self.depth -= 1
 
 
-PROCESS = []
-
-
 def test_each_version_once_never_two_at_a_time_and_the_team_before_its_news():
-    clock = Clock()
+    clock = Clock(echo=True)
     process = clock.process(Counter)
-    PROCESS[:] = [process]
     process.deliver(fact(1, "Early", "x"))      # before the process is up: not its own
     process.spawn([fact(2, "Ping", "1")])        # the backlog, before run()
     behavior = process.behavior
