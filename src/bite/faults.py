@@ -2,7 +2,9 @@
 
 A partition cuts the links between one part of the team and the rest, both ways or one
 way only (a robot that still hears the others but is not heard: a flaky radio, an
-overloaded machine); a pause freezes one robot (SIGSTOP, a swapped-out machine); a
+overloaded machine); a lossy link loses packets between one part and the rest, each
+connection a TCP one that stalls and delivers late, in order, as between two hosts on a bad network (never drawn: the
+tests that want it name it); a pause freezes one robot (SIGSTOP, a swapped-out machine); a
 restart kills one robot's main node and starts it again (roslaunch's respawn). Every
 fault ends, and once the last one has, the team must finish the plan as one team. The
 simulation tests and `bite_sim --faults-seed` draw them here, so a failing seed can be
@@ -24,13 +26,15 @@ SETTLE = 5.0   # seconds after the last fault ends from which decisions must agr
 @dataclass(frozen=True)
 class Fault:
     """One fault between virtual times `start` and `end`: `robots` are the part cut
-    off (partitions), the robot frozen (pause), or the robot whose main node dies at
-    `start` and is started again at `end` (restart)."""
+    off (partitions) or behind a lossy link (losing `loss` of its packets), the robot
+    frozen (pause), or the robot whose main node dies at `start` and is started again
+    at `end` (restart)."""
 
     kind: str
     robots: Tuple[str, ...]
     start: float
     end: float
+    loss: float = 0.2     # a lossy link's packet loss
 
     def apply(self, sim: Simulation) -> None:
         if self.kind == "pause":
@@ -42,11 +46,18 @@ class Fault:
         rest = [r for r in sim.robots if r not in self.robots]
         for inside in self.robots:
             for outside in rest:
+                if self.kind == "lossy":
+                    sim.lossy(inside, outside, self.loss, self.start, self.end)
+                    sim.lossy(outside, inside, self.loss, self.start, self.end)
+                    continue
                 sim.cut(inside, outside, self.start, self.end)
                 if self.kind == "two-way":
                     sim.cut(outside, inside, self.start, self.end)
 
     def __str__(self) -> str:
+        if self.kind == "lossy":
+            return (f"lossy ({self.loss:.0%}) between {'+'.join(self.robots)} and the rest "
+                    f"from {self.start:.1f} s to {self.end:.1f} s")
         return (f"{self.kind} {'+'.join(self.robots)} from {self.start:.1f} s "
                 f"to {self.end:.1f} s")
 
@@ -74,7 +85,7 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
     """What is wrong with a finished run after `faults` (empty when the team healed):
     every robot halted ok; the robots that finished after the last fault (plus a failure
     timeout: a part may end the plan alone before it hears the rest again), except those
-    that finished because most of the team had, took their last decision together, as
+    that finished because half the team or more had, took their last decision together, as
     one team holding all of them; and after the last fault (plus
     SETTLE) every barrier agrees."""
     problems = []
@@ -84,7 +95,7 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
         elif not robot.halted.ok:
             problems.append(f"{name} halted not ok: {robot.halted.reason}")
     ended = max(f.end for f in faults)
-    # a robot that finished because most of the team had while it was apart (a MERGE
+    # a robot that finished because half the team or more had while it was apart (a MERGE
     # event without a node) ends with them, not with a decision of its own
     joined = {t.robot for t in sim.trace if t.kind == "MERGE" and not t.node}
     late = tuple(sorted(name for name, robot in sim.robots.items()

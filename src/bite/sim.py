@@ -6,8 +6,9 @@ knowledge base forwards condition facts to the engine, and the engine informs th
 base of barrier facts and, when bite.stackfeed says so, of its running entries. Behaviours
 are the BehaviorBase classes a BehaviorLauncher.py registers (the sample's by default), run
 by bite.simhost on the virtual clock. The network delays
-(with jitter, hence reordering), drops and duplicates each copy of a message independently,
-and robots can be killed. Everything runs on a virtual clock from one seeded random source,
+(with jitter, hence reordering), drops and duplicates each copy of a message independently;
+a link can be cut, or made lossy the way TCP is over a lossy network (late and in order,
+never lost: `lossy`), and robots can be killed, paused and restarted. Everything runs on a virtual clock from one seeded random source,
 so a seed always gives the same trace.
 """
 from __future__ import annotations
@@ -33,6 +34,7 @@ from bite.stackfeed import StackFeed, status_view
 from bite.validate import refusal
 
 
+RTO_MIN, RTO_MAX = 0.2, 120.0   # Linux's TCP retransmission timeout, least and most
 LINGER = 5.0   # as bite.ros.bite_node: how long a halted robot still answers teammates
 
 
@@ -133,6 +135,8 @@ class Simulation:
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
         self._cuts: List[Tuple[str, str, float, float]] = []
+        self._lossy: List[Tuple[str, str, float, float, float]] = []
+        self._stream_last: Dict[Tuple[str, str], float] = {}   # by (sender, receiver)
         self._restarts_until = 0.0   # a robot is due to start again until then
         self._pauses: List[Tuple[str, float, float]] = []
         team = tuple(sorted(robots))
@@ -212,6 +216,17 @@ class Simulation:
         on hearing everyone else."""
         self._cuts.append((sender, receiver, start, end))
 
+    def lossy(self, sender: str, receiver: str, loss: float, start: float,
+              end: float) -> None:
+        """The link from `sender` to `receiver` loses each packet with probability `loss`
+        between virtual times `start` and `end`, and is a TCP connection, as rospy's
+        are: nothing is lost, but a lost packet is sent again after a retransmission
+        timeout that doubles at each further loss, and what was sent after it waits
+        behind it (head-of-line blocking). At 20 % loss a stall of seconds is common,
+        while every message still arrives, in order: unlike `cut`, or the network's
+        drop, which loses single messages."""
+        self._lossy.append((sender, receiver, loss, start, end))
+
     def pause(self, name: str, start: float, end: float) -> None:
         """Robot `name` is frozen between virtual times `start` and `end` (SIGSTOP, an
         overloaded machine): it does nothing, and what is sent to it waits, as in its
@@ -232,6 +247,26 @@ class Simulation:
                 return
             action()
         return run
+
+    def _loss(self, sender: str, receiver: str) -> float:
+        return max((loss for s, r, loss, start, end in self._lossy
+                    if s == sender and r == receiver and start <= self.now < end),
+                   default=0.0)
+
+    def _stream_delay(self, sender: str, receiver: str, loss: float) -> float:
+        """When a message sent now over a lossy TCP link arrives, from now: the
+        network's delay, plus a retransmission timeout (Linux's least, 0.2 s, doubled
+        at each loss) for each time it is lost in a row, and no sooner than the one
+        sent before it on the link."""
+        stall, timeout = 0.0, RTO_MIN
+        while self.rng.random() < loss:
+            stall += timeout
+            timeout = min(2 * timeout, RTO_MAX)
+        when = self.now + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
+        link = (sender, receiver)
+        when = max(when, self._stream_last.get(link, 0.0) + 1e-6)
+        self._stream_last[link] = when
+        return when - self.now
 
     def _is_cut(self, sender: str, receiver: str) -> bool:
         return any(s == sender and r == receiver and start <= self.now < end
@@ -284,6 +319,12 @@ class Simulation:
         self.messages += 1
         for name, robot in self.robots.items():
             if name == sender or self._is_cut(sender, name):
+                continue
+            loss = self._loss(sender, name)
+            if loss or (sender, name) in self._stream_last:
+                # (once lossy, in order for good: nothing overtakes what is held)
+                self.at(self._stream_delay(sender, name, loss), self._when_running(
+                    robot, lambda r=robot, m=msg: self._receive(r, m)))
                 continue
             copies = 0 if self.rng.random() < self.net.drop else 1
             if copies and self.rng.random() < self.net.duplicate:

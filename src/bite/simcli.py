@@ -19,7 +19,8 @@ import os
 import time
 from typing import List, Optional
 
-from bite.faults import draw, healed_problems
+from bite import causes
+from bite.faults import Fault, draw, healed_problems
 from bite.missions import generate, generate_inconsistent
 from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
 from bite.plan import PlanError, load_plan, package_plan_paths
@@ -53,6 +54,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "2 slow); its seed is --seed")
     parser.add_argument("--inconsistent", action="store_true",
                         help="with --mission-seed: make one method disagree")
+    parser.add_argument("--tcp-loss", type=float, default=0.0, metavar="P",
+                        help="the first half of the robots and the rest are two hosts "
+                             "whose link loses P of its packets, under TCP (stalls, "
+                             "in order), as test_netns's lossy run")
     parser.add_argument("--faults-seed", type=int, default=None, metavar="N",
                         help="partitions and pauses drawn for seed N, as the healing "
                              "tests do (the team must finish as one team)")
@@ -116,6 +121,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     for fault in faults:
         print("fault:", fault)
         fault.apply(sim)
+    if args.tcp_loss:
+        lossy = Fault("lossy", tuple(robots[:len(robots) // 2]), 0.0, 3600.0, args.tcp_loss)
+        print("fault:", lossy)
+        lossy.apply(sim)
     began = time.perf_counter()
     finished = sim.run()
     wall = time.perf_counter() - began
@@ -127,6 +136,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     survivors = sim.survivors()
     if faults:
         problems = healed_problems(sim, faults)
+    elif args.tcp_loss:
+        # merges on the way change the sample's story: finishing the plan is the check
+        problems = [f"{r}: {robot.halted.reason if robot.halted else 'did not halt'}"
+                    for r, robot in sim.robots.items()
+                    if robot.halted is None or robot.halted.cause != causes.PLAN_FINISHED]
     elif not sample:
         problems = []                 # another package's mission: halting ok is the check
     elif args.kill:
