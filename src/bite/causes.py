@@ -33,7 +33,7 @@ HEARD_AGAIN = "heard_again"                  # a robot declared failed hears us 
 # MERGE
 MERGE_ENTRY = "merge_entry"                  # the team expands an entry again as one
 MERGE_ROOT = "merge_root"                    # the team chooses the root's node again
-FINISHED_APART = "finished_apart"            # most of the team finished meanwhile
+FINISHED_APART = "finished_apart"            # half the team or more finished meanwhile
 # DISAGREEMENT: whose answers
 ALLOCATION = "allocation"
 VOTE = "vote"

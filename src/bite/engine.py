@@ -25,8 +25,9 @@ How teammates stay in agreement:
   did not join it, so a method's bug is never taken for a failure.
 
 How the team stays live when robots disagree about who failed, and heals:
-- a robot silent for the failure timeout is declared failed; barriers stop waiting for it
-  and the level where it ran a child alone is re-allocated among the others;
+- a robot silent for its failure timeout is declared failed; barriers stop waiting for it
+  and the level where it ran a child alone is re-allocated among the others (the timeout
+  grows for a teammate whose long silences ended: a stalling link, bite.liveness);
 - a member that is heard but has been at another barrier, not one this robot decided, for
   two failure timeouts has diverged (it cannot hear us) and is declared failed likewise;
 - a declaration is withdrawn (READMIT) once the robot is heard again and its heartbeat
@@ -259,6 +260,8 @@ class Engine:
         # base's incarnation, not the main node's, and say nothing of this one's start.)
         starts = 0 if msg.kind in KNOWLEDGE_KINDS else msg.incarnation
         restarted = 0 < known_start < starts
+        if restarted:
+            self.liveness.restarted(msg.sender)
         self._incarnations[msg.sender] = max(starts, known_start)
         if self.phase == HALTED:
             # finished: it only answers late READYs, also of a robot it had as failed
@@ -570,7 +573,7 @@ class Engine:
         if member not in self.failed:
             return True
         return barrier.merge and any(member in t for t in barrier.counts.values()) and \
-            self._now - barrier.entered < self.config.failure_timeout
+            self._now - barrier.entered < self.liveness.timeout_of(member, self._now)
 
     def _outcome(self, barrier: _Barrier) -> Outcome:
         """C computed from what the barrier collected, alike on every member.
@@ -788,10 +791,11 @@ class Engine:
                 barrier.ident == msg.barrier and barrier.outcome is None:
             live = [m for m in barrier.members if m != self.robot and
                     m not in self.halted_peers and self._awaited(m, barrier)]
-            if msg.sender in self.halted_peers and not msg.nodes and not live:
+            if msg.sender in self.halted_peers and not msg.nodes and \
+                    (not live or self._half_halted()):
                 # the team found nothing to go on with while this robot was out, and
                 # has finished: so does this robot (it ends the plan, or runs the
-                # entry as a leaf)
+                # entry as a leaf), as with _finish_with
                 facts = tuple(f for f in msg.facts if f.key in self.condition_keys)
                 self._decide(barrier, Outcome(tuple(msg.team), (), facts))
             elif msg.sender in self.halted_peers:
@@ -845,13 +849,17 @@ class Engine:
         return self.liveness.hears(self._now)
 
     def _detect_failures(self) -> None:
-        timeout = self.config.failure_timeout
         for member in self.team:
             if member == self.robot or member in self.failed or member in self.departed:
                 continue
+            timeout = self.liveness.timeout_of(member, self._now)
             if self.liveness.silent(member, self._now):
                 if member in self.halted_peers:
+                    # done lingering, and this robot is still not done with it: apart
                     self.departed.add(member)
+                    self._finish_with(member, gone=True)
+                    if self.phase == HALTED:
+                        return
                     continue
                 self._declare_failed(member, f"robot '{member}' silent for more than "
                                              f"{timeout:g} s: declared failed",
@@ -860,6 +868,7 @@ class Engine:
         if barrier is not None and barrier.outcome is None:
             for member in self.waiting_for():
                 elsewhere = self._diverged(member, barrier)
+                timeout = self.liveness.timeout_of(member, self._now)
                 if elsewhere is not None:
                     self._declare_failed(
                         member, f"robot '{member}' is heard but has been at barrier "
@@ -981,7 +990,8 @@ class Engine:
     def _readmit(self, member: str, incarnation: int) -> None:
         """`member`, declared failed, is heard again and hears this robot: the
         declaration is withdrawn, and its stack is compared with ours at its heartbeat
-        (_reconcile). Its later failures are judged afresh."""
+        (_reconcile). Its later failures are judged afresh (on a link that stalls,
+        after longer silences: bite.liveness)."""
         self.failed.discard(member)
         self.departed.discard(member)
         self._pending_repairs.discard(member)
@@ -1116,13 +1126,26 @@ class Engine:
         self._enter_barrier(NEXT, subject, self.root_chain, members, merge=True,
                             going_on=bottom)
 
-    def _finish_with(self, peer: str) -> None:
-        """`peer`, heard again, has halted meanwhile. Once most of the team has, the
-        team finished the plan while this robot was apart (the few still running were
-        apart with it, and finish alike): it finishes too."""
-        if self.phase == HALTED or 2 * len(self.halted_peers) <= len(self.team):
+    def _half_halted(self) -> bool:
+        return 2 * len(self.halted_peers) >= len(self.team)
+
+    def _finish_with(self, peer: str, gone: bool = False) -> None:
+        """`peer` halted while this robot was apart from it (heard again halted, or
+        `gone` quiet after its linger with this robot still running). Once half the
+        team or more has, the team finished the plan while this robot was apart (the
+        rest still running were apart with it, and finish alike): it finishes too.
+        Half is enough: two halves of a split that hear each other again after one
+        finished cannot merge any more, and the other half would run the plan again as
+        a team of its own. A peer that was at the barrier this robot waits at answers
+        its READYs with the COMMIT that ended the plan: that one is waited for, so the
+        robot ends with the team's own last decision."""
+        if self.phase == HALTED or not self._half_halted():
             return
-        self._event("MERGE", None, f"robot '{peer}' and most of the team finished the "
+        barrier = self.barrier
+        if not gone and barrier is not None and barrier.outcome is None and \
+                peer in barrier.readies:
+            return   # it was at this barrier: the COMMIT it answers our READYs with tells
+        self._event("MERGE", None, f"robot '{peer}' and half the team or more finished the "
                     "plan while this robot was apart: so does it", causes.FINISHED_APART,
                     team=self.team)
         self._halt(Halt(True, "plan finished", causes.PLAN_FINISHED))

@@ -5,14 +5,24 @@ A teammate silent for the failure timeout is failed; one that is heard but stays
 another barrier for DIVERGED failure timeouts has diverged (a one-way link: it hears us,
 we do not reach it). A gap in this robot's own running (stopped, swapped out, starved)
 moves every clock on by the gap, so that its own pause is never taken for its teammates'
-silence. What a failure means for the stack is the engine's part (bite.engine); this part
+silence. A teammate's failure timeout follows its link: twice the longest silence longer
+than the set timeout that it broke by being heard again (one the set timeout took for a
+death) in the last MEMORY set timeouts, never less than the set one, nor
+more than GROWTH_MOST times it. On a lossy link TCP's retransmissions stall a
+connection for seconds, and a detector with a fixed timeout takes each long stall for a
+death: each declaration re-allocates, and each heal merges and re-expands, so the team
+makes no progress. Once a link has shown its stalls, they no longer look like deaths; a
+link that is good again gets the quick detection back as its stalls are forgotten. What a
+failure means for the stack is the engine's part (bite.engine); this part
 keeps the times and answers questions about them, and needs no plan.
 """
 from __future__ import annotations
 
-from typing import Container, Dict, Iterable, Optional, Tuple
+from typing import Container, Dict, Iterable, List, Optional, Tuple
 
 DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier
+GROWTH_MOST = 8.0  # a member's failure timeout grows to at most this many times the set one
+MEMORY = 30.0      # set failure timeouts for which a broken silence counts
 
 
 class Liveness:
@@ -20,6 +30,8 @@ class Liveness:
         self.robot = robot
         self.team = tuple(sorted(set(team)))
         self.timeout = failure_timeout
+        # silences longer than the set timeout that ended, by member: (ended, how long)
+        self._stalls: Dict[str, List[Tuple[float, float]]] = {}
         self._last_heard: Dict[str, float] = {}
         # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
         self._places: Dict[str, Tuple[str, float, float]] = {}
@@ -30,7 +42,22 @@ class Liveness:
             self._last_heard[member] = now + max(0.0, grace - self.timeout)
 
     def heard(self, member: str, now: float) -> None:
+        gap = now - self._last_heard.get(member, now)
+        if gap > self.timeout:
+            stalls = [(end, long) for end, long in self._stalls.get(member, ())
+                      if now - end < MEMORY * self.timeout][-15:]
+            self._stalls[member] = stalls + [(now, gap)]
         self._last_heard[member] = now
+
+    def restarted(self, member: str) -> None:
+        """`member` started again: its last silence was a death, not its link's."""
+        self._stalls.pop(member, None)
+
+    def timeout_of(self, member: str, now: float) -> float:
+        """`member`'s failure timeout now (see the module's docstring)."""
+        longest = max((long for end, long in self._stalls.get(member, ())
+                       if now - end < MEMORY * self.timeout), default=0.0)
+        return min(GROWTH_MOST * self.timeout, max(self.timeout, 2 * longest))
 
     def at_barrier(self, member: str, barrier: str, now: float) -> None:
         """`member`'s heartbeat says it is at `barrier` ("" for none)."""
@@ -49,21 +76,21 @@ class Liveness:
             self._last_heard[member] += gap
         self._places = {m: (b, since + gap, heard + gap)
                         for m, (b, since, heard) in self._places.items()}
+        self._stalls = {m: [(end + gap, long) for end, long in stalls]
+                        for m, stalls in self._stalls.items()}
 
     def silent(self, member: str, now: float) -> bool:
-        """Not heard for more than the failure timeout."""
-        return now - self._last_heard.get(member, now) > self.timeout
+        """Not heard for more than its failure timeout."""
+        return now - self._last_heard.get(member, now) > self.timeout_of(member, now)
 
     def silent_at(self, member: str, now: float) -> float:
         """When `member` will count as silent if nothing more is heard from it."""
-        return self._last_heard.get(member, now) + self.timeout
+        return self._last_heard.get(member, now) + self.timeout_of(member, now)
 
     def hears(self, now: float) -> Tuple[str, ...]:
-        """The teammates heard within the failure timeout, this robot first; empty when
-        it hears everyone (the usual case, so heartbeats stay short)."""
-        limit = now - self.timeout
-        heard = [m for m in self.team if m != self.robot and
-                 self._last_heard.get(m, now) >= limit]
+        """The teammates heard within their failure timeouts, this robot first; empty
+        when it hears everyone (the usual case, so heartbeats stay short)."""
+        heard = [m for m in self.team if m != self.robot and not self.silent(m, now)]
         if len(heard) == len(self.team) - 1:
             return ()
         return (self.robot, *heard)
@@ -80,6 +107,6 @@ class Liveness:
         theirs, since, heard = self._places[member]
         if theirs == barrier or theirs in decided or heard < entered:
             return None
-        if now - max(since, entered) <= DIVERGED * self.timeout:
+        if now - max(since, entered) <= DIVERGED * self.timeout_of(member, now):
             return None
         return theirs

@@ -1,5 +1,5 @@
 """The failure detector's clocks alone, without a plan (bite.liveness)."""
-from bite.liveness import DIVERGED, Liveness
+from bite.liveness import DIVERGED, GROWTH_MOST, MEMORY, Liveness
 
 TEAM = ("r1", "r2", "r3")
 
@@ -44,3 +44,47 @@ def test_a_heard_member_at_another_barrier_diverges_after_two_timeouts():
     assert live.elsewhere("r3", "next:old", 1.5, (), 9.0) is None, "it is here"
     assert live.elsewhere("r3", "next:new", 6.5, (), 20.0) is None, \
         "not heard since this robot came to the barrier"
+
+
+def test_a_silence_taken_for_a_death_makes_the_next_one_wait_twice_as_long():
+    """A lossy link's stall: r2 is silent 3 s and heard again. Its timeout is now 6 s,
+    so the next stall of 3 s is not a death; a longer one still is."""
+    live = Liveness("r1", TEAM, failure_timeout=2.0)
+    live.heard("r2", 10.0)
+    assert live.silent("r2", 12.1)
+    live.heard("r2", 13.0)
+    assert live.timeout_of("r2", 13.0) == 6.0 and live.timeout_of("r3", 13.0) == 2.0
+    assert not live.silent("r2", 16.0) and live.silent("r2", 19.1)
+    assert live.silent_at("r2", 14.0) == 19.0
+
+
+def test_a_silence_shorter_than_the_timeout_changes_nothing():
+    live = Liveness("r1", TEAM, failure_timeout=2.0)
+    for now in (1.0, 2.9, 4.8):
+        live.heard("r2", now)
+    assert live.timeout_of("r2", 5.0) == 2.0
+
+
+def test_the_grown_timeout_has_a_ceiling_and_is_forgotten_after_the_memory():
+    live = Liveness("r1", TEAM, failure_timeout=2.0)
+    live.heard("r2", 0.0)
+    live.heard("r2", 100.0)            # 100 s of silence, then heard again
+    assert live.timeout_of("r2", 100.0) == GROWTH_MOST * 2.0
+    assert live.timeout_of("r2", 100.0 + MEMORY * 2.0 - 0.1) == GROWTH_MOST * 2.0
+    assert live.timeout_of("r2", 100.0 + MEMORY * 2.0) == 2.0, "the link is good again"
+
+
+def test_a_restart_is_a_death_and_grows_nothing():
+    live = Liveness("r1", TEAM, failure_timeout=2.0)
+    live.heard("r2", 0.0)
+    live.heard("r2", 9.0)
+    live.restarted("r2")
+    assert live.timeout_of("r2", 9.0) == 2.0
+
+
+def test_its_own_pause_is_not_a_teammates_stall():
+    live = Liveness("r1", TEAM, failure_timeout=2.0)
+    live.heard("r2", 1.0)
+    live.shift(30.0)                  # r1 was stopped: what r2 sent waits in its buffers
+    live.heard("r2", 31.5)
+    assert live.timeout_of("r2", 31.5) == 2.0
