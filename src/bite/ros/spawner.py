@@ -108,16 +108,18 @@ class Spawner:
 
     @staticmethod
     def _start_launcher() -> "roslaunch.scriptapi.ROSLaunch":
-        """roslaunch's in-process launcher. Its start asks the master once, with a short
-        timeout of its own, and gives up: on a lossy link between hosts that question
-        can time out while the master is there, so it is asked again for a while."""
+        """roslaunch's in-process launcher. Its start asks the master a few questions,
+        with short timeouts, and gives up at the first unanswered one: roslaunch's own
+        error when it finds no master, a socket's (TimeoutError, a reset) when a later
+        question times out. On a lossy link between hosts either happens while the
+        master is there, so the start is tried again for a while."""
         deadline = time.time() + LAUNCHER_PATIENCE
         while True:
             launch = roslaunch.scriptapi.ROSLaunch()
             try:
                 launch.start()
                 return launch
-            except roslaunch.core.RLException as error:
+            except (roslaunch.core.RLException, OSError) as error:
                 if time.time() >= deadline or rospy.is_shutdown():
                     raise
                 rospy.logwarn(f"bite: the behaviour launcher cannot start yet ({error}); "
