@@ -1127,6 +1127,7 @@ class Engine:
                             going_on=bottom)
 
     def _half_halted(self) -> bool:
+        """Half the team or more (this robot, running, is in the team) has halted."""
         return 2 * len(self.halted_peers) >= len(self.team)
 
     def _finish_with(self, peer: str, gone: bool = False) -> None:
