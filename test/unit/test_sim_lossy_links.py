@@ -40,9 +40,9 @@ def test_every_robot_finishes_the_plan_across_a_lossy_link(loss, seeds):
 
 
 def test_a_second_stall_of_the_same_link_is_not_taken_for_a_death():
-    """robot1's links to the rest stall alike twice, 3 s each, 10 s apart: the first
-    stall is declared a failure (the set timeout is 2 s) and healed; the second is not
-    a failure, and the team goes on undisturbed."""
+    """robot1 is cut off from the rest, both ways, twice for 3 s, 10 s apart, as a
+    stalling link silences it: the first silence is declared a failure (the set timeout
+    is 2 s) and healed; the second is not a failure, and the team goes on."""
     sim = Simulation(PLAN, ROBOTS, seed=1, net=NET)
     for start in (20.0, 30.0):
         Fault("two-way", ("robot1",), start, start + 3.0).apply(sim)
