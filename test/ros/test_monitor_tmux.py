@@ -28,18 +28,21 @@ def test_monitor_shows_every_robots_stack(free_port):
                         "env", f"ROS_MASTER_URI={env['ROS_MASTER_URI']}",
                         f"PATH={os.environ['PATH']}", "rosrun", "bite", "bite_monitor"],
                        check=True, env=env)
+        # Wait for the screen the assertions describe, not for an earlier one: robot1 and
+        # robot2 can show move_to_destination while robot3 still expands initialize.
+        wanted = "initialize[robot1,robot2,robot3] > move_to_destination"
         deadline, screen = time.time() + 90, ""
         while time.time() < deadline:
             screen = capture(session)
             rows = [l for l in screen.splitlines() if re.match(r"robot\d", l)]
-            if len(rows) == 3 and all("initialize[robot1,robot2,robot3]" in r for r in rows):
+            if len(rows) == 3 and all(wanted in r and "MONITORING" in r for r in rows):
                 break
             time.sleep(0.5)
         rows = [l for l in screen.splitlines() if re.match(r"robot\d", l)]
         assert [r.split()[0] for r in rows] == ["robot1", "robot2", "robot3"], screen
         for row in rows:
-            assert "initialize[robot1,robot2,robot3] > move_to_destination" in row, screen
-            assert "MONITORING" in row
+            assert wanted in row, screen
+            assert "MONITORING" in row, screen
         assert "last decisions:" in screen and "move_to_destination" in screen
     finally:
         subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
