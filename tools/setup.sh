@@ -94,3 +94,10 @@ if [ ! -f "$STAMP" ] || [ ! -f "$WS/devel/setup.bash" ] || [ -n "$newest" ]; the
   fi
   touch "$STAMP"
 fi
+
+# 4. Bytecode for the package's Python, as an installed package has it. Without it (where
+#    PYTHONDONTWRITEBYTECODE is set, or the sources are read-only) every process of every
+#    robot compiles bite's modules again at start: 2 to 4 MiB more per process (the
+#    compiler's memory stays in the heap) and slower starts. Quick when nothing changed.
+"$VENV/bin/python3" -m compileall -q -j 0 "$ROOT/src" "$ROOT/test/packages" \
+  "$WS/devel/lib/python3/dist-packages" >/dev/null

@@ -1,14 +1,26 @@
-"""rospy without numpy: about 11 MiB less per process and 85 ms less to start.
+"""rospy and roslaunch without what they import and never use: less memory and start time.
 
-rospy imports genpy, whose message module imports numpy at once, only to accept numpy
-scalars when it diagnoses a message that failed to serialize (genpy.message.check_type),
-and goes on without it when numpy cannot be imported. A robot runs six or more rospy
-processes (BITE.py, KnowledgeBase.py, the method services, one per behaviour), each of
-which paid for numpy. This module makes numpy unimportable while genpy is imported, then
-importable again, so a behaviour that uses numpy imports it as usual (and only it pays).
-Imported by `bite.ros` before anything imports rospy; without effect once genpy is in.
+A robot runs five or more rospy processes (BITE.py, KnowledgeBase.py, the method services,
+one per behaviour), so whatever each imports for nothing is paid five times per robot.
+Imported by `bite.ros` before anything imports rospy or roslaunch; each step is without
+effect once the module it guards is in.
+
+- numpy (about 11 MiB and 85 ms per process): rospy imports genpy, whose message module
+  imports numpy at once, only to accept numpy scalars when it diagnoses a message that
+  failed to serialize (genpy.message.check_type), and goes on without it when numpy cannot
+  be imported. numpy is made unimportable while genpy is imported, then importable again,
+  so a behaviour that uses numpy imports it as usual (and only it pays).
+- setuptools (about 10 MiB and 225 ms in BITE.py, the process that imports roslaunch):
+  roslaunch imports rosclean, which only wants `distutils.spawn.find_executable`. Where
+  setuptools is installed, its `distutils-precedence.pth` hook makes `import distutils`
+  load setuptools' own copy, which imports setuptools and pkg_resources whole. The
+  standard library's distutils (Python 3.11 and older) is imported instead, with the hook
+  out of the way for that one import. Where the standard library has no distutils, the
+  hook is left to do as before. A later `import setuptools` still works: setuptools
+  replaces a distutils imported before it (with its own warning).
 """
 import sys
+import warnings
 
 
 def _import_genpy_without_numpy() -> None:
@@ -22,4 +34,25 @@ def _import_genpy_without_numpy() -> None:
             del sys.modules["numpy"]
 
 
+def _import_distutils_without_setuptools() -> None:
+    if "distutils" in sys.modules or "setuptools" in sys.modules:
+        return
+    hooks = [f for f in sys.meta_path if type(f).__name__ == "DistutilsMetaFinder"]
+    if not hooks:
+        return
+    where = sys.meta_path.index(hooks[0])
+    sys.meta_path.remove(hooks[0])
+    try:
+        with warnings.catch_warnings():
+            # The standard library's distutils says it is deprecated when imported.
+            warnings.simplefilter("ignore", DeprecationWarning)
+            import distutils.spawn  # noqa: F401
+    except ImportError:
+        for name in [n for n in sys.modules if n == "distutils" or n.startswith("distutils.")]:
+            del sys.modules[name]
+    finally:
+        sys.meta_path.insert(where, hooks[0])
+
+
 _import_genpy_without_numpy()
+_import_distutils_without_setuptools()
