@@ -1,5 +1,5 @@
-"""bite.ros.lean: BITE's processes import rospy and roslaunch without numpy and setuptools,
-and a behaviour that wants either still gets it."""
+"""bite.ros.lean: BITE's processes import rospy and roslaunch without numpy, setuptools
+and pyparsing, and whatever wants them later still gets them."""
 import json
 import subprocess
 import sys
@@ -11,9 +11,18 @@ import json, sys
 hooked = any(type(f).__name__ == "DistutilsMetaFinder" for f in sys.meta_path)
 import bite.ros, rospy, roslaunch, rosclean
 seen = {"hooked": hooked, "numpy": "numpy" in sys.modules,
+        "pyparsing": "pyparsing" in sys.modules,
         "setuptools": "setuptools" in sys.modules,
         "pkg_resources": "pkg_resources" in sys.modules,
         "find_executable": rosclean.find_executable("sh")}
+from catkin_pkg.condition import evaluate_condition
+seen["condition"] = evaluate_condition("$ROS_VERSION == 1 and $X != 2", {"ROS_VERSION": "1", "X": "3"})
+import catkin_pkg.condition
+seen["condition_module"] = catkin_pkg.condition.__file__
+seen["package_parsed"] = __import__("catkin_pkg.package").package.parse_package_string(
+    '<package format="3"><name>p</name><version>1.0.0</version><description>d</description>'
+    '<maintainer email="maintainer@example.com">m</maintainer><license>BSD</license>'
+    '<depend condition="$ROS_VERSION == 2">rclpy</depend></package>').name
 try:
     import setuptools, distutils.core
     seen["setuptools_later"] = setuptools.__name__
@@ -49,3 +58,11 @@ def test_setuptools_imported_afterwards_still_works():
         pytest.skip("this Python has no setuptools distutils hook")
     assert seen["setuptools_later"] == "setuptools", seen
     assert "setuptools" in seen["distutils_later"], seen
+
+
+def test_rospy_comes_without_pyparsing_and_conditions_still_evaluate():
+    seen = probe()
+    assert seen["pyparsing"] is False, seen
+    assert seen["condition"] is True, seen
+    assert seen["condition_module"].endswith("catkin_pkg/condition.py"), seen
+    assert seen["package_parsed"] == "p", seen

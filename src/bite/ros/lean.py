@@ -18,8 +18,17 @@ effect once the module it guards is in.
   out of the way for that one import. Where the standard library has no distutils, the
   hook is left to do as before. A later `import setuptools` still works: setuptools
   replaces a distutils imported before it (with its own warning).
+- pyparsing (about 3 MiB per process): rospy imports roslib, which imports catkin_pkg's
+  package parser, which imports `catkin_pkg.condition` for one function,
+  `evaluate_condition`, and that module imports pyparsing whole. Only a process that
+  reads a package.xml with conditions calls it (BITE.py, once, finding BehaviorLauncher.py).
+  A stand-in module takes its place until any of its names is used, then imports the real
+  one and hands over to it.
 """
+import importlib
+import importlib.util
 import sys
+import types
 import warnings
 
 
@@ -54,5 +63,39 @@ def _import_distutils_without_setuptools() -> None:
         sys.meta_path.insert(where, hooks[0])
 
 
+def _import_catkin_pkg_without_pyparsing() -> None:
+    if "catkin_pkg.condition" in sys.modules or "pyparsing" in sys.modules:
+        return
+    try:
+        spec = importlib.util.find_spec("catkin_pkg.condition")
+    except ImportError:
+        return
+    if spec is None:
+        return
+    stand_in = types.ModuleType("catkin_pkg.condition", "bite.ros.lean's stand-in: the real "
+                                "module is imported at the first use of any of its names")
+
+    def real() -> types.ModuleType:
+        if sys.modules.get("catkin_pkg.condition") is stand_in:
+            del sys.modules["catkin_pkg.condition"]
+        module = importlib.import_module("catkin_pkg.condition")
+        return module
+
+    def evaluate_condition(condition: object, context: object) -> object:
+        return real().evaluate_condition(condition, context)
+
+    def __getattr__(name: str) -> object:  # noqa: N807 - a module's __getattr__ (PEP 562)
+        if name.startswith("__"):
+            # what the import system asks of any module (__path__, __file__, ...)
+            raise AttributeError(name)
+        return getattr(real(), name)
+
+    stand_in.evaluate_condition = evaluate_condition  # type: ignore[attr-defined]
+    stand_in.__getattr__ = __getattr__  # type: ignore[attr-defined]
+    stand_in.__spec__ = spec
+    sys.modules["catkin_pkg.condition"] = stand_in
+
+
 _import_genpy_without_numpy()
 _import_distutils_without_setuptools()
+_import_catkin_pkg_without_pyparsing()
