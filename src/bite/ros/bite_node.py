@@ -8,6 +8,7 @@ moment its last READY or fact arrives.
 from __future__ import annotations
 
 import functools
+import logging
 import os
 import queue
 import signal
@@ -40,11 +41,13 @@ from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
 from bite.ros.spawner import Spawner
+from bite.ros.steplog import StepLog
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
+LOG_HOLD = 1.0      # a log line waits at most this long for its transition's next one
 
 
 class LauncherError(Exception):
@@ -147,6 +150,7 @@ class BiteNode:
         self._last_status: Optional[StatusView] = None
         self._stack_feed = StackFeed()
         self._next_counters = 0.0
+        self._log = StepLog(f"[{settings.robot}]", self._write_log)
         self._install_signal_handlers()
 
     # ------------------------------------------------------------- running
@@ -209,6 +213,7 @@ class BiteNode:
                                                        now))
             if now >= deadline:
                 self._execute(self.engine.on_tick(now))
+            self._log.flush_before(time.monotonic() - LOG_HOLD)
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
                 self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
@@ -216,6 +221,7 @@ class BiteNode:
             if self.halt is not None and self.spawner.pending() == 0 and \
                     (self.engine.peers_done() or now - self._halt_time > LINGER):
                 break
+        self._log.flush_before(float("inf"))
         self.spawner.shutdown()
         self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
                                                   self.engine.counters))
@@ -304,8 +310,14 @@ class BiteNode:
             self._start(action)
 
     def _execute(self, actions: Sequence[object]) -> None:
-        carry_out(self._handlers, sorted(actions, key=urgency), "BITE.py")
-        self._publish_status()
+        with self._log.step(deciding=self._deciding):
+            carry_out(self._handlers, sorted(actions, key=urgency), "BITE.py")
+            self._publish_status()
+
+    def _deciding(self) -> bool:
+        """At a barrier (collecting READYs, or waiting for its method's answer): the
+        log lines wait for the decision's."""
+        return self.engine.barrier is not None
 
     def _send(self, action: Send) -> None:
         self.channel.send(action.msg)
@@ -343,20 +355,27 @@ class BiteNode:
     def _publish_event(self, event: EngineEvent) -> None:
         self.events_pub.publish(event_to_ros(self.settings.robot, event))
         team = ",".join(event.team)
-        text = f"[{self.settings.robot}] {event.kind} {event.node}"
+        text = f"{event.kind} {event.node}"
         if event.kind in ("START", "STOP", "DECISION") and event.node:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
         if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE",
                                            "HALT", "STOP", "MASTER_LOST", "MASTER_BACK"):
             text += f" ({event.detail})"
-        # A rospy log line costs about 0.4 ms of CPU (console, log file, /rosout, and the
-        # rosout node's share): written by the sending thread, after what was sent before
-        # it, not by the engine's thread. A DECISION line only at debug level: the START
-        # line of the same entry follows it with the same node, team and params.
-        log = {"FAILURE": rospy.logwarn, "DISAGREEMENT": rospy.logwarn,
-               "MASTER_LOST": rospy.logwarn,
-               "DECISION": rospy.logdebug}.get(event.kind, rospy.loginfo)
-        self.outbox.call(functools.partial(log, text))
+        # A DECISION line only at debug level: the START line of the same entry follows
+        # it with the same node, team and params. The lines of a transition go out as
+        # one (bite.ros.steplog).
+        level = {"FAILURE": logging.WARNING, "DISAGREEMENT": logging.WARNING,
+                 "MASTER_LOST": logging.WARNING,
+                 "DECISION": logging.DEBUG}.get(event.kind, logging.INFO)
+        self._log.line(level, text, time.monotonic())
+
+    def _write_log(self, level: int, line: str) -> None:
+        """A rospy log line costs about 0.15 ms of CPU alone (console, log file, /rosout
+        and the rosout node's share), several times that on busy cores: written by the
+        sending thread, after what was sent before it, not by the engine's thread."""
+        log = {logging.DEBUG: rospy.logdebug, logging.WARNING: rospy.logwarn}.get(
+            level, rospy.loginfo)
+        self.outbox.call(functools.partial(log, line))
 
     def _publish_status(self) -> None:
         view = status_view(self.engine)
