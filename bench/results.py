@@ -171,15 +171,20 @@ def render(results: dict) -> str:
                          f"{kinds or m.get('error', '')} |")
         floor = results.get("memory_rospy_floor_mib")
         if floor:
-            lines += ["", f"A process that only imports rospy holds {floor} MiB alone "
-                      "(bench/memory.py, rospy_floor). A robot has at least five rospy "
-                      "processes (BITE.py, KnowledgeBase.py, StandardMethods.py and one per "
-                      "running behaviour, two in the sample's deeper levels), so with one "
-                      "process per behaviour and per node, as the original's interfaces "
-                      f"ask, its floor is about {round(5 * floor)} MiB before any work, and "
-                      f"each pre-started launcher adds about {round(floor)} MiB: 120 MiB "
-                      "per robot needs no pre-started launchers and behaviours that share "
-                      "a process, not leaner code in them."]
+            lines += ["", f"A process that only imports rospy (after bite.ros, as BITE's "
+                      f"processes do) holds {floor} MiB alone (bench/memory.py, rospy_floor; "
+                      "alone, its shared pages count whole). A robot of the sample runs "
+                      "BITE.py, KnowledgeBase.py, StandardMethods.py and one behaviour "
+                      "process per entry of its stack: three at the sample's deepest "
+                      "(initialize > patrol > wait_for_information), and for a moment more "
+                      "while a transition's stopped processes end and the next ones start. "
+                      "With one process per behaviour and per node, as the original's "
+                      f"interfaces ask, six processes are about {round(6 * floor)} MiB, and "
+                      f"each pre-started launcher adds about {round(floor)} MiB: within 120 "
+                      "MiB per robot needs fewer processes (the standard methods served "
+                      "inside BITE.py, behaviours that share a process), not leaner code "
+                      "in them. What each process no longer imports is in "
+                      "docs/architecture.md (Memory)."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (its sleeps, from the project book): "

@@ -97,6 +97,6 @@ def serve_votes(argv: List[str]) -> int:
 def serve_standard_methods(argv: List[str]) -> int:
     """StandardMethods.py: both kinds in one process, the same services under the same
     names. A robot's launch starts this one instead of Allocate.py and Vote.py: a rospy
-    process holds about 24 MiB before any work, and the two serve a few calls per
+    process holds about 20 MiB before any work, and the two serve a few calls per
     decision between them."""
     return _serve(argv, "standard_methods", [ALLOCATIONS, VOTES])
