@@ -862,7 +862,7 @@ class Engine:
                         return
                     continue
                 self._declare_failed(member, f"robot '{member}' silent for more than "
-                                             f"{timeout:g} s: declared failed",
+                                             f"{timeout:.3g} s: declared failed",
                                      causes.ROBOT_SILENT)
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
