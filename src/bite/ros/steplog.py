@@ -18,6 +18,7 @@ debug) are not written at all.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import logging
 from typing import Callable, Iterator, List, Tuple
 
@@ -37,25 +38,25 @@ class StepLog:
         self._enabled = enabled
         self._depth = 0
         self._held: List[Tuple[int, str, float]] = []    # (level, body, when logged)
-        self._urgent = False          # a warning among them: written at the step's end
 
     @contextlib.contextmanager
     def step(self, deciding: Callable[[], bool] = lambda: False) -> Iterator[None]:
         """Hold the lines logged inside. Steps may nest; at the end of the outermost,
-        the lines are written unless `deciding()` (the robot waits at a barrier)."""
+        the lines are written unless `deciding()` (the robot waits at a barrier) and
+        none of them is a warning."""
         self._depth += 1
         try:
             yield
         finally:
             self._depth -= 1
-            if self._depth == 0 and (self._urgent or not deciding()):
+            if self._depth == 0 and (not deciding() or any(
+                    level >= logging.WARNING for level, _b, _t in self._held)):
                 self._write_held()
 
     def line(self, level: int, body: str, now: float) -> None:
         """`body` without the robot's prefix, e.g. "START patrol team=[robot1]"."""
         if self._enabled(level):
             self._held.append((level, body, now))
-            self._urgent = self._urgent or level >= logging.WARNING
         if self._depth == 0:
             self._write_held()
 
@@ -66,13 +67,6 @@ class StepLog:
             self._write_held()
 
     def _write_held(self) -> None:
-        held, self._held, self._urgent = self._held, [], False
-        start = 0
-        while start < len(held):
-            level = held[start][0]
-            end = start
-            while end < len(held) and held[end][0] == level:
-                end += 1
-            self._write(level, f"{self._prefix} " + "; ".join(b for _l, b, _t in
-                                                              held[start:end]))
-            start = end
+        held, self._held = self._held, []
+        for level, run in itertools.groupby(held, key=lambda line: line[0]):
+            self._write(level, f"{self._prefix} " + "; ".join(body for _l, body, _t in run))
