@@ -23,6 +23,7 @@ from typing import Container, Dict, Iterable, List, Optional, Tuple
 DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier
 GROWTH_MOST = 8.0  # a member's failure timeout grows to at most this many times the set one
 MEMORY = 30.0      # set failure timeouts for which a broken silence counts
+STALLS_KEPT = 15   # a member's broken silences kept besides the newest (memory per member)
 
 
 class Liveness:
@@ -44,9 +45,7 @@ class Liveness:
     def heard(self, member: str, now: float) -> None:
         gap = now - self._last_heard.get(member, now)
         if gap > self.timeout:
-            stalls = [(end, long) for end, long in self._stalls.get(member, ())
-                      if now - end < MEMORY * self.timeout][-15:]
-            self._stalls[member] = stalls + [(now, gap)]
+            self._stalls[member] = self._recent(member, now)[-STALLS_KEPT:] + [(now, gap)]
         self._last_heard[member] = now
 
     def restarted(self, member: str) -> None:
@@ -55,9 +54,13 @@ class Liveness:
 
     def timeout_of(self, member: str, now: float) -> float:
         """`member`'s failure timeout now (see the module's docstring)."""
-        longest = max((long for end, long in self._stalls.get(member, ())
-                       if now - end < MEMORY * self.timeout), default=0.0)
+        longest = max((long for _end, long in self._recent(member, now)), default=0.0)
         return min(GROWTH_MOST * self.timeout, max(self.timeout, 2 * longest))
+
+    def _recent(self, member: str, now: float) -> List[Tuple[float, float]]:
+        """`member`'s broken silences that ended within the last MEMORY set timeouts."""
+        return [(end, long) for end, long in self._stalls.get(member, ())
+                if now - end < MEMORY * self.timeout]
 
     def at_barrier(self, member: str, barrier: str, now: float) -> None:
         """`member`'s heartbeat says it is at `barrier` ("" for none)."""
