@@ -4,7 +4,10 @@ Each call runs in its own thread and posts its answer back to the node's queue. 
 is looked up in the robot's namespace (`/robot1/allocate_half`), then where the original
 BITE's service nodes advertise it (`/bite/robot1/allocate_half`). A service that is in
 neither place is reported once, naming both, while the call keeps waiting up to a
-deadline; then the engine gets an error instead of a silent hang.
+deadline; then the engine gets an error instead of a silent hang. A call that never
+reached the service (the master died between the lookup and the call, or the service
+node was restarting) is looked up and asked again within the same deadline, so a robot
+rides out a master restart instead of halting on a method error.
 """
 from __future__ import annotations
 
@@ -17,6 +20,9 @@ from bite.srv import Allocate, Vote
 
 from bite.messages import CallAllocate, CallVote
 from bite.ros.names import original_name, robot_name
+
+
+RETRY_PAUSE = 0.25   # s between lookups of a service whose master or node did not answer
 
 
 class MethodCaller:
@@ -43,11 +49,10 @@ class MethodCaller:
         original = original_name(self._robot, method)
         return [here] if here == original else [here, original]
 
-    def _find(self, method: str, kind: str) -> str:
-        """The name `method` is served at, looked up on the master, saying once what
-        is missing."""
+    def _find(self, method: str, kind: str, deadline: float) -> str:
+        """The name `method` is served at, looked up on the master until `deadline`
+        (monotonic), saying once what is missing."""
         places = self.places(method)
-        deadline = time.monotonic() + self._timeout
         warned = False
         while True:
             for name in places:
@@ -79,11 +84,30 @@ class MethodCaller:
                 return proxy(*args)
             except rospy.ServiceException:
                 self._forget(method)
-        name = self._find(method, kind)
-        proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
-        with self._lock:
-            self._proxies[method] = proxy
-        return proxy(*args)
+        deadline = time.monotonic() + self._timeout
+        while True:
+            name = self._find(method, kind, deadline)
+            proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
+            try:
+                answer = proxy(*args)
+            except rospy.ServiceException as error:
+                if not self._unreached(proxy, error) or time.monotonic() >= deadline:
+                    raise
+                time.sleep(RETRY_PAUSE)
+                continue
+            with self._lock:
+                self._proxies[method] = proxy
+            return answer
+
+    @staticmethod
+    def _unreached(proxy: rospy.ServiceProxy, error: Exception) -> bool:
+        """Whether a failed first call never reached the service: a new proxy asks the
+        master again where the service is, and the master may have died (or the service
+        ended) since `_find` saw it. Such a call is asked again once the master answers.
+        A service that answered with an error, or refused the connection itself (a
+        wrong service type: "remote error reported"), is not asked again. A persistent
+        proxy keeps its transport only once it has connected to the service."""
+        return proxy.transport is None and "remote error" not in str(error)
 
     def _run(self, action: object) -> None:
         kind = "allocate" if isinstance(action, CallAllocate) else "vote"

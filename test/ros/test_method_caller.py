@@ -1,0 +1,92 @@
+"""BITE.py's calls of ALLOCATE and VOTE services (bite.ros.methods) when the master or the
+service does not answer: a call whose service lookup fails because the master just died
+(test_master_loss once killed it at that moment) waits for the master instead of halting
+the robot; a service that answered with an error is reported at once."""
+import queue
+
+import pytest
+import rospy
+
+from bite.messages import CallAllocate
+from bite.ros import methods
+
+
+class FakeProxy:
+    """rospy's persistent ServiceProxy: each call takes the next outcome; an exception
+    raised before the service was reached leaves `transport` None, as rospy's does."""
+
+    outcomes = []
+    made = []
+
+    def __init__(self, name, srv_type, persistent=False):
+        self.name, self.transport = name, None
+        FakeProxy.made.append(self)
+
+    def __call__(self, nodes, team):
+        outcome = FakeProxy.outcomes.pop(0)
+        reached, result = outcome
+        if reached:
+            self.transport = object()
+        if isinstance(result, Exception):
+            raise result
+        return result
+
+    def close(self):
+        pass
+
+
+class Answer:
+    node = "patrol"
+    newTeam = ["robot1"]
+    params = "p"
+
+
+@pytest.fixture
+def caller(monkeypatch):
+    monkeypatch.setattr(methods.rospy, "ServiceProxy", FakeProxy)
+    monkeypatch.setattr(methods.rospy, "wait_for_service", lambda name, timeout: None)
+    monkeypatch.setattr(methods, "RETRY_PAUSE", 0.0)
+    FakeProxy.made.clear()
+    answers = queue.Queue()
+    return methods.MethodCaller("robot1", answers.put, timeout=5.0), answers
+
+
+def ask(caller):
+    made, answers = caller
+    made._run(CallAllocate(request=7, method="allocate_half", nodes=("patrol",),
+                           team=("robot1",)))
+    return answers.get_nowait()
+
+
+def test_a_lookup_that_found_no_master_is_asked_again(caller):
+    FakeProxy.outcomes[:] = [(False, rospy.ServiceException("unable to contact master")),
+                             (False, rospy.ServiceException("unable to connect to service: "
+                                                            "[Errno 111] refused")),
+                             (True, Answer())]
+    assert ask(caller) == ("allocate", 7, "patrol", ("robot1",), "p")
+    assert len(FakeProxy.made) == 3
+
+
+def test_a_service_that_answered_with_an_error_is_reported_once(caller):
+    FakeProxy.outcomes[:] = [(True, rospy.ServiceException("service cannot process "
+                                                           "request: KeyError"))]
+    kind, request, detail = ask(caller)
+    assert (kind, request) == ("method_error", 7) and "KeyError" in detail
+    assert len(FakeProxy.made) == 1
+
+
+def test_a_service_of_another_type_is_reported_once(caller):
+    FakeProxy.outcomes[:] = [(False, rospy.ServiceException(
+        "unable to connect to service: remote error reported: request from [/robot1/bite]:"
+        " md5sums do not match"))]
+    kind, _, detail = ask(caller)
+    assert kind == "method_error" and "md5sums" in detail
+    assert len(FakeProxy.made) == 1
+
+
+def test_a_master_that_never_comes_back_ends_in_an_error_at_the_deadline(caller):
+    made, _ = caller
+    made._timeout = 0.0
+    FakeProxy.outcomes[:] = [(False, rospy.ServiceException("unable to contact master"))]
+    kind, _, detail = ask(caller)
+    assert kind == "method_error" and "unable to contact master" in detail
