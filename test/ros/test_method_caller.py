@@ -90,3 +90,30 @@ def test_a_master_that_never_comes_back_ends_in_an_error_at_the_deadline(caller)
     FakeProxy.outcomes[:] = [(False, rospy.ServiceException("unable to contact master"))]
     kind, _, detail = ask(caller)
     assert kind == "method_error" and "unable to contact master" in detail
+
+
+def test_a_method_the_node_serves_itself_is_answered_without_a_service(caller, monkeypatch):
+    from bite import protocols
+    _, answers = caller
+    here = methods.MethodCaller("robot2", answers.put, timeout=5.0,
+                                local={"allocate": dict(protocols.ALLOCATE_METHODS)})
+    team = ("robot1", "robot2", "robot3", "robot4")
+    here.call(CallAllocate(request=3, method="allocate_half", nodes=("a", "b"), team=team))
+    kind, request, node, new_team, params = answers.get_nowait()
+    expected = protocols.allocate_half(("a", "b"), team, "robot2")
+    assert (kind, request, node, new_team) == ("allocate", 3, expected.node,
+                                               tuple(expected.team))
+    assert FakeProxy.made == []
+
+
+def test_an_error_of_a_method_served_here_is_a_method_error(caller):
+    _, answers = caller
+    here = methods.MethodCaller("robot9", answers.put, timeout=5.0,
+                                local={"allocate": {"allocate_half": _refuse}})
+    here.call(CallAllocate(request=4, method="allocate_half", nodes=("a",), team=("r1",)))
+    kind, request, detail = answers.get_nowait()
+    assert (kind, request) == ("method_error", 4) and "not in the team" in detail
+
+
+def _refuse(nodes, team, robot):
+    raise ValueError(f"{robot} is not in the team")

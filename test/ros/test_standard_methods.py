@@ -1,6 +1,6 @@
 """The standard methods' nodes as a launch file starts them: Allocate.py and Vote.py, a
-process each as the original's, and StandardMethods.py, both from one, which robot.launch
-starts. Each answers the robot's calls with the sample's semantics; started in the root
+process each as the original's, StandardMethods.py, both from one, and BITE.py itself,
+as robot.launch has it. Each answers the robot's calls with the sample's semantics; started in the root
 namespace, as launch files written for the original do, they serve at
 /bite/<robot>/<method>."""
 import os
@@ -25,6 +25,13 @@ def master(tmp_path, free_port):
 
     def launch(scripts, robot):
         """A launch file of the original's style: the root namespace, the robot in args."""
+        if scripts == ("BITE.py",):
+            here = os.path.join(os.path.dirname(__file__), "main_node_methods.py")
+            started.append(subprocess.Popen(["python3", here, robot], env=env,
+                                            stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.DEVNULL,
+                                            start_new_session=True))
+            return
         nodes = "".join(f'<node name="bite_{robot}_{script[:-3].lower()}_node" pkg="bite" '
                         f'type="{script}" args="{robot}"/>' for script in scripts)
         path = tmp_path / "methods.launch"
@@ -56,7 +63,8 @@ def served(api, names):
     return ready
 
 
-@pytest.mark.parametrize("scripts", [("Allocate.py", "Vote.py"), ("StandardMethods.py",)])
+@pytest.mark.parametrize("scripts", [("Allocate.py", "Vote.py"), ("StandardMethods.py",),
+                                     ("BITE.py",)])
 def test_the_standard_methods_answer_for_their_robot(master, scripts):
     env, api, launch = master
     launch(scripts, "robot3")

@@ -55,10 +55,11 @@ def still_running(run_id: str, patterns: list, seconds: float) -> list:
 
 
 def robot_pids(robot: str) -> dict:
-    """The process of each of the robot's own nodes (not its behaviour processes)."""
+    """The process of each of the robot's own nodes (not its behaviour processes; BITE.py
+    serves the standard methods itself)."""
     pids = {}
     master = rosgraph.Master("/mission_check")
-    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base", "standard_methods")]:
+    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base")]:
         uri = master.lookupNode(node)
         _code, _msg, pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
     return pids

@@ -34,6 +34,7 @@ from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
 from bite.ros.methods import MethodCaller
+from bite.ros.services_node import serve_in_main_node
 from bite.ros.outbox import Outbox
 from bite.ros.master_watch import MasterWatch
 from bite.ros.reregister import register_again
@@ -140,7 +141,11 @@ class BiteNode:
                                    self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
-        self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout)
+        local, self._standard_services = None, []
+        if settings.serve_standard_methods:
+            self._standard_services, local = serve_in_main_node(settings.robot)
+        self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout,
+                                    local)
         self.master = MasterWatch(rospy.get_name(), self.queue.put)
         self._params = self._own_parameters()
         self._master_lost_at: Optional[float] = None

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Callable, Dict, List, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import rospy
 from bite.srv import Allocate, Vote
@@ -25,17 +25,49 @@ from bite.ros.names import original_name, robot_name
 RETRY_PAUSE = 0.25   # s between lookups of a service whose master or node did not answer
 
 
+# methods this node serves itself, by kind ("allocate", "vote") and name: each takes the
+# nodes, the current team and the robot, as bite.protocols' do
+Local = Dict[str, Dict[str, Callable[[Sequence[str], Sequence[str], str], object]]]
+
+
 class MethodCaller:
-    def __init__(self, robot: str, post: Callable[[Tuple], None], timeout: float) -> None:
+    def __init__(self, robot: str, post: Callable[[Tuple], None], timeout: float,
+                 local: Optional[Local] = None) -> None:
         self._robot = robot
         self._post = post
         self._timeout = timeout
+        self._local: Local = local or {}
         self._proxies: Dict[str, rospy.ServiceProxy] = {}
         self._lock = threading.Lock()
 
     def call(self, action: object) -> None:
+        assert isinstance(action, (CallAllocate, CallVote))
+        method = self._local.get(_kind(action), {}).get(action.method)
+        if method is not None:
+            self._answer_here(method, action)
+            return
         threading.Thread(target=self._run, args=(action,), daemon=True).start()
         # (a thread per call: calls are rare, and a slow service must not block the engine)
+
+    def _answer_here(self, method: Callable, action: object) -> None:
+        """A method this node serves itself, answered at once: bite.protocols' methods
+        are pure and take microseconds. An error is posted as a service's would be."""
+        assert isinstance(action, (CallAllocate, CallVote))
+        try:
+            got = method(action.nodes, action.team, self._robot)
+        except Exception as error:   # as a service's handler error: the robot goes on
+            self._post(("method_error", action.request,
+                        f"{_kind(action)} method {action.method} (served by BITE.py) "
+                        f"failed: {error}"))
+            return
+        self._post_answer(action, got.node, tuple(getattr(got, "team", ())), got.params)
+
+    def _post_answer(self, action: object, node: str, team: Tuple[str, ...],
+                     params: str) -> None:
+        if isinstance(action, CallAllocate):
+            self._post(("allocate", action.request, node, team, params))
+        else:
+            self._post(("vote", action.request, node, params))
 
     def _forget(self, name: str) -> None:
         with self._lock:
@@ -110,9 +142,9 @@ class MethodCaller:
         return proxy.transport is None and "remote error" not in str(error)
 
     def _run(self, action: object) -> None:
-        kind = "allocate" if isinstance(action, CallAllocate) else "vote"
-        srv_type = Allocate if isinstance(action, CallAllocate) else Vote
         assert isinstance(action, (CallAllocate, CallVote))
+        kind = _kind(action)
+        srv_type = Allocate if isinstance(action, CallAllocate) else Vote
         name = " or ".join(self.places(action.method))
         try:
             answer = self._ask(action.method, kind, srv_type, action)
@@ -122,8 +154,9 @@ class MethodCaller:
             self._post(("method_error", action.request,
                         f"{kind} service {name} failed: {error}"))
             return
-        if isinstance(action, CallAllocate):
-            self._post(("allocate", action.request, answer.node, tuple(answer.newTeam),
-                        answer.params))
-        else:
-            self._post(("vote", action.request, answer.node, answer.params))
+        self._post_answer(action, answer.node, tuple(getattr(answer, "newTeam", ())),
+                          answer.params)
+
+
+def _kind(action: object) -> str:
+    return "allocate" if isinstance(action, CallAllocate) else "vote"

@@ -1,7 +1,8 @@
 """The standard allocation and vote services of one robot, from `bite.protocols`.
 
 Allocate.py and Vote.py serve one kind each, as the original's nodes did; StandardMethods.py
-serves both from one process, and is what a robot's launch starts.
+serves both from one process; a robot's launch has BITE.py serve both itself
+(`serve_in_main_node`), which answers its own calls without a round trip.
 
 Each robot serves them in its own namespace (`/robot1/allocate_half`), so BITE.py finds
 the method named in plan.xml next to it and the answer is for that robot. The node ends
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
-from typing import Callable, Dict, List
+from typing import Callable, Dict, List, Tuple
 
 import rospy
 from std_msgs.msg import String
@@ -60,11 +61,8 @@ VOTES = _Kind(Vote, protocols.VOTE_METHODS,
               lambda got: VoteResponse(node=got.node, params=got.params))
 
 
-def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
-    """Serve each method of each kind as a service of that kind's type, named after it."""
-    rospy.init_node(node)
-    cache_rosout_setting()
-    robot = _robot_name(rospy.myargv(argv)[1:])
+def _advertise(robot: str, kinds: List[_Kind]) -> List[rospy.Service]:
+    """Each method of each kind as a service of that kind's type, named after it."""
 
     def handler(fn: Callable, answer: Callable[[object], object]) -> Callable:
         def handle(req: object) -> object:
@@ -80,8 +78,30 @@ def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
                               handler(fn, kind.answer))
                 for kind in kinds for name, fn in kind.methods.items()]
     rospy.loginfo("bite: %s serves %s", robot, sorted(s.resolved_name for s in services))
+    return services
+
+
+def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
+    """A node of its own that serves the methods of `kinds` until its robot halted."""
+    rospy.init_node(node)
+    cache_rosout_setting()
+    robot = _robot_name(rospy.myargv(argv)[1:])
+    _advertise(robot, kinds)
     keep_registered()
     return _serve_until_halt(robot)
+
+
+Local = Dict[str, Dict[str, Callable]]
+
+
+def serve_in_main_node(robot: str) -> Tuple[List[rospy.Service], Local]:
+    """The standard methods served by BITE.py itself (robot.launch, `services:=true`):
+    the same services under the same names as StandardMethods.py's, for anyone who calls
+    them, and the methods by kind (`allocate`, `vote`) for BITE.py to answer its own
+    calls without a service round trip. One rospy process less per robot: a process holds
+    about 19 MiB before any work, and this one served a few calls per decision."""
+    services = _advertise(robot, [ALLOCATIONS, VOTES])
+    return services, {"allocate": dict(ALLOCATIONS.methods), "vote": dict(VOTES.methods)}
 
 
 def serve_allocations(argv: List[str]) -> int:

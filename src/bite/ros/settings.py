@@ -52,6 +52,8 @@ class RobotSettings:
     plan_file: str
     dependencies_file: str
     master_timeout: float = 30.0
+    # robot.launch (services:=true) has BITE.py serve the standard methods itself
+    serve_standard_methods: bool = False
 
     def engine_config(self) -> EngineConfig:
         """The engine's timing as set (checked by read_settings), ROS_ENGINE otherwise."""
@@ -70,6 +72,13 @@ def param(name: str, default: object) -> object:
     if rospy.has_param("~" + name):
         return rospy.get_param("~" + name)
     return rospy.get_param("/bite/" + name, default)
+
+
+def _flag(value: object) -> bool:
+    """A boolean parameter, also as launch files' text ("true", "1")."""
+    if isinstance(value, str):
+        return value.strip().lower() in ("true", "1", "yes")
+    return bool(value)
 
 
 def _team(text: object) -> Tuple[str, ...]:
@@ -135,7 +144,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         prestart=int(param("prestart", 0)),
         plan_file=str(param("plan_file", "")),
         dependencies_file=str(param("dependencies_file", "")),
-        master_timeout=float(param("master_timeout", 30.0)))
+        master_timeout=float(param("master_timeout", 30.0)),
+        serve_standard_methods=_flag(param("serve_standard_methods", False)))
     try:
         settings.engine_config()
     except ValueError as error:
