@@ -174,17 +174,17 @@ def render(results: dict) -> str:
             lines += ["", f"A process that only imports rospy (after bite.ros, as BITE's "
                       f"processes do) holds {floor} MiB alone (bench/memory.py, rospy_floor; "
                       "alone, its shared pages count whole). A robot of the sample runs "
-                      "BITE.py, KnowledgeBase.py, StandardMethods.py and one behaviour "
-                      "process per entry of its stack: three at the sample's deepest "
-                      "(initialize > patrol > wait_for_information), and for a moment more "
-                      "while a transition's stopped processes end and the next ones start. "
-                      "With one process per behaviour and per node, as the original's "
-                      f"interfaces ask, six processes are about {round(6 * floor)} MiB, and "
-                      f"each pre-started launcher adds about {round(floor)} MiB: within 120 "
-                      "MiB per robot needs fewer processes (the standard methods served "
-                      "inside BITE.py, behaviours that share a process), not leaner code "
-                      "in them. What each process no longer imports is in "
-                      "docs/architecture.md (Memory)."]
+                      "BITE.py (which serves the standard methods itself), KnowledgeBase.py "
+                      "and one behaviour process per entry of its stack: three at the "
+                      "sample's deepest (initialize > patrol > wait_for_information), and for "
+                      "a moment more while a transition's stopped processes end and the next "
+                      "ones start. With one process per behaviour and per node, as the "
+                      f"original's interfaces ask, five processes are about "
+                      f"{round(5 * floor)} MiB, and each pre-started launcher adds about "
+                      f"{round(floor)} MiB: pre-started launchers within 120 MiB per robot "
+                      "would need behaviours that share a process, which the interfaces "
+                      "rule out, not leaner code in them. What each process no longer "
+                      "imports is in docs/architecture.md (Memory)."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (its sleeps, from the project book): "
