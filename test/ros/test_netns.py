@@ -176,14 +176,20 @@ def mission(hosts, tmp_path, name, during=None):
 
 
 def halts_in_logs(home):
-    """Each robot's HALT reason from its own BITE.py log (under ROS_HOME/log)."""
+    """Each robot's HALT reason from its own BITE.py log (under ROS_HOME/log). A log line
+    holds one engine step (bite.ros.steplog): `[robot3] STOP a ...; STOP b ...; HALT
+    (plan finished)`, so the HALT is any of its parts."""
     halts = {}
     for path in glob.glob(str(home / "log" / "*" / "robot*-bite-*.log")):
         with open(path, errors="replace") as handle:
             for line in handle:
-                found = re.search(r"\[(robot\d+)\] HALT\s+\((.*)\)\s*$", line)
-                if found:
-                    halts[found.group(1)] = found.group(2)
+                found = re.search(r"\[(robot\d+)\] (.*)$", line)
+                if found is None:
+                    continue
+                for part in found.group(2).split("; "):
+                    halt = re.fullmatch(r"HALT\s+\((.*)\)\s*", part)
+                    if halt:
+                        halts[found.group(1)] = halt.group(1)
     return halts
 
 
