@@ -434,9 +434,10 @@ class Engine:
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
-        watch = [self.liveness.silent_at(m, self._now) for m in self.team if m != self.robot and m not in self.failed
-                 and m not in self.departed]
-        return min([deadline] + watch)
+        silent_at, now = self.liveness.silent_at, self._now
+        return min(deadline, min((silent_at(m, now) for m in self.team if m != self.robot and
+                                  m not in self.failed and m not in self.departed),
+                                 default=deadline))
 
     def _advance(self, now: float) -> None:
         """The clock moves to `now`. The shell calls in at least every heartbeat period

@@ -53,7 +53,11 @@ class Liveness:
         self._stalls.pop(member, None)
 
     def timeout_of(self, member: str, now: float) -> float:
-        """`member`'s failure timeout now (see the module's docstring)."""
+        """`member`'s failure timeout now (see the module's docstring). Asked for every
+        teammate each time the shell asks the engine for its next deadline, so a member
+        without a broken silence (the usual case) is answered without a search."""
+        if not self._stalls.get(member):
+            return self.timeout
         longest = max((long for _end, long in self._recent(member, now)), default=0.0)
         return min(GROWTH_MOST * self.timeout, max(self.timeout, 2 * longest))
 
