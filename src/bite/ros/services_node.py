@@ -19,6 +19,7 @@ from std_msgs.msg import String
 from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
+from bite.ros.methods import Local
 from bite.ros.names import robot_name
 from bite.ros.reregister import keep_registered
 from bite.ros.rosout import cache_rosout_setting
@@ -89,9 +90,6 @@ def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
     _advertise(robot, kinds)
     keep_registered()
     return _serve_until_halt(robot)
-
-
-Local = Dict[str, Dict[str, Callable]]
 
 
 def serve_in_main_node(robot: str) -> Tuple[List[rospy.Service], Local]:
