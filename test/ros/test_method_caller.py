@@ -7,6 +7,7 @@ import queue
 import pytest
 import rospy
 
+from bite import protocols
 from bite.messages import CallAllocate
 from bite.ros import methods
 
@@ -92,8 +93,7 @@ def test_a_master_that_never_comes_back_ends_in_an_error_at_the_deadline(caller)
     assert kind == "method_error" and "unable to contact master" in detail
 
 
-def test_a_method_the_node_serves_itself_is_answered_without_a_service(caller, monkeypatch):
-    from bite import protocols
+def test_a_method_the_node_serves_itself_is_answered_without_a_service(caller):
     _, answers = caller
     here = methods.MethodCaller("robot2", answers.put, timeout=5.0,
                                 local={"allocate": dict(protocols.ALLOCATE_METHODS)})
