@@ -254,7 +254,13 @@ class Engine:
         if msg.kind == FACT:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
-        self.liveness.heard(msg.sender, now)
+        if msg.kind in ENGINE_KINDS:
+            # Only the main node's own messages say that it runs: a robot's knowledge
+            # base sends a DIGEST every second whatever its main node does, and a team
+            # that counted it waited for ever for a robot whose BITE.py had died (or,
+            # at the start of 32 robots, declared failed one whose BITE.py was still
+            # starting, heard first through its knowledge base).
+            self.liveness.heard(msg.sender, now)
         known_start = self._incarnations.get(msg.sender, 0)
         # (0: a sender that does not say. Knowledge messages carry their knowledge
         # base's incarnation, not the main node's, and say nothing of this one's start.)

@@ -54,12 +54,15 @@ def still_running(run_id: str, patterns: list, seconds: float) -> list:
         time.sleep(0.2)
 
 
-def robot_pids(robot: str) -> dict:
-    """The process of each of the robot's own nodes (not its behaviour processes; BITE.py
-    serves the standard methods itself)."""
+OWN_NODES = ("bite", "knowledge_base")
+
+
+def robot_pids(robot: str, nodes=OWN_NODES) -> dict:
+    """The process of each of the robot's own `nodes` (not its behaviour processes;
+    BITE.py serves the standard methods itself)."""
     pids = {}
     master = rosgraph.Master("/mission_check")
-    for node in [f"/{robot}/{n}" for n in ("bite", "knowledge_base")]:
+    for node in [f"/{robot}/{n}" for n in nodes]:
         uri = master.lookupNode(node)
         _code, _msg, pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
     return pids
@@ -75,7 +78,7 @@ def signal_nodes(pids: dict, signum: int) -> list:
 def kill_robot(robot: str) -> list:
     """SIGKILL the robot's own nodes (no goodbye); its behaviour processes must notice by
     themselves that their BITE node is gone."""
-    return signal_nodes(robot_pids(robot), signal.SIGKILL)
+    return signal_nodes(robot_pids(robot, ARGS.kill_nodes.split(",")), signal.SIGKILL)
 
 
 def pause_robot(robot: str, seconds: float) -> list:
@@ -226,6 +229,9 @@ if __name__ == "__main__":
     parser.add_argument("--result", required=True)
     parser.add_argument("--timeout", type=float, default=240)
     parser.add_argument("--killed", default="", help="robot to SIGKILL mid-mission")
+    parser.add_argument("--kill-nodes", default=",".join(OWN_NODES),
+                        help="which of its own nodes: bite alone leaves its knowledge "
+                             "base sending to the team")
     parser.add_argument("--kill-on", default="wait_for_information",
                         help="kill when that robot starts this node")
     parser.add_argument("--pause", type=float, default=0.0,

@@ -138,6 +138,24 @@ def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
     assert of(out, CallAllocate), "the barrier completes with the survivor"
 
 
+def test_a_teammate_whose_knowledge_base_alone_is_heard_is_declared_failed():
+    # r2's BITE.py died; its knowledge base lives on and sends its DIGEST every second
+    config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
+    engine = Engine("r1", PLAN, TEAM, config)
+    started(engine)
+    engine.on_message(heartbeat("r2", TEAM, 0.5), 0.5)
+    out = []
+    for step in range(6, 60):
+        now = step / 10
+        if step % 10 == 0:
+            out += engine.on_message(TeamMsg(sender="r2", kind="DIGEST", recipients=("r1",),
+                                             seqs=(0,)), now)
+        out += engine.on_tick(now)
+    failures = [a for a in of(out, EngineEvent) if a.kind == "FAILURE"]
+    assert [a.team for a in failures] == [("r2",)] and \
+        failures[0].cause == causes.ROBOT_SILENT
+
+
 def heartbeat(sender, view, at):
     return TeamMsg(sender=sender, kind="HEARTBEAT", team=view, nodes=("MONITORING",),
                    counter=int(at * 1000))
