@@ -37,7 +37,7 @@ from std_msgs.msg import String
 from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
-from bite.ros.reregister import keep_registered
+from bite.ros.reregister import follow_main_node
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
@@ -330,7 +330,7 @@ def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
     for behavior_name in registry:
         _load(registry, behavior_name)          # import every behaviour's module now
     rospy.init_node("behavior", disable_signals=True)
-    keep_registered()
+    follow_main_node(robot)
     process = _Process(standby=True)
     assigned: Dict[str, List[str]] = {}
     ready = threading.Event()
@@ -415,7 +415,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
     threading.Thread(target=_watch_parent, daemon=True).start()
     _load(registry, args.behavior)
     rospy.init_node("behavior", disable_signals=True)
-    keep_registered()
+    follow_main_node(args.robot)
     process = _Process()
     process.assign(args.entry, [t for t in args.team.split(",") if t], args.node)
     return process.run(_construct(registry, args.behavior, args.robot, args.params))

@@ -72,3 +72,16 @@ def kill_group(process: subprocess.Popen) -> None:
     if process.poll() is None:
         os.killpg(process.pid, signal.SIGKILL)
         process.wait(timeout=10)
+
+
+def kill_master(core: subprocess.Popen, port: int, home: pathlib.Path) -> None:
+    """A roscore, and the rosmaster and rosout it started (in groups of their own; rosout
+    is found by `home`, the ROS_HOME it names in its log path)."""
+    masters = processes_naming(f"rosmaster --core -p {port}") + [
+        (pid, args) for pid, args in processes_naming(str(home)) if "__name:=rosout" in args]
+    kill_group(core)
+    for pid, _args in masters:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass                                       # it ended meanwhile

@@ -9,13 +9,12 @@ process registers again with the new master, the story is exact and every robot 
 with `plan finished`.
 """
 import os
-import signal
 import subprocess
 import time
 from contextlib import contextmanager
 
-from rosprocs import free_port, kill_group, kill_naming, processes_naming, start_roscore, \
-    wait_until
+from rosprocs import free_port, kill_group, kill_master, kill_naming, processes_naming, \
+    start_roscore, wait_until
 
 TIMEOUT = 5.0     # /bite/master_timeout for the run
 
@@ -51,18 +50,6 @@ def exceptions(log):
 def rospy_connect_failure(opened, exception):
     """Whether a traceback is rospy's report of a failed connection set-up to a peer."""
     return any(text in opened for text in ROSPY_CONNECT) or exception in PEER_ENDING
-
-
-def kill_master(core, port, home):
-    """The roscore, and the rosmaster and rosout it started (in groups of their own)."""
-    masters = processes_naming(f"rosmaster --core -p {port}") + [
-        (pid, args) for pid, args in processes_naming(str(home)) if "__name:=rosout" in args]
-    kill_group(core)
-    for pid, _args in masters:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass                                       # it ended meanwhile
 
 
 def start_core(port, env):
@@ -170,5 +157,9 @@ def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path):
             assert any(robot in line and "plan finished" in line for line in halts), out
             assert any(robot in line and "a new ROS master answers" in line
                        for line in out.splitlines()), f"{robot} registered again\n{out}"
+            # and so did its knowledge base, told by its BITE.py (bite.ros.reregister)
+            assert any("a new ROS master; registered" in path.read_text(errors="replace")
+                       for path in run.home.rglob(f"{robot}-knowledge_base-*.log")), \
+                f"{robot}'s knowledge base registered again"
         assert "mission OK" in out, out
         assert "Traceback" not in out and run.tracebacks() == [], run.tracebacks() or out

@@ -20,7 +20,7 @@ from typing import List, Optional, Sequence, Tuple
 import roslib.packages
 import rospy
 from bite.msg import Counters as CountersMsg, Event, FactList, Status
-from std_msgs.msg import String
+from std_msgs.msg import String, UInt32
 
 from bite import causes
 from bite.actions import carry_out
@@ -37,7 +37,7 @@ from bite.ros.methods import MethodCaller
 from bite.ros.services_node import serve_in_main_node
 from bite.ros.outbox import Outbox
 from bite.ros.master_watch import MasterWatch
-from bite.ros.reregister import register_again
+from bite.ros.reregister import FIRST_MASTER, MASTERS_TOPIC, register_again
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
 from bite.ros.settings import RobotSettings, param
@@ -127,6 +127,11 @@ class BiteNode:
         # nodes) listen here, not to every status change of every transition.
         self.halted_pub = self.outbox.publisher(name(HALTED_TOPIC), String, latch=True)
         self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
+        # The robot's other processes register again when this count of masters goes up
+        # (bite.ros.reregister), so that only this node asks the master how it is.
+        self._masters = FIRST_MASTER
+        self.masters_pub = self.outbox.publisher(name(MASTERS_TOPIC), UInt32, latch=True)
+        self.masters_pub.publish(UInt32(data=self._masters))
         self.inform_pub = self.outbox.publisher(name("knowledge/inform"), FactList)
         self.changes_sub = rospy.Subscriber(
             name("knowledge/changes"), FactList,
@@ -299,12 +304,14 @@ class BiteNode:
             return        # halted: it unregisters as it ends, nothing to tell anyone
         if not self.master.knows_us():
             # A new master knows nothing registered before, nor the parameters: tell it
-            # again (the robot's other processes do the same, bite.ros.reregister)
+            # again, then the robot's other processes (bite.ros.reregister)
             try:
                 count = register_again(self._params)
             except (OSError, xmlrpc.client.Error, ValueError) as error:
                 rospy.logwarn(f"bite: cannot register with the new ROS master: {error}")
                 return          # still lost; the watch says when it answers again
+            self._masters += 1
+            self.masters_pub.publish(UInt32(data=self._masters))
             detail = (f"a new ROS master answers at {uri}: registered {count} topics and "
                       f"services and {len(self._params)} parameter trees again")
         self._master_lost_at = None

@@ -27,7 +27,7 @@ from bite.knowledge import TEAM_KEY
 from bite.messages import Send
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
-from bite.ros.reregister import keep_registered
+from bite.ros.reregister import follow_main_node
 from bite.ros import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.counters import counters_to_ros
@@ -149,8 +149,7 @@ class KnowledgeBaseNode:
 
     def run(self) -> int:
         """Tick the core at its deadlines until the robot halted (plus a linger)."""
-        keep_registered(lambda count: rospy.logwarn(
-            f"bite: a new ROS master; registered {count} topics and services again"))
+        follow_main_node(self.settings.robot)
         next_counters = 0.0
         while not rospy.is_shutdown():
             now = time.time()

@@ -11,8 +11,10 @@ The question has a timeout of its own: a master whose machine vanished must not 
 """
 from __future__ import annotations
 
+import socket
 import threading
 import time
+import urllib.parse
 import xmlrpc.client
 from typing import Callable, Optional, Tuple
 
@@ -44,6 +46,19 @@ def knows_node(caller_id: str) -> Optional[bool]:
     except (OSError, xmlrpc.client.Error, ValueError):
         return None
     return code == 1
+
+
+def master_reachable() -> bool:
+    """Whether the master's port takes a connection: the kernel accepts it for a master
+    too busy to answer within TIMEOUT, and refuses it, or never answers, where no master
+    is (or the link is down)."""
+    uri = urllib.parse.urlsplit(rosgraph.get_master_uri())
+    try:
+        with socket.create_connection((uri.hostname or "localhost", uri.port or 11311),
+                                      timeout=TIMEOUT):
+            return True
+    except (OSError, ValueError):
+        return False
 
 
 def publishers_answer(topic: str, caller_id: str) -> Optional[bool]:

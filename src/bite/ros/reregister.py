@@ -7,20 +7,36 @@ node could be made: no new behaviour would hear its control topic, find the know
 base's services or reach an allocation service. Connections made before keep working.
 `register_again` walks rospy's own tables of publications, subscriptions and services and
 registers each again; for each subscription the master's list of publishers is handed to
-this node's slave API (publisherUpdate), which connects to any it lacks. `keep_registered`
-watches for a master that no longer knows this node, once a second, in every BITE
-process that does not run the main node's own watch (bite.ros.master_watch).
+this node's slave API (publisherUpdate), which connects to any it lacks.
+
+Who notices a new master: a robot's main node asks the master once a second
+(bite.ros.master_watch), and when it has registered with a new one it counts it on its
+latched `bite/masters` topic, whose connections outlive the master. The robot's other
+processes (its knowledge base, each behaviour process and pre-started launcher) follow
+that count (`follow_main_node`) instead of asking the master each: a question a second
+from every process of every robot was most of what a master of 32 robots was asked
+while idle, and, at their start, enough to make it miss roslaunch's own 5-second
+question (bench/PROFILE.md). Processes that run without a robot's main node (the standard
+methods' services of launch files written for the original, bite_mission) ask the
+master themselves (`keep_registered`).
 """
 from __future__ import annotations
 
 import threading
+import time
 import xmlrpc.client
-from typing import Any, Callable, Dict, Optional
+from typing import Any, Callable, Dict, List, Optional
 
 import rospy
 from rospy.impl.registration import get_service_manager, get_topic_manager
+from std_msgs.msg import UInt32
 
 from bite.ros.master_watch import PERIOD, knows_node, master_proxy
+from bite.ros.names import robot_name
+
+MASTERS_TOPIC = "bite/masters"   # latched UInt32: the masters the main node registered with
+FIRST_MASTER = 1        # the count the main node starts with
+FOLLOW_PATIENCE = 60.0   # seconds a follower tries to register with a new master
 
 
 def register_again(params: Optional[Dict[str, Any]] = None) -> int:
@@ -63,3 +79,47 @@ def keep_registered(on_again: Callable[[int], None] = lambda count: None) -> thr
                     pass         # the master went again meanwhile: next time
     threading.Thread(target=loop, name="keep-registered", daemon=True).start()
     return stop
+
+
+def _register_until_known(on_again: Callable[[int], None]) -> None:
+    """Register again unless the master that answers knows this node already; a master
+    that does not answer, or goes away meanwhile, is asked again for a while."""
+    deadline = time.monotonic() + FOLLOW_PATIENCE
+    while not rospy.is_shutdown():
+        known = knows_node(rospy.get_name())
+        if known:
+            return
+        if known is False:
+            try:
+                on_again(register_again())
+                return
+            except (OSError, xmlrpc.client.Error, ValueError):
+                pass             # the master went again meanwhile: ask again
+        if time.monotonic() > deadline:
+            return
+        time.sleep(PERIOD)
+
+
+def announce_again(count: int) -> None:
+    """What a follower says when it registered again (its own log and rosout)."""
+    rospy.logwarn(f"bite: a new ROS master; registered {count} topics and services again")
+
+
+def follow_main_node(robot: str, on_again: Callable[[int], None] = announce_again
+                     ) -> rospy.Subscriber:
+    """Register again whenever `robot`'s main node says it registered with a new master:
+    its `bite/masters` count changed since the one this process heard before. The first
+    count heard is 1 (the master the main node started with) unless a master came since:
+    this process may have started with the one before and connected just after, so it
+    asks once. A respawned main node starts counting again: the change makes this
+    process ask the master once, which knows it."""
+    heard: List[int] = []
+
+    def on_count(msg: UInt32) -> None:
+        before = heard[0] if heard else FIRST_MASTER
+        heard[:] = [msg.data]
+        if msg.data != before:
+            _register_until_known(on_again)
+
+    return rospy.Subscriber(robot_name(robot, MASTERS_TOPIC), UInt32, on_count,
+                            queue_size=1)

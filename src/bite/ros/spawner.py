@@ -34,10 +34,12 @@ from std_msgs.msg import String
 
 from bite.messages import Entry
 from bite.ros import slow_process_monitor
+from bite.ros.master_watch import master_reachable
 from bite.ros.names import robot_name, robot_namespace
 from bite.ros.outbox import Outbox
 
 LAUNCHER_PATIENCE = 30.0   # seconds roslaunch's launcher may take to reach the master
+LAUNCHER_BUSY_PATIENCE = 300.0   # the same, while the master's port takes connections
 REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
@@ -112,15 +114,21 @@ class Spawner:
         with short timeouts, and gives up at the first unanswered one: roslaunch's own
         error when it finds no master, a socket's (TimeoutError, a reset) when a later
         question times out. On a lossy link between hosts either happens while the
-        master is there, so the start is tried again for a while."""
-        deadline = time.time() + LAUNCHER_PATIENCE
+        master is there, and so does it when a master busy with the start of many
+        robots takes over 5 s to answer (32 robots on 2 cores; roslaunch then even tries
+        to start a master of its own, which finds the port taken). So the start is
+        tried again for a while, and for longer while the master's port takes
+        connections (bite.ros.master_watch.master_reachable)."""
+        began = time.time()
         while True:
             launch = roslaunch.scriptapi.ROSLaunch()
             try:
                 launch.start()
                 return launch
             except (roslaunch.core.RLException, OSError) as error:
-                if time.time() >= deadline or rospy.is_shutdown():
+                waited = time.time() - began
+                if rospy.is_shutdown() or waited >= LAUNCHER_BUSY_PATIENCE or (
+                        waited >= LAUNCHER_PATIENCE and not master_reachable()):
                     raise
                 rospy.logwarn(f"bite: the behaviour launcher cannot start yet ({error}); "
                               "trying again")
