@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -66,7 +67,12 @@ class Scenario:
     def __init__(self, launch_xml: str, port: int, env: Optional[Dict[str, str]] = None
                  ) -> None:
         self.port = port
-        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", **(env or {}))
+        # The scenario's own log folder, which every node it starts names in its
+        # arguments (__log:=...): roslaunch starts each node in a process group of its
+        # own, so a roslaunch killed at the end leaves them running, found by it.
+        self.log_dir = f"/tmp/bite-bench-logs-{port}"
+        self.env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+                        ROS_LOG_DIR=self.log_dir, **(env or {}))
         self.proc = subprocess.Popen(["roslaunch", "-p", str(port), "--no-summary", "-"],
                                      stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL, env=self.env,
@@ -92,6 +98,31 @@ class Scenario:
             except subprocess.TimeoutExpired:
                 os.killpg(self.proc.pid, signal.SIGKILL)
                 self.proc.wait()
+        # what outlived it (a 32-robot run that did not end went on taking the cores
+        # from the scenarios after it)
+        for pid in _processes_naming(self.log_dir, f"rosmaster --core -p {self.port} "):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        if not os.environ.get("BENCH_KEEP"):
+            shutil.rmtree(self.log_dir, ignore_errors=True)
+
+
+def _processes_naming(*markers: str) -> List[int]:
+    """Every process but this one whose arguments hold one of `markers`."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry}/cmdline", "rb") as handle:
+                args = handle.read().replace(b"\0", b" ").decode(errors="replace") + " "
+        except OSError:
+            continue
+        if any(marker in args for marker in markers):
+            found.append(int(entry))
+    return found
 
 class BusySampler:
     """Whether a decision waited for messages or for CPU, sampled every few milliseconds:
