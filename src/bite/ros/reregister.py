@@ -72,31 +72,30 @@ def keep_registered(on_again: Callable[[int], None] = lambda count: None) -> thr
 
     def loop() -> None:
         while not stop.wait(PERIOD) and not rospy.is_shutdown():
-            if knows_node(rospy.get_name()) is False:
-                try:
-                    on_again(register_again())
-                except (OSError, xmlrpc.client.Error, ValueError):
-                    pass         # the master went again meanwhile: next time
+            _register_if_unknown(on_again)      # not now: next time
     threading.Thread(target=loop, name="keep-registered", daemon=True).start()
     return stop
 
 
+def _register_if_unknown(on_again: Callable[[int], None]) -> bool:
+    """Register again if the master that answers does not know this node (`on_again`
+    gets the count). True once this node is known: it was, or it registered now; False
+    when no master answered, or it went away while this node registered."""
+    known = knows_node(rospy.get_name())
+    if known is not False:
+        return bool(known)
+    try:
+        on_again(register_again())
+        return True
+    except (OSError, xmlrpc.client.Error, ValueError):
+        return False             # the master went again meanwhile
+
+
 def _register_until_known(on_again: Callable[[int], None]) -> None:
-    """Register again unless the master that answers knows this node already; a master
-    that does not answer, or goes away meanwhile, is asked again for a while."""
+    """_register_if_unknown, asked again once a second for a while until it is done."""
     deadline = time.monotonic() + FOLLOW_PATIENCE
-    while not rospy.is_shutdown():
-        known = knows_node(rospy.get_name())
-        if known:
-            return
-        if known is False:
-            try:
-                on_again(register_again())
-                return
-            except (OSError, xmlrpc.client.Error, ValueError):
-                pass             # the master went again meanwhile: ask again
-        if time.monotonic() > deadline:
-            return
+    while not rospy.is_shutdown() and not _register_if_unknown(on_again) and \
+            time.monotonic() <= deadline:
         time.sleep(PERIOD)
 
 
