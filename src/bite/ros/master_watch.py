@@ -22,7 +22,8 @@ import rosgraph
 
 PERIOD = 1.0       # seconds between two questions, no more often
 TIMEOUT = 2.0      # how long one question may take
-LOST_AFTER = 3     # questions in a row unanswered: a master busy with 32 robots is not lost
+LOST_AFTER = 3     # questions in a row unanswered, its port refusing: the master is gone
+BUSY_LOST_AFTER = 60   # unanswered, its port taking connections: frozen, not just busy
 
 
 class _Transport(xmlrpc.client.Transport):
@@ -101,17 +102,29 @@ class MasterWatch:
 
     def _loop(self) -> None:
         """One question a second (lookupNode of this node): no answer, a master that
-        knows us, or one that does not (restarted, perhaps within LOST_AFTER)."""
+        knows us, or one that does not (restarted, perhaps within LOST_AFTER).
+
+        A master that misses its answers while its port takes connections is busy (the
+        start of 32 robots on two cores keeps it so for over a minute), not lost: the
+        connections made go on working, and halting the team for it would be wrong. Only
+        one silent for BUSY_LOST_AFTER questions is lost then (a frozen process)."""
         unanswered = 0
         while not self._stop.wait(PERIOD):
             known = knows_node(self._caller_id)
             unanswered = unanswered + 1 if known is None else 0
-            up = unanswered < LOST_AFTER if self.up else unanswered == 0
+            up = not self._silent(unanswered) if self.up else unanswered == 0
             if up != self.up:
                 self.up = up
                 self._post(("master", up, time.time()))
             elif up and known is False:
                 self._post(("master", True, time.time()))   # a new one: register again
+
+    @staticmethod
+    def _silent(unanswered: int) -> bool:
+        """Whether `unanswered` questions in a row make the master lost."""
+        if unanswered < LOST_AFTER:
+            return False
+        return unanswered >= BUSY_LOST_AFTER or not master_reachable()
 
     def stop(self) -> None:
         self._stop.set()

@@ -25,9 +25,19 @@ class SettingsError(Exception):
 
 # The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
 # lost, and the period only sets how much later than failure_timeout a dead robot is
-# noticed (bite.sim runs the engine's 0.2 s because its network drops messages); and
-# robots of a launch come up over tens of seconds on a loaded machine.
+# noticed (bite.sim runs the engine's 0.2 s because its network drops messages; here it is
+# default_heartbeat's quarter of the failure timeout); and robots of a launch come up over
+# tens of seconds on a loaded machine.
 ROS_ENGINE = EngineConfig(heartbeat_period=0.5, startup_grace=30.0)
+
+
+def default_heartbeat(failure_timeout: float) -> float:
+    """The heartbeat period unless one is set: a quarter of the failure timeout (0.5 s
+    at the default 2 s). A large team on a loaded machine is given a longer timeout,
+    and then hears each teammate as often as that needs: every heartbeat is read by every
+    teammate's main node, so 32 robots at 2 a second took 2,000 receptions a second,
+    most of two cores, to say nothing new."""
+    return failure_timeout / 4
 
 
 @dataclass(frozen=True)
@@ -129,7 +139,9 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
     except ValueError as error:
         raise SettingsError(f"{node}: parameter fuse: {error}") from None
     timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
-              ("heartbeat_period", "retry_period", "failure_timeout", "startup_grace")}
+              ("retry_period", "failure_timeout", "startup_grace")}
+    timing["heartbeat_period"] = float(param("heartbeat_period",
+                                             default_heartbeat(timing["failure_timeout"])))
     settings = RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),
