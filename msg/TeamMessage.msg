@@ -1,5 +1,5 @@
 # One message on the global team channel (default /bite/team).
-# kind: HEARTBEAT, READY, COMMIT, FACT, NACK, DIGEST.
+# kind: HEARTBEAT, READY, COMMIT, FACT, NACK, DIGEST, ACK.
 time stamp
 string sender
 string kind
@@ -17,11 +17,14 @@ bool catchup            # FACT: versions a restarted knowledge base is caught up
 Fact[] facts            # READY: sender's condition facts; FACT: the versions sent
 string[] recipients     # FACT: robots that should take the versions; NACK: the origin asked
 uint64[] seqs           # FACT, DIGEST: per recipient, its channel sequence (DIGEST: the
-                        # last one sent); NACK: the sequences asked for again
+                        # last one sent); NACK: the sequences asked for again; ACK: per
+                        # recipient, the last of its sequences received in order
 string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
 string[] answers        # HEARTBEAT: the sender's answers at its recent decisions, one
                         # 'barrier@entry@node@member+member' each (bite.answers)
 string[] heard          # HEARTBEAT: the teammates the sender heard within the failure
                         # timeout, itself first (empty: it hears the whole team)
 uint64 incarnation      # which start of the sender's node this is (grows at every start)
+uint64[] incarnations   # ACK: per recipient, the start of its knowledge base that the
+                        # sequence counts in (0: none heard)
 uint8[] tag             # HMAC-SHA256 over the rest, when a team key is set

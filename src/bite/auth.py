@@ -46,7 +46,7 @@ def canonical(msg: TeamMsg) -> bytes:
             list(msg.nodes), msg.phase, msg.catchup,
             [[f.key, f.value, f.origin, f.clock] for f in msg.facts],
             list(msg.recipients), list(msg.seqs), list(msg.stack), list(msg.answers),
-            list(msg.heard), msg.incarnation, round(msg.stamp, 6)]
+            list(msg.heard), msg.incarnation, list(msg.incarnations), round(msg.stamp, 6)]
     return json.dumps(body, separators=(",", ":"), ensure_ascii=True).encode("ascii")
 
 

@@ -256,7 +256,9 @@ class Engine:
             self._on_fact_message(msg)
         if msg.kind in ENGINE_KINDS:
             # Only the main node's own messages say that it runs: a robot's knowledge
-            # base sends a DIGEST every second whatever its main node does, and a team
+            # base sends whatever its main node does (a DIGEST every second while
+            # anything it sent is unacknowledged, and no ACK reaches it once the main
+            # node that relays them died), and a team
             # that counted it waited for ever for a robot whose BITE.py had died (or,
             # at the start of 32 robots, declared failed one whose BITE.py was still
             # starting, heard first through its knowledge base).

@@ -10,7 +10,10 @@ What makes it exact (the original looped, duplicated and dropped updates):
   starts depending on a key, with its versions made since that robot's start (delivered)
   and the believed version if it made it (fused only, so counters do not count the past);
 - loss: each origin numbers what it sends each recipient; a recipient asks again (NACK) for
-  gaps, and a periodic DIGEST (the last number sent to each) reveals lost tails;
+  gaps; a DIGEST (the last number sent to each) reveals lost tails, and is sent every
+  digest period to each teammate that has not acknowledged (ACK: the last number it has,
+  in order, of which start of this knowledge base) all that was sent to it. A quiet team
+  exchanges no digests: once every teammate has acknowledged, nothing is due;
 - delivery: every version that is new to this robot after an entry started is queued for
   that entry's behaviour process (`attach` returns the queue, so a process that starts late
   misses nothing, then `Deliver` actions stream the rest);
@@ -26,8 +29,8 @@ from dataclasses import dataclass, replace
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact, FusePolicy, KnowledgeStore
-from bite.messages import (DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters, Send,
-                           TeamMsg)
+from bite.messages import (ACK, DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters,
+                           Send, TeamMsg)
 from bite.plan import Plan
 from bite.stackinfo import StackItem, parse_stack
 from bite.validate import sequences_fit
@@ -37,6 +40,7 @@ from bite.validate import sequences_fit
 class KbConfig:
     digest_period: float = 1.0
     nack_delay: float = 0.05
+    ack_delay: float = 0.05     # answers to the digests of this long are sent together
     retry_period: float = 0.2
     backlog_limit: int = 10000
 
@@ -89,6 +93,11 @@ class KnowledgeBase:
         self._known_last: Dict[str, int] = {}
         self._gap_since: Dict[str, float] = {}
         self._nacked: Dict[str, float] = {}
+        # per teammate, the last of our sequences it acknowledged having, in order, of this
+        # start of ours (absent: it has not acknowledged this start)
+        self._acked: Dict[str, int] = {}
+        self._owed: Dict[str, float] = {}   # teammates whose digest we have to answer
+        self._failed: Set[str] = set()      # held failed by our engine: sent no digests
         self._counter = 0
         self._team_changes = 0
         self._now = 0.0
@@ -130,6 +139,7 @@ class KnowledgeBase:
         must not be waited for)."""
         self._now = now
         out = set(failed)
+        self._failed = out
         current = {item.ident: replace(item, team=tuple(m for m in item.team
                                                         if m not in out))
                    for item in items}
@@ -188,19 +198,30 @@ class KnowledgeBase:
             self._on_nack(msg)
         elif msg.kind == DIGEST:
             self._on_digest(msg)
+        elif msg.kind == ACK:
+            self._on_ack(msg)
         return self._flush()
 
     def on_tick(self, now: float) -> List[object]:
         self._now = now
         if now >= self._next_digest:
-            # to every teammate, also those sent nothing yet: the digest is how they
-            # learn this knowledge base's incarnation (a restarted one must be caught up)
+            # also to teammates sent nothing yet, until they acknowledge this start: the
+            # digest is how they learn this knowledge base's incarnation (a restarted
+            # one must be caught up)
             self._next_digest = now + self.config.digest_period
-            peers = tuple(m for m in self.team if m != self.robot)
+            peers = tuple(m for m in self.team if m != self.robot and
+                          m not in self._failed and self._unacknowledged(m))
             if peers:
                 self._send(TeamMsg(sender=self.robot, kind=DIGEST, recipients=peers,
                                    seqs=tuple(self._next_seq.get(p, 1) - 1
                                               for p in peers)))
+        if self._owed and now >= min(self._owed.values()) + self.config.ack_delay:
+            peers = tuple(sorted(self._owed))
+            self._owed.clear()
+            self._send(TeamMsg(sender=self.robot, kind=ACK, recipients=peers,
+                               seqs=tuple(self._contig.get(p, 0) for p in peers),
+                               incarnations=tuple(self._peer_incarnations.get(p, 0)
+                                                  for p in peers)))
         for origin, since in list(self._gap_since.items()):
             if now - since >= self.config.nack_delay and \
                     now - self._nacked.get(origin, -1e9) >= self.config.retry_period:
@@ -215,6 +236,8 @@ class KnowledgeBase:
 
     def next_deadline(self) -> float:
         deadline = self._next_digest
+        if self._owed:
+            deadline = min(deadline, min(self._owed.values()) + self.config.ack_delay)
         for origin, since in self._gap_since.items():
             deadline = min(deadline, max(since + self.config.nack_delay,
                                          self._nacked.get(origin, -1e9) +
@@ -301,7 +324,8 @@ class KnowledgeBase:
                                    seqs=(seq,), facts=facts, catchup=catchup))
 
     def _on_digest(self, msg: TeamMsg) -> None:
-        """The origin's last sequence for us: a lost tail shows up as a gap."""
+        """The origin's last sequence for us: a lost tail shows up as a gap. It asks
+        what we have: answered by an ACK (soon, with the others due)."""
         if self.robot not in msg.recipients:
             return
         last = msg.seqs[msg.recipients.index(self.robot)]
@@ -309,6 +333,23 @@ class KnowledgeBase:
             self._known_last[msg.sender] = last
         if self._missing(msg.sender):
             self._gap_since.setdefault(msg.sender, self._now)
+        self._owed.setdefault(msg.sender, self._now)
+
+    def _on_ack(self, msg: TeamMsg) -> None:
+        """What a teammate has of ours, in order; counted only if it is of this start of
+        ours (an answer to an earlier start's digest may arrive after a restart)."""
+        if self.robot not in msg.recipients:
+            return
+        index = msg.recipients.index(self.robot)
+        if msg.incarnations[index] != self.incarnation:
+            self.counters.count(self.counters.dropped, "stale_incarnation")
+            return
+        self._acked[msg.sender] = max(self._acked.get(msg.sender, 0), msg.seqs[index])
+
+    def _unacknowledged(self, peer: str) -> bool:
+        """Whether `peer` has not acknowledged this start of ours, or all sent to it."""
+        acked = self._acked.get(peer)
+        return acked is None or acked < self._next_seq.get(peer, 1) - 1
 
     def _on_heartbeat(self, msg: TeamMsg) -> None:
         """A teammate's running entries: learn its interests, catch it up on new ones."""
@@ -349,7 +390,7 @@ class KnowledgeBase:
         behaviours) with the believed versions of every key it needs, whoever made
         them: its own from before the restart are only here now."""
         for table in (self._got, self._contig, self._known_last, self._gap_since,
-                      self._nacked):
+                      self._nacked, self._acked):
             table.pop(peer, None)
         keys = set(self.condition_keys)
         for item in self.peer_entries.get(peer, {}).values():

@@ -1,9 +1,10 @@
 """Which team messages a robot's knowledge base needs, picked by the node that reads them.
 
 Only the main node of a robot reads the team topic (bite.ros.relay passes the rest on).
-Its knowledge base needs the fact messages (FACT, NACK, DIGEST) addressed to it (one
-topic carries every robot's; a knowledge base ignores those that do not list it, and
-learns each sender's incarnation from the digests every teammate is sent) and, from heartbeats,
+Its knowledge base needs the fact messages (FACT, NACK, DIGEST, ACK) addressed to it
+(one topic carries every robot's; a knowledge base ignores those that do not list it, and
+learns each sender's incarnation from the digests a teammate is sent until it
+acknowledges that start) and, from heartbeats,
 each teammate's running entries, by which it routes facts and catches a teammate up on a
 new entry. Those change only at transitions, so a heartbeat is passed on when its stack
 differs from the last one passed on for that teammate, and otherwise once every

@@ -16,9 +16,10 @@ READY = "READY"           # I am at this barrier; my candidates and condition fa
 COMMIT = "COMMIT"         # this barrier completed with this basis (engine)
 FACT = "FACT"             # fact versions for the listed recipients (knowledge base)
 NACK = "NACK"             # I miss these sequences of yours (knowledge base)
-DIGEST = "DIGEST"         # the last sequence I sent each recipient (knowledge base)
+DIGEST = "DIGEST"         # the last sequence I sent each recipient; say what you have
+ACK = "ACK"               # the last sequence I have of each recipient, in order
 ENGINE_KINDS = frozenset({HEARTBEAT, READY, COMMIT})
-KNOWLEDGE_KINDS = frozenset({FACT, NACK, DIGEST})
+KNOWLEDGE_KINDS = frozenset({FACT, NACK, DIGEST, ACK})
 ALL_KINDS = ENGINE_KINDS | KNOWLEDGE_KINDS
 
 
@@ -41,6 +42,7 @@ class TeamMsg:
     answers: Tuple[str, ...] = ()
     heard: Tuple[str, ...] = ()
     incarnation: int = 0
+    incarnations: Tuple[int, ...] = ()
     stamp: float = 0.0
     tag: bytes = b""
 

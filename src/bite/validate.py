@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Collection, Optional
 
 from bite.answers import parse_answers
-from bite.messages import (ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
+from bite.messages import (ACK, ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
                            TeamMsg)
 
 MAX_TEXT = 256
@@ -22,9 +22,12 @@ MAX_STACK_ITEM = MAX_TEXT * 64
 
 def sequences_fit(msg: TeamMsg) -> bool:
     """A knowledge message's sequences match its recipients: FACT and DIGEST one per
-    recipient, NACK some asked of its one recipient (the origin). Other kinds: True."""
+    recipient, ACK one and an incarnation per recipient, NACK some asked of its one
+    recipient (the origin). Other kinds: True."""
     if msg.kind in (FACT, DIGEST):
         return len(msg.recipients) == len(msg.seqs)
+    if msg.kind == ACK:
+        return len(msg.recipients) == len(msg.seqs) == len(msg.incarnations)
     if msg.kind == NACK:
         return len(msg.recipients) == 1 and bool(msg.seqs)
     return True
@@ -41,7 +44,8 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
             any(len(t) > MAX_STACK_ITEM for t in (*msg.stack, *msg.answers)):
         return "oversized"
     if any(len(seq) > MAX_ITEMS for seq in (msg.team, msg.nodes, msg.recipients, msg.seqs,
-                                           msg.stack, msg.answers, msg.facts, msg.heard)):
+                                           msg.stack, msg.answers, msg.facts, msg.heard,
+                                           msg.incarnations)):
         return "oversized"
     for fact in msg.facts:
         if not fact.key or not fact.origin or len(fact.key) > MAX_TEXT or \

@@ -139,7 +139,8 @@ def test_a_silent_teammate_is_declared_failed_and_not_waited_for():
 
 
 def test_a_teammate_whose_knowledge_base_alone_is_heard_is_declared_failed():
-    # r2's BITE.py died; its knowledge base lives on and sends its DIGEST every second
+    # r2's BITE.py died; its knowledge base lives on and sends a DIGEST every second (for
+    # its last update, which no ACK reaches now that nothing relays them to it)
     config = EngineConfig(failure_timeout=2.0, startup_grace=2.0)
     engine = Engine("r1", PLAN, TEAM, config)
     started(engine)

@@ -9,7 +9,7 @@ def beat(sender, *stack):
 
 def test_fact_messages_addressed_to_it_always_barrier_messages_never():
     feed = KnowledgeFeed("robot1")
-    for kind in ("FACT", "NACK", "DIGEST"):
+    for kind in ("FACT", "NACK", "DIGEST", "ACK"):
         to_us = TeamMsg(sender="robot2", kind=kind, recipients=("robot1", "robot3"),
                         seqs=(4, 5))
         assert feed.wants(to_us, 0.0)

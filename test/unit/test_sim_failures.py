@@ -29,9 +29,24 @@ def test_lossy_network_200_seeds(n, seeds):
         sim = Simulation(PLAN, robots(n), seed=seed, net=LOSSY)
         finished = sim.run(until=3000)
         problems = check_sample(sim.trace, robots(n)) if finished else ["no halt"]
+        if problems and finished and sim.lines(kind="FAILURE"):
+            problems = healed_from_loss(sim)
         if problems:
             bad.append((seed, problems[:2]))
     assert bad == []
+
+
+def healed_from_loss(sim):
+    """What is wrong with a run in which loss alone silenced a robot for a failure
+    timeout (ten heartbeats in a row lost to one teammate: about one run in 200 here),
+    so that it was declared failed and readmitted, and the team merged again, re-running
+    the level it was at: the team must have healed (every robot halted ok, the last
+    decisions one team's, the barriers agreeing after it) and each robot attacked twice."""
+    healed = max(t.time for t in sim.trace if t.kind in ("READMIT", "MERGE"))
+    problems = healed_problems(sim, [Fault("loss", (), 0.0, healed)])
+    problems += [f"{robot}: {attack_rounds(sim.trace, robot)} attack rounds"
+                 for robot in sim.robots if attack_rounds(sim.trace, robot) != 2]
+    return problems
 
 
 @pytest.mark.parametrize("seeds", seed_parts(SEEDS, QUICK))

@@ -31,7 +31,7 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
                        recipients=list(msg.recipients), seqs=list(msg.seqs),
                        stack=list(msg.stack), answers=list(msg.answers),
                        heard=list(msg.heard), incarnation=msg.incarnation,
-                       tag=bytes(msg.tag))
+                       incarnations=list(msg.incarnations), tag=bytes(msg.tag))
 
 
 def team_from_ros(msg: TeamMessage) -> TeamMsg:
@@ -41,7 +41,9 @@ def team_from_ros(msg: TeamMessage) -> TeamMsg:
                    facts=facts_from_ros(msg.facts), recipients=tuple(msg.recipients),
                    seqs=tuple(int(s) for s in msg.seqs), stack=tuple(msg.stack),
                    answers=tuple(msg.answers), heard=tuple(msg.heard),
-                   incarnation=int(msg.incarnation), stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
+                   incarnation=int(msg.incarnation),
+                   incarnations=tuple(int(i) for i in msg.incarnations),
+                   stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
 
 
 def event_to_ros(robot: str, event: EngineEvent) -> Event:
