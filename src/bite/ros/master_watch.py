@@ -23,7 +23,7 @@ import rosgraph
 PERIOD = 1.0       # seconds between two questions, no more often
 TIMEOUT = 2.0      # how long one question may take
 LOST_AFTER = 3     # questions in a row unanswered, its port refusing: the master is gone
-BUSY_LOST_AFTER = 60   # unanswered, its port taking connections: frozen, not just busy
+BUSY_LOST_AFTER = 20   # unanswered, its port not refusing: frozen or away, not just busy
 
 
 class _Transport(xmlrpc.client.Transport):
@@ -53,11 +53,27 @@ def master_reachable() -> bool:
     """Whether the master's port takes a connection: the kernel accepts it for a master
     too busy to answer within TIMEOUT, and refuses it, or never answers, where no master
     is (or the link is down)."""
+    return _connect() is True
+
+
+def master_refuses() -> bool:
+    """Whether the master's host says that nothing listens on its port (the master
+    process is gone). A connection that times out says nothing: the master's listen
+    queue is 5 long, and a master busy with the start of 32 robots lets the kernel drop
+    the connections past it, as a host that went away would."""
+    return _connect() is False
+
+
+def _connect() -> Optional[bool]:
+    """True: the master's port took a connection; False: refused (or no such host);
+    None: no answer in time."""
     uri = urllib.parse.urlsplit(rosgraph.get_master_uri())
     try:
         with socket.create_connection((uri.hostname or "localhost", uri.port or 11311),
                                       timeout=TIMEOUT):
             return True
+    except (socket.timeout, TimeoutError):
+        return None
     except (OSError, ValueError):
         return False
 
@@ -104,10 +120,11 @@ class MasterWatch:
         """One question a second (lookupNode of this node): no answer, a master that
         knows us, or one that does not (restarted, perhaps within LOST_AFTER).
 
-        A master that misses its answers while its port takes connections is busy (the
-        start of 32 robots on two cores keeps it so for over a minute), not lost: the
-        connections made go on working, and halting the team for it would be wrong. Only
-        one silent for BUSY_LOST_AFTER questions is lost then (a frozen process)."""
+        A master that misses its answers while its port does not refuse connections is
+        busy (the start of 32 robots on two cores keeps it so for tens of seconds), not
+        lost: the connections made go on working, and halting the team for it would be
+        wrong. Only one silent for BUSY_LOST_AFTER questions is lost then (a frozen
+        process, or a host that went away)."""
         unanswered = 0
         while not self._stop.wait(PERIOD):
             known = knows_node(self._caller_id)
@@ -124,7 +141,7 @@ class MasterWatch:
         """Whether `unanswered` questions in a row make the master lost."""
         if unanswered < LOST_AFTER:
             return False
-        return unanswered >= BUSY_LOST_AFTER or not master_reachable()
+        return unanswered >= BUSY_LOST_AFTER or master_refuses()
 
     def stop(self) -> None:
         self._stop.set()
