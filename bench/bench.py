@@ -84,6 +84,26 @@ def main_few(args: argparse.Namespace) -> int:
     save_results(results)
     return 0
 
+def main_idle(args: argparse.Namespace) -> int:
+    """Only the idle scenario: its part of results.json, and RESULTS.md."""
+    results = load_results()
+    results["idle"] = run_idle(args.seconds)
+    print("idle", json.dumps(results["idle"]), flush=True)
+    save_results(results)
+    return 0
+
+def main_scale(args: argparse.Namespace) -> int:
+    """Only the scale runs of these team sizes: their rows of results.json replaced, and
+    RESULTS.md written again."""
+    results = load_results()
+    for n in args.robots:
+        figures = run_scale(n, args.time_scale, args.timeout)
+        print("scale", json.dumps(figures), flush=True)
+        replace_rows(results["scale"], figures, ("robots",))
+    results["scale"].sort(key=lambda row: row["robots"])
+    save_results(results)
+    return 0
+
 def main_memory(args: argparse.Namespace) -> int:
     """Only the memory scenarios: their part of results.json, and RESULTS.md again."""
     results = load_results()
@@ -185,8 +205,12 @@ def main() -> int:
                        help="transitions, before the measured ones, during which the probe "
                        "also reads the team topic (message counts, READY stamps)")
     one.add_argument("--pause", type=float, default=0.5)
-    one_idle = sub.add_parser("idle", help="the idle scenario alone, printed")
+    one_idle = sub.add_parser("idle", help="the idle scenario alone; updates the files")
     one_idle.add_argument("--seconds", type=float, default=30.0)
+    scale = sub.add_parser("scale", help="the sample at these team sizes; updates the files")
+    scale.add_argument("robots", type=int, nargs="+")
+    scale.add_argument("--time-scale", type=float, default=20.0)
+    scale.add_argument("--timeout", type=float, default=1500.0)
     floor = sub.add_parser("probe-floor")
     floor.add_argument("samples", type=int)
     one_exchange = sub.add_parser("exchange", help="the exchange floor alone, printed")
@@ -228,7 +252,9 @@ def main() -> int:
         print(json.dumps(run_team(args.robots, args.prestart, args.observed,
                                   args.transitions, args.pause), indent=1))
     elif args.command == "idle":
-        print(json.dumps(run_idle(args.seconds), indent=1))
+        return main_idle(args)
+    elif args.command == "scale":
+        return main_scale(args)
     elif args.command == "probe-floor":
         print(json.dumps(probe_floor(args.samples)))
     elif args.command == "exchange":

@@ -146,14 +146,16 @@ def render(results: dict) -> str:
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
               f"{idle.get('total_percent')} % of one core in total; per node "
-              f"{idle.get('cpu_percent_of_a_core')}.", "",
+              f"{idle.get('cpu_percent_of_a_core')}. Measured "
+              f"{idle.get('date', results['date'])}.", "",
               "## Scale: the sample mission", "",
               "| robots | time scale | completed | wall time | peak memory (RSS summed "
-              "over all processes: shared pages counted once per process) |",
-              "|---|---|---|---|---|"]
+              "over all processes: shared pages counted once per process) | measured |",
+              "|---|---|---|---|---|---|"]
     for s in results["scale"]:
         lines.append(f"| {s['robots']} | {s['time_scale']} | {s['completed']} "
-                     f"({s['verdict']}) | {s['wall_s']} s | {s['peak_memory_mib']} MiB |")
+                     f"({s['verdict']}) | {s['wall_s']} s | {s['peak_memory_mib']} MiB | "
+                     f"{s.get('date', results['date'])} |")
     if results.get("memory"):
         lines += ["", "## Memory per robot (bench/memory.py)", "",
                   "Proportional set size (PSS: each shared page divided among the processes "

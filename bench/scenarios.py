@@ -52,7 +52,8 @@ def run_scale(n: int, scale: float, timeout: float) -> dict:
     verdict = open(result).read().split("\n", 1)[0] if os.path.exists(result) else "none"
     return {"robots": n, "time_scale": scale, "completed": verdict == "OK",
             "verdict": verdict, "wall_s": round(wall, 1),
-            "peak_memory_mib": round(peak / 2**20, 1)}
+            "peak_memory_mib": round(peak / 2**20, 1),
+            "date": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
 
 def original_reference(with_expansion: bool) -> float:
     """The original's fixed waits for one vote transition (from the project book): half a 1 Hz
@@ -116,4 +117,5 @@ def run_idle(seconds: float) -> dict:
 </launch>''', free_port())
     figures = idle.probe("probe-idle", str(seconds))
     idle.close()
+    figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     return figures
