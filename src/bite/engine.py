@@ -258,10 +258,10 @@ class Engine:
             # Only the main node's own messages say that it runs: a robot's knowledge
             # base sends whatever its main node does (a DIGEST every second while
             # anything it sent is unacknowledged, and no ACK reaches it once the main
-            # node that relays them died), and a team
-            # that counted it waited for ever for a robot whose BITE.py had died (or,
-            # at the start of 32 robots, declared failed one whose BITE.py was still
-            # starting, heard first through its knowledge base).
+            # node that relays them died), and a team that counted it waited for ever
+            # for a robot whose BITE.py had died (or, at the start of 32 robots,
+            # declared failed one whose BITE.py was still starting, heard first through
+            # its knowledge base).
             self.liveness.heard(msg.sender, now)
         known_start = self._incarnations.get(msg.sender, 0)
         # (0: a sender that does not say. Knowledge messages carry their knowledge

@@ -23,14 +23,6 @@ class SettingsError(Exception):
     """A setting is missing or wrong; the message says what to do."""
 
 
-# The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
-# lost, and the period only sets how much later than failure_timeout a dead robot is
-# noticed (bite.sim runs the engine's 0.2 s because its network drops messages; here it is
-# default_heartbeat's quarter of the failure timeout); and robots of a launch come up over
-# tens of seconds on a loaded machine.
-ROS_ENGINE = EngineConfig(heartbeat_period=0.5, startup_grace=30.0)
-
-
 def default_heartbeat(failure_timeout: float) -> float:
     """The heartbeat period unless one is set: a quarter of the failure timeout (0.5 s
     at the default 2 s). A large team on a loaded machine is given a longer timeout,
@@ -38,6 +30,15 @@ def default_heartbeat(failure_timeout: float) -> float:
     teammate's main node, so 32 robots at 2 a second took 2,000 receptions a second,
     most of two cores, to say nothing new."""
     return failure_timeout / 4
+
+
+# The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
+# lost, and the period only sets how much later than failure_timeout a dead robot is
+# noticed (bite.sim runs the engine's 0.2 s because its network drops messages; here it is
+# default_heartbeat's quarter of the failure timeout); and robots of a launch come up over
+# tens of seconds on a loaded machine.
+ROS_ENGINE = EngineConfig(heartbeat_period=default_heartbeat(EngineConfig.failure_timeout),
+                          startup_grace=30.0)
 
 
 @dataclass(frozen=True)
