@@ -40,7 +40,7 @@ from bite.ros.master_watch import MasterWatch
 from bite.ros.reregister import FIRST_MASTER, MASTERS_TOPIC, register_again
 from bite.ros.names import robot_name
 from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
-from bite.ros.settings import RobotSettings, param
+from bite.ros.settings import RobotSettings
 from bite.ros.spawner import Spawner
 from bite.ros.steplog import StepLog
 
@@ -170,8 +170,9 @@ class BiteNode:
         master must be told for behaviours started later to read them."""
         trees = {}
         for name in ("/bite", rospy.get_namespace().rstrip("/")):
-            if name and rospy.has_param(name):
-                trees[name] = rospy.get_param(name)
+            tree = rospy.get_param(name, None) if name else None
+            if tree is not None:
+                trees[name] = tree
         return trees
 
     def _started_before(self) -> bool:
@@ -189,7 +190,7 @@ class BiteNode:
 
     def run(self) -> int:
         self._wait_for_knowledge_base(10.0)
-        self._wait_for_listeners(int(param("wait_for_listeners", 0)), 15.0)
+        self._wait_for_listeners(self.settings.wait_for_listeners, 15.0)
         self._execute(self.engine.start(time.time(), rejoin=self._started_before()))
         next_poll = 0.0
         while not rospy.is_shutdown():

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, replace
-from typing import List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import rospkg
 import rospy
@@ -63,6 +63,7 @@ class RobotSettings:
     plan_file: str
     dependencies_file: str
     master_timeout: float = 30.0
+    wait_for_listeners: int = 0
     # robot.launch (services:=true) has BITE.py serve the standard methods itself
     serve_standard_methods: bool = False
 
@@ -78,11 +79,34 @@ class RobotSettings:
         return make_policy(self.fuse, self.ranking)
 
 
-def param(name: str, default: object) -> object:
-    """~name, else /bite/name, else the default."""
-    if rospy.has_param("~" + name):
-        return rospy.get_param("~" + name)
-    return rospy.get_param("/bite/" + name, default)
+def _tree(name: str) -> Dict[str, object]:
+    """The parameters under namespace `name` (none when it holds none)."""
+    try:
+        value = rospy.get_param(name)
+    except KeyError:
+        return {}
+    return dict(value) if isinstance(value, dict) else {}
+
+
+class Parameters:
+    """A node's settings: ~name, else /bite/name, else the default. Both namespaces are
+    read from the master in two questions when the node starts, not two per setting:
+    a question is a TCP connection of its own, and across a lossy link (or to a master
+    that 32 robots are starting against) each one can take a second or more, so the
+    forty-odd questions of one at a time held a robot's start for half a minute."""
+
+    def __init__(self, private: Mapping[str, object], shared: Mapping[str, object]) -> None:
+        self.private = dict(private)
+        self.shared = dict(shared)
+
+    @classmethod
+    def fetch(cls) -> "Parameters":
+        return cls(_tree(rospy.get_name()), _tree("/bite"))
+
+    def __call__(self, name: str, default: object) -> object:
+        if name in self.private:
+            return self.private[name]
+        return self.shared.get(name, default)
 
 
 def _flag(value: object) -> bool:
@@ -100,7 +124,10 @@ def _team(text: object) -> Tuple[str, ...]:
     return tuple(sorted({t.strip() for t in items if t.strip()}))
 
 
-def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSettings:
+def read_settings(argv: Sequence[str], node: str, need_team: bool,
+                  param: Optional[Callable[[str, object], object]] = None) -> RobotSettings:
+    """The settings from the arguments and `param` (the node's Parameters unless given)."""
+    param = param or Parameters.fetch()
     args: List[str] = list(argv)
     usage = (f"usage: {node} <package> <robot>" + (" <member1,...,memberN>" if need_team
                                                    else " [<member1,...,memberN>]") +
@@ -158,6 +185,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool) -> RobotSetti
         plan_file=str(param("plan_file", "")),
         dependencies_file=str(param("dependencies_file", "")),
         master_timeout=float(param("master_timeout", 30.0)),
+        wait_for_listeners=int(param("wait_for_listeners", 0)),
         serve_standard_methods=_flag(param("serve_standard_methods", False)))
     try:
         settings.engine_config()
