@@ -51,7 +51,7 @@ def test_a_connection_that_times_out_is_no_refusal(monkeypatch):
                 held.append(socket.create_connection(("127.0.0.1", port), timeout=0.5))
         except OSError:
             pass                                  # the queue is full
-        assert held and not master_watch.master_reachable()
+        assert held and master_watch._connect() is None   # a connection times out
         assert not master_watch.master_refuses()
         for one in held:
             one.close()

@@ -49,13 +49,6 @@ def knows_node(caller_id: str) -> Optional[bool]:
     return code == 1
 
 
-def master_reachable() -> bool:
-    """Whether the master's port takes a connection: the kernel accepts it for a master
-    too busy to answer within TIMEOUT, and refuses it, or never answers, where no master
-    is (or the link is down)."""
-    return _connect() is True
-
-
 def master_refuses() -> bool:
     """Whether the master's host says that nothing listens on its port (the master
     process is gone). A connection that times out says nothing: the master's listen

@@ -34,12 +34,12 @@ from std_msgs.msg import String
 
 from bite.messages import Entry
 from bite.ros import slow_process_monitor
-from bite.ros.master_watch import master_reachable
+from bite.ros.master_watch import master_refuses
 from bite.ros.names import robot_name, robot_namespace
 from bite.ros.outbox import Outbox
 
 LAUNCHER_PATIENCE = 30.0   # seconds roslaunch's launcher may take to reach the master
-LAUNCHER_BUSY_PATIENCE = 300.0   # the same, while the master's port takes connections
+LAUNCHER_BUSY_PATIENCE = 300.0   # the same, while the master's port does not refuse
 REFILL_DELAY = 1.0      # seconds from using a pre-started launcher to replacing it
 REFILL_SPACING = 0.5    # seconds between two replacement launchers of one robot
 
@@ -117,8 +117,9 @@ class Spawner:
         master is there, and so does it when a master busy with the start of many
         robots takes over 5 s to answer (32 robots on 2 cores; roslaunch then even tries
         to start a master of its own, which finds the port taken). So the start is
-        tried again for a while, and for longer while the master's port takes
-        connections (bite.ros.master_watch.master_reachable)."""
+        tried again for a while, and for longer while the master's port does not refuse
+        connections: a busy master's takes them, or lets them time out once its listen
+        queue is full (bite.ros.master_watch.master_refuses, as MasterWatch asks)."""
         began = time.time()
         while True:
             launch = roslaunch.scriptapi.ROSLaunch()
@@ -128,7 +129,7 @@ class Spawner:
             except (roslaunch.core.RLException, OSError) as error:
                 waited = time.time() - began
                 if rospy.is_shutdown() or waited >= LAUNCHER_BUSY_PATIENCE or (
-                        waited >= LAUNCHER_PATIENCE and not master_reachable()):
+                        waited >= LAUNCHER_PATIENCE and master_refuses()):
                     raise
                 rospy.logwarn(f"bite: the behaviour launcher cannot start yet ({error}); "
                               "trying again")
