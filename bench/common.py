@@ -15,6 +15,7 @@ import time
 from typing import Dict, List, Optional, Tuple
 
 import cpu
+from bite.procs import processes_naming
 
 
 HERE = os.path.dirname(os.path.realpath(__file__))
@@ -100,7 +101,7 @@ class Scenario:
                 self.proc.wait()
         # what outlived it (a 32-robot run that did not end went on taking the cores
         # from the scenarios after it)
-        for pid in _processes_naming(self.log_dir, f"rosmaster --core -p {self.port} "):
+        for pid, _args in processes_naming(self.log_dir, f"rosmaster --core -p {self.port} "):
             try:
                 os.kill(pid, signal.SIGKILL)
             except ProcessLookupError:
@@ -108,21 +109,6 @@ class Scenario:
         if not os.environ.get("BENCH_KEEP"):
             shutil.rmtree(self.log_dir, ignore_errors=True)
 
-
-def _processes_naming(*markers: str) -> List[int]:
-    """Every process but this one whose arguments hold one of `markers`."""
-    found = []
-    for entry in os.listdir("/proc"):
-        if not entry.isdigit() or int(entry) == os.getpid():
-            continue
-        try:
-            with open(f"/proc/{entry}/cmdline", "rb") as handle:
-                args = handle.read().replace(b"\0", b" ").decode(errors="replace") + " "
-        except OSError:
-            continue
-        if any(marker in args for marker in markers):
-            found.append(int(entry))
-    return found
 
 class BusySampler:
     """Whether a decision waited for messages or for CPU, sampled every few milliseconds:

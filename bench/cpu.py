@@ -20,6 +20,8 @@ import threading
 import urllib.parse
 from typing import Callable, Dict, List, Optional, Set, Tuple
 
+from bite.procs import command_line
+
 V1 = "/sys/fs/cgroup/cpuacct"
 V2_CANDIDATES = ("/sys/fs/cgroup/unified", "/sys/fs/cgroup")
 SCAN_PERIOD = 0.02
@@ -92,9 +94,10 @@ class CpuAccounting:
         try:
             with open(f"/proc/{pid}/environ", "rb") as handle:
                 environ = handle.read().split(b"\0")
-            with open(f"/proc/{pid}/cmdline", "rb") as handle:
-                argv = [a.decode(errors="replace") for a in handle.read().split(b"\0") if a]
         except OSError:
+            return None
+        argv = command_line(pid)
+        if argv is None:
             return None
         uris = [e[len(b"ROS_MASTER_URI="):].decode(errors="replace") for e in environ
                 if e.startswith(b"ROS_MASTER_URI=")]

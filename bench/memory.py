@@ -22,6 +22,8 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Dict, Iterator, List, Optional, Sequence
 
+from bite.procs import command_line
+
 ROBOT = re.compile(r"^robot\d+$")
 
 
@@ -82,10 +84,8 @@ def snapshot(root: int) -> List[Sample]:
     """Every BITE process under `root` with its PSS now."""
     out = []
     for pid in descendants(root):
-        try:
-            with open(f"/proc/{pid}/cmdline", "rb") as handle:
-                argv = [a.decode(errors="replace") for a in handle.read().split(b"\0") if a]
-        except OSError:
+        argv = command_line(pid)
+        if argv is None:
             continue
         found = classify(argv)
         pss = pss_of(pid)

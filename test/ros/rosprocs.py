@@ -11,9 +11,11 @@ import signal
 import socket
 import subprocess
 import time
-from typing import Callable, Dict, List, Tuple
+from typing import Callable, Dict
 
 import rosgraph
+
+from bite.procs import processes_naming
 
 
 def wait_until(what: Callable[[], bool], seconds: float, step: float = 0.1) -> bool:
@@ -39,22 +41,6 @@ def start_roscore(port: int, env: Dict[str, str], caller: str) -> subprocess.Pop
     master = rosgraph.Master(caller, master_uri=env["ROS_MASTER_URI"])
     assert wait_until(master.is_online, 30), "roscore did not start"
     return core
-
-
-def processes_naming(marker: str) -> List[Tuple[int, str]]:
-    """(pid, arguments) of every process but this one whose arguments contain `marker`."""
-    found = []
-    for entry in pathlib.Path("/proc").iterdir():
-        if not entry.name.isdigit() or int(entry.name) == os.getpid():
-            continue
-        try:
-            args = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(
-                errors="replace")
-        except OSError:
-            continue                                   # it ended meanwhile
-        if marker in args:
-            found.append((int(entry.name), args))
-    return found
 
 
 def kill_naming(marker: str) -> None:
