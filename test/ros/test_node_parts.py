@@ -32,3 +32,34 @@ def test_the_process_monitor_sleeps_the_slower_period_and_keeps_its_clock():
     began = time.monotonic()
     time.sleep(0.01)                            # the rest of the process is untouched
     assert time.monotonic() - began < slow_process_monitor.PERIOD
+
+
+class _NoTopic:
+    """rospy's Publisher and Subscriber, with no master to register with."""
+
+    def __init__(self, *args, **kwargs):
+        pass
+
+
+def test_the_main_node_leaves_other_robots_knowledge_unread(monkeypatch):
+    """At 32 robots most of the team topic is knowledge bases' ACKs and DIGESTs to other
+    robots: they reach no handler (and are not counted as drops), while this robot's
+    knowledge, and every main node's message, do."""
+    import rospy
+    from bite.msg import TeamMessage
+
+    from bite.messages import Counters
+    from bite.ros.channel import TeamChannel
+    monkeypatch.setattr(rospy, "Publisher", _NoTopic)
+    monkeypatch.setattr(rospy, "Subscriber", _NoTopic)
+    handled = []
+    counters = Counters()
+    channel = TeamChannel("r1", ("r1", "r2", "r3"), "/bite/team", handled.append, counters)
+    for kind in ("ACK", "DIGEST", "NACK", "FACT"):
+        channel._receive(TeamMessage(sender="r2", kind=kind, recipients=["r3"], seqs=[1],
+                                     incarnations=[1] if kind == "ACK" else []))
+    assert handled == [] and not counters.dropped
+    channel._receive(TeamMessage(sender="r2", kind="ACK", recipients=["r1"], seqs=[1],
+                                 incarnations=[1]))
+    channel._receive(TeamMessage(sender="r3", kind="HEARTBEAT"))
+    assert [m.kind for m in handled] == ["ACK", "HEARTBEAT"]

@@ -26,8 +26,8 @@ from bite import causes
 from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.engine import Engine
-from bite.messages import (HEARTBEAT, CallAllocate, CallVote, EngineEvent, Halt, Inform,
-                           Send, StartEntry, StopEntry, TeamMsg)
+from bite.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, CallVote,
+                           EngineEvent, Halt, Inform, Send, StartEntry, StopEntry, TeamMsg)
 from bite.plan import Plan
 from bite.stackfeed import StackFeed, StatusView, status_view
 from bite.ros.channel import TeamChannel
@@ -265,10 +265,14 @@ class BiteNode:
                           count, timeout)
 
     def _on_team(self, msg: TeamMsg) -> None:
-        """An accepted team message (a receiving thread): the engine takes every one (any
-        message shows its sender alive), the knowledge base what it needs."""
+        """An accepted team message (a receiving thread): the knowledge base takes what
+        it needs, the engine the main nodes' messages and the FACTs (their condition
+        facts); a DIGEST, ACK or NACK is only the knowledge bases' business (only a
+        main node's own messages show it alive: bite.engine), so it does not wake the
+        main loop."""
         self.relay.offer(msg)
-        self.queue.put(("msg", msg))
+        if msg.kind in ENGINE_KINDS or msg.kind == FACT:
+            self.queue.put(("msg", msg))
 
     def _dispatch(self, item: Tuple) -> None:
         now = time.time()

@@ -8,7 +8,7 @@ import rospy
 from bite.msg import TeamMessage
 
 from bite.auth import Authenticator
-from bite.messages import Counters, TeamMsg
+from bite.messages import KNOWLEDGE_KINDS, Counters, TeamMsg
 from bite.ros.convert import team_from_ros, team_to_ros
 from bite.validate import refusal
 
@@ -46,6 +46,11 @@ class TeamChannel:
     def _receive(self, ros_msg: TeamMessage) -> None:
         if ros_msg.sender == self.robot:
             return                  # its own, which rospy hands back to the sending node
+        if ros_msg.kind in KNOWLEDGE_KINDS and self.robot not in ros_msg.recipients:
+            # another robot's knowledge: neither this node nor its knowledge base reads
+            # it, and at 32 robots most of the topic is that (every knowledge base's
+            # ACKs and DIGESTs), so it is left before it is converted and checked
+            return
         try:
             msg = team_from_ros(ros_msg)
         except Exception:  # noqa: BLE001 - any undecodable message is counted, not fatal
