@@ -38,8 +38,10 @@ How the team stays live when robots disagree about who failed, and heals:
   together under a barrier named after the entry and a generation; with no entry in
   common, they vote again on the root chain's node. A robot that arrives at a barrier its
   teammates decided without it (their COMMIT leaves it out) merges at that barrier's
-  entry; a READY names whom its sender waits for, so members that count different
-  teammates at one barrier still count the same READYs and decide alike;
+  entry, later each time it keeps being left out there (bite.mergebackoff: one teammate
+  that cannot hear it leaves it out of every decision); a READY names whom its sender
+  waits for, so members that count different teammates at one barrier still count the
+  same READYs and decide alike;
 - merge generations only go up: a robot waiting at a merge of an entry that hears a
   READY for a higher generation of it moves there, so two parts that counted merges
   apart meet; at a merge of the root each READY names the root-chain node its sender
@@ -62,6 +64,7 @@ from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_
                                repair_subject)
 from bite.knowledge import TRUE, Fact, FusePolicy, KnowledgeStore
 from bite.liveness import DIVERGED, Liveness
+from bite.mergebackoff import MergeBackoff
 from bite.messages import (COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, KNOWLEDGE_KINDS, READY,
                            CallAllocate, CallVote, Counters, EngineEvent, Entry, Halt,
                            Inform, Send, StartEntry, StopEntry, TeamMsg)
@@ -218,6 +221,9 @@ class Engine:
         self._next_heartbeat = 0.0
         self._join_by = 0.0
         self._restarted: Set[str] = set()   # teammates heard with a new incarnation
+        # left out again and again: merge back later each time (bite.mergebackoff)
+        self._backoff = MergeBackoff(config.retry_period, 2 * config.failure_timeout)
+        self._merge_due: Optional[Tuple[float, str, Tuple[str, ...]]] = None
         self._out: List[object] = []
 
     # ----------------------------------------------------------------- inputs
@@ -282,6 +288,15 @@ class Engine:
             if restarted:
                 # remembered now: the heartbeat that readmits it may be a later one
                 self._restarted.add(msg.sender)
+            if msg.kind == HEARTBEAT and msg.phase == HALTED and \
+                    msg.sender not in self.halted_peers:
+                # that it finished is so whether or not it hears this robot: counted
+                # (otherwise a robot holding the finished half failed never saw half the
+                # team halt, and ran on alone once they had gone quiet)
+                self.halted_peers.add(msg.sender)
+                self._finish_with(msg.sender)
+                if self.phase == HALTED:
+                    return self._flush()
             if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
                 return self._drop("from_failed")
             self._readmit(msg.sender, msg.incarnation)
@@ -428,6 +443,7 @@ class Engine:
         if self.phase == JOINING and now >= self._join_by:
             self._start_root()             # nobody took it back: the team is new
         self._detect_failures()
+        self._merge_back_if_due()
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None and \
                 now - barrier.last_sent >= self.config.retry_period:
@@ -442,6 +458,8 @@ class Engine:
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
             deadline = min(deadline, barrier.last_sent + self.config.retry_period)
+        if self._merge_due is not None:
+            deadline = min(deadline, self._merge_due[0])
         silent_at, now = self.liveness.silent_at, self._now
         return min(deadline, min((silent_at(m, now) for m in self.team if m != self.robot and
                                   m not in self.failed and m not in self.departed),
@@ -1186,13 +1204,33 @@ class Engine:
 
     def _left_out(self, msg: TeamMsg) -> None:
         """The barrier this robot waits at was decided without it (its teammates took
-        it for failed meanwhile): merge at the entry the barrier is about."""
+        it for failed meanwhile): merge at the entry the barrier is about, at once the
+        first time, later if it keeps happening (bite.mergebackoff)."""
+        if self._merge_due is not None and self._merge_due[1] == msg.barrier:
+            return          # already due to merge back from this barrier
+        wait = self._backoff.delay(self.stack[-1].ident if self.stack else ROOT, self._now)
+        if wait > 0:
+            self._merge_due = (self._now + wait, msg.barrier, tuple(msg.team))
+            return
+        self._merge_back(msg.team)
+
+    def _merge_back(self, team: Sequence[str]) -> None:
         if not self.stack:
-            self._start_root_merge(self._merges.get(ROOT, 0) + 1, msg.team)
+            self._start_root_merge(self._merges.get(ROOT, 0) + 1, team)
             return
         top = self.stack[-1]
-        self._start_merge(len(self.stack) - 1, self._merges.get(top.ident, 0) + 1,
-                          msg.team)
+        self._start_merge(len(self.stack) - 1, self._merges.get(top.ident, 0) + 1, team)
+
+    def _merge_back_if_due(self) -> None:
+        """A merge back put off by _left_out, if the robot still waits at the barrier it
+        was left out of (otherwise the team took it back meanwhile)."""
+        due = self._merge_due
+        if due is None or self._now < due[0]:
+            return
+        self._merge_due = None
+        barrier = self.barrier
+        if barrier is not None and barrier.ident == due[1] and barrier.outcome is None:
+            self._merge_back(due[2])
 
     # ------------------------------------------------------------- helpers
     def _cut_above(self, index: int, reason: str) -> None:
