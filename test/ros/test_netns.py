@@ -5,7 +5,8 @@ its host's ROS_IP, so team traffic crosses the veth link as it would cross a net
 The 4-robot sample runs across them three times: on a clean link (the story is exact),
 and, where the four must finish as one team, with 20 % of the packets that cross the link dropped on the way into each host
 (nftables: this kernel has no netem), and with the link down for 5 s mid-mission (the team splits, heals and
-finishes as one team). Everything runs inside the namespaces the test makes, and the
+finishes as one team; a robot a stall kept out of the last decisions may finish apart,
+as designed, never two halves). Everything runs inside the namespaces the test makes, and the
 test removes them at the end, also when it fails. Where namespaces cannot be made (not
 root, no `ip netns`), the test is skipped with the reason.
 """
@@ -175,33 +176,46 @@ def mission(hosts, tmp_path, name, during=None):
     return verdict, read_bag(str(bag)), text()
 
 
+APART = "finished the plan while this robot was apart"   # bite.engine._finish_with
+
+
 def halts_in_logs(home):
-    """Each robot's HALT reason from its own BITE.py log (under ROS_HOME/log). A log line
-    holds one engine step (bite.ros.steplog): `[robot3] STOP a ...; STOP b ...; HALT
-    (plan finished)`, so the HALT is any of its parts."""
-    halts = {}
+    """Each robot's HALT reason from its own BITE.py log (under ROS_HOME/log), and the
+    robots that finished apart from the team (a MERGE saying so). A log line holds one
+    engine step (bite.ros.steplog): `[robot3] STOP a ...; STOP b ...; HALT (plan
+    finished)`, so the HALT is any of its parts."""
+    halts, apart = {}, set()
     for path in glob.glob(str(home / "log" / "*" / "robot*-bite-*.log")):
         with open(path, errors="replace") as handle:
             for line in handle:
                 found = re.search(r"\[(robot\d+)\] (.*)$", line)
                 if found is None:
                     continue
+                if APART in found.group(2):
+                    apart.add(found.group(1))
                 for part in found.group(2).split("; "):
                     halt = re.fullmatch(r"HALT\s+\((.*)\)\s*", part)
                     if halt:
                         halts[found.group(1)] = halt.group(1)
-    return halts
+    return halts, apart
 
 
 def finished_as_one_team(out, home):
     """Every robot halted with plan finished, and the robots took the same last decision,
-    the whole team in it. From what bite_mission printed, the run's observer; not from
-    the bag: across a lossy link `rosbag record`'s own connection to a robot drops and is
-    made again, and what was published meanwhile is not in the bag. The observer's own
-    connection to a robot across the link can stall for tens of seconds too, and a
-    robot's node may end before its last events reach it: such a robot's halt is read
-    from its own log, and its last decision is left out of the comparison."""
-    halts, last = {}, {}
+    all of them in it but those that finished apart. From what bite_mission printed, the
+    run's observer; not from the bag: across a lossy link `rosbag record`'s own
+    connection to a robot drops and is made again, and what was published meanwhile is
+    not in the bag. The observer's own connection to a robot across the link can stall
+    for tens of seconds too, and a robot's node may end before its last events reach it:
+    such a robot's halt is read from its own log, and its last decision is left out of
+    the comparison.
+
+    Finished apart: a robot that a stall (20 % loss makes TCP wait out doubled
+    retransmission timeouts, tens of seconds now and then) kept out of the team's last
+    decisions finds that half the team or more finished the plan while it was out, and
+    finishes too, as designed (docs/failures.md, "Healed"): it is left out of the last
+    decision. Two halves that each end the plan on their own still fail the test."""
+    halts, last, apart = {}, {}, set()
     for line in out.splitlines():
         fields = line.split(None, 3)
         if len(fields) == 4 and fields[1] in ROBOTS and fields[2] in ("halt", "decided"):
@@ -209,17 +223,22 @@ def finished_as_one_team(out, home):
                 halts[fields[1]] = fields[3].strip()
             else:
                 last[fields[1]] = fields[3].strip()
+        if len(fields) == 4 and fields[1] in ROBOTS and APART in fields[3]:
+            apart.add(fields[1])
     unseen = [r for r in ROBOTS if r not in halts]
-    logged = halts_in_logs(home)
+    logged, logged_apart = halts_in_logs(home)
     halts.update({r: logged[r] for r in unseen if r in logged})
+    apart |= logged_apart
     assert halts == {r: "plan finished" for r in ROBOTS}, halts
-    last = {r: d for r, d in last.items() if r not in unseen}
+    assert 2 * len(apart) < len(ROBOTS), f"most of the team finished apart: {apart}"
+    last = {r: d for r, d in last.items() if r not in unseen and r not in apart}
     # (the outcome, without the team: a teammate silent past the failure timeout at the
     # very last decision is left out of it, with no later decision to readmit it in)
     outcomes = {d.split(" [")[0] for d in last.values()}
     assert len(outcomes) == 1, f"one last decision for all: {last}"
-    whole = f"[{','.join(ROBOTS)}]"
-    assert any(whole in d for d in last.values()), f"taken by the whole team: {last}"
+    together = [r for r in ROBOTS if r not in apart]
+    assert any(all(r in d.partition(" [")[2] for r in together) for d in last.values()), \
+        f"taken by the whole team{' but ' + str(sorted(apart)) if apart else ''}: {last}"
 
 
 def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
