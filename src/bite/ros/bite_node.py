@@ -152,7 +152,7 @@ class BiteNode:
         self.methods = MethodCaller(settings.robot, self.queue.put, settings.method_timeout,
                                     local)
         self.master = MasterWatch(rospy.get_name(), self.queue.put)
-        self._params = self._own_parameters()
+        self._params = self._own_parameters(settings)
         self._master_lost_at: Optional[float] = None
         self._held_starts: List[StartEntry] = []   # behaviour starts while it is lost
         self.halt: Optional[Halt] = None
@@ -165,14 +165,16 @@ class BiteNode:
 
     # ------------------------------------------------------------- running
     @staticmethod
-    def _own_parameters() -> dict:
-        """BITE's parameters and the robot's own, as the launch set them: what a new
-        master must be told for behaviours started later to read them."""
-        trees = {}
-        for name in ("/bite", rospy.get_namespace().rstrip("/")):
-            tree = rospy.get_param(name, None) if name else None
-            if tree is not None:
-                trees[name] = tree
+    def _own_parameters(settings: RobotSettings) -> dict:
+        """BITE's parameters (read with the settings) and the robot's own, as the launch
+        set them: what a new master must be told for behaviours started later to read
+        them."""
+        trees = {"/bite": dict(settings.team_parameters)} if settings.team_parameters \
+            else {}
+        namespace = rospy.get_namespace().rstrip("/")
+        tree = rospy.get_param(namespace, None) if namespace else None
+        if tree is not None:
+            trees[namespace] = tree
         return trees
 
     def _started_before(self) -> bool:

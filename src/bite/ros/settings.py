@@ -7,8 +7,8 @@ Team-wide knobs are read from the private parameter, then `/bite/<name>`, then a
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, replace
-from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from dataclasses import dataclass, field, replace
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
 import rospkg
 import rospy
@@ -66,6 +66,8 @@ class RobotSettings:
     wait_for_listeners: int = 0
     # robot.launch (services:=true) has BITE.py serve the standard methods itself
     serve_standard_methods: bool = False
+    # /bite's parameters as read at start (Parameters), which BITE.py tells a new master
+    team_parameters: Mapping[str, object] = field(default_factory=dict, compare=False)
 
     def engine_config(self) -> EngineConfig:
         """The engine's timing as set (checked by read_settings), ROS_ENGINE otherwise."""
@@ -125,7 +127,7 @@ def _team(text: object) -> Tuple[str, ...]:
 
 
 def read_settings(argv: Sequence[str], node: str, need_team: bool,
-                  param: Optional[Callable[[str, object], object]] = None) -> RobotSettings:
+                  param: Optional[Parameters] = None) -> RobotSettings:
     """The settings from the arguments and `param` (the node's Parameters unless given)."""
     param = param or Parameters.fetch()
     args: List[str] = list(argv)
@@ -186,7 +188,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
         dependencies_file=str(param("dependencies_file", "")),
         master_timeout=float(param("master_timeout", 30.0)),
         wait_for_listeners=int(param("wait_for_listeners", 0)),
-        serve_standard_methods=_flag(param("serve_standard_methods", False)))
+        serve_standard_methods=_flag(param("serve_standard_methods", False)),
+        team_parameters=param.shared)
     try:
         settings.engine_config()
     except ValueError as error:
