@@ -171,6 +171,7 @@ class _Barrier:
     readies: Dict[str, Tuple[Fact, ...]] = field(default_factory=dict)
     nodes: Dict[str, Tuple[str, ...]] = field(default_factory=dict)   # each READY's nodes
     last_sent: float = 0.0
+    resends: int = 0             # retransmissions of `mine` since it last changed
     entered: float = 0.0
     outcome: Optional[Outcome] = None
     request: int = 0
@@ -446,8 +447,9 @@ class Engine:
         self._merge_back_if_due()
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None and \
-                now - barrier.last_sent >= self.config.retry_period:
-            self._send_ready(barrier)
+                now >= self._resend_at(barrier):
+            barrier.resends += 1
+            self._send_ready(barrier, again=True)
         return self._flush()
 
     def next_deadline(self) -> float:
@@ -457,7 +459,7 @@ class Engine:
             return deadline
         barrier = self.barrier
         if barrier is not None and barrier.outcome is None:
-            deadline = min(deadline, barrier.last_sent + self.config.retry_period)
+            deadline = min(deadline, self._resend_at(barrier))
         if self._merge_due is not None:
             deadline = min(deadline, self._merge_due[0])
         silent_at, now = self.liveness.silent_at, self._now
@@ -578,9 +580,33 @@ class Engine:
         return tuple(n for n in options
                      if all(holds(c) for c in self.plan.node(n).preconds))
 
-    def _send_ready(self, barrier: _Barrier) -> None:
+    def _send_ready(self, barrier: _Barrier, again: bool = False) -> None:
+        """Send this robot's READY at `barrier`; a READY that changed (`again` false)
+        starts its retransmissions over at the shortest wait."""
         barrier.last_sent = self._now
+        if not again:
+            barrier.resends = 0
         self._send(barrier.mine)
+
+    def _resend_at(self, barrier: _Barrier) -> float:
+        """When this robot's READY at `barrier` is sent again: a retry period after the
+        last send, twice as long after each unanswered retransmission, but never longer
+        than a heartbeat period; never while the robot, left out of the barrier, waits
+        to merge back from it (each READY there draws a COMMIT from every teammate).
+
+        Retransmissions are for READYs lost on the way (a lossy link, a connection not
+        yet made). A barrier that waits long waits for a slow or failing teammate,
+        which more READYs do not hasten: at a fixed retry period a 32-robot team whose
+        members all wait sends each of them five READYs a second, every one read by
+        every robot, and the cores that would let the slow teammate catch up read
+        them instead (bench scale 32, 2026-12-17). A heartbeat period bounds the extra
+        wait a lost READY costs, as a lost heartbeat costs its news."""
+        due = self._merge_due
+        if due is not None and due[1] == barrier.ident:
+            return due[0]
+        cap = max(self.config.retry_period, self.config.heartbeat_period)
+        wait = min(self.config.retry_period * 2 ** min(barrier.resends, 32), cap)
+        return barrier.last_sent + wait
 
     def _try_complete(self, barrier: _Barrier) -> None:
         if barrier.outcome is not None or barrier.left_out_by - self.failed:
@@ -939,6 +965,7 @@ class Engine:
             barrier.left_out_by.discard(member)
             barrier.mine = replace(barrier.mine, team=tuple(
                 m for m in barrier.mine.team if m != member))
+            barrier.resends = 0     # the changed READY goes out at the next retry
         self._event("FAILURE", None, detail, cause,
                     barrier.ident if barrier is not None else "", team=(member,))
         self._next_heartbeat = min(self._next_heartbeat, self._now)
