@@ -199,6 +199,7 @@ class Engine:
         self.barrier: Optional[_Barrier] = None
         self.failed: Set[str] = set()
         self.readmitted = 0                 # declarations withdrawn (robots heard again)
+        self._readmitted_at: Dict[str, float] = {}   # when each was last readmitted
         self._incarnations: Dict[str, int] = {}   # the latest start heard of each teammate
         self._merges: Dict[str, int] = {}   # entry -> the latest merge generation joined
         self.counters = Counters()
@@ -942,8 +943,12 @@ class Engine:
         network."""
         if member in self.halted_peers:
             return None
-        return self.liveness.elsewhere(member, barrier.ident, barrier.entered,
-                                       self.book, self._now)
+        # judged afresh from its readmission: a teammate readmitted while still
+        # elsewhere is otherwise declared failed again at once and readmitted at its
+        # next heartbeat, over and over (each time an event, a heartbeat to the team
+        # and a repair; at 32 robots on two cores, a thousand of each in two minutes)
+        since = max(barrier.entered, self._readmitted_at.get(member, barrier.entered))
+        return self.liveness.elsewhere(member, barrier.ident, since, self.book, self._now)
 
     def _on_view(self, sender: str, view: Sequence[str]) -> None:
         """`sender` counts the members in `view` (empty: the whole team). A teammate
@@ -1051,6 +1056,7 @@ class Engine:
         self._pending_repairs.discard(member)
         self._repaired = {(e, m) for e, m in self._repaired if m != member}
         self.readmitted += 1
+        self._readmitted_at[member] = self._now
         self._unsettled.add(member)
         self._event("READMIT", None,
                     f"robot '{member}' is heard again (incarnation {incarnation}) and "
