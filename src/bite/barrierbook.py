@@ -5,7 +5,7 @@ of each barrier it completed (it answers a teammate's late READY there with a CO
 that outcome, and knows a teammate still there is behind, not lost), READYs for barriers
 it has not come to yet (a faster teammate's), COMMITs that came before it did, and when it
 last answered each teammate's late READY (once per retry period, however many copies
-arrive). Each is bounded to the latest `limit` barriers, so a long mission keeps a
+arrive; the first time only two teammates answer, see first_answerers). Each is bounded to the latest `limit` barriers, so a long mission keeps a
 constant memory. No plan is needed; the engine says what a barrier is.
 """
 from __future__ import annotations
@@ -27,6 +27,20 @@ class Outcome:
 
 
 NO_OUTCOME = Outcome((), (), ())
+
+ANSWERERS = 2   # the teammates that answer a late READY the first time it comes
+
+
+def first_answerers(sender: str, team: Tuple[str, ...],
+                    count: int = ANSWERERS) -> Tuple[str, ...]:
+    """The members of `team` that answer `sender`'s late READY at once: the `count` that
+    follow it in name order, round the team. The others answer only if it comes again
+    (those answers did not reach it). Every teammate answering made 31 COMMITs of each
+    late READY at 32 robots, each read by the whole team: 45 COMMITs a second on the
+    team topic for about one READY (bench scale 32, 2026-12-17)."""
+    ring = sorted(m for m in set(team) if m != sender)
+    start = next((i for i, m in enumerate(ring) if m > sender), 0)
+    return tuple((ring[start:] + ring[:start])[:count])
 
 
 @dataclass
@@ -54,6 +68,7 @@ class BarrierBook:
         self._early: "OrderedDict[str, Early]" = OrderedDict()
         self._early_commits: "OrderedDict[str, Outcome]" = OrderedDict()
         self._answered: "OrderedDict[str, Dict[str, float]]" = OrderedDict()
+        self._late: "OrderedDict[str, Dict[str, float]]" = OrderedDict()
 
     # completed barriers
     def complete(self, ident: str, outcome: Outcome) -> None:
@@ -77,6 +92,16 @@ class BarrierBook:
             remember(self._answered, ident, answered, self.limit)
         answered[sender] = now
         return True
+
+    def late_again(self, ident: str, sender: str, now: float, retry: float) -> bool:
+        """Whether `sender`'s late READY at completed `ident` came before, `retry`
+        seconds ago or more (it was not answered, or the answers were lost); the first
+        one is noted."""
+        seen = self._late.get(ident)
+        if seen is None:
+            seen = {}
+            remember(self._late, ident, seen, self.limit)
+        return now - seen.setdefault(sender, now) >= retry
 
     # barriers not come to yet
     def early_ready(self, ident: str, sender: str, facts: Tuple[Fact, ...],

@@ -58,7 +58,7 @@ from typing import Callable, Dict, Iterable, List, Optional, Sequence, Set, Tupl
 from bite import causes
 from bite.answerbook import AnswerBook
 from bite.answers import Answer
-from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome
+from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome, first_answerers
 from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
                                kind_of, merge_prefix, merge_subject, parse_merge,
                                repair_subject)
@@ -832,8 +832,14 @@ class Engine:
 
     def _answer_late_ready(self, msg: TeamMsg) -> None:
         outcome = self.book.outcome(msg.barrier)
-        if outcome is None or not self.book.answer_due(msg.barrier, msg.sender, self._now,
-                                                       self.config.retry_period):
+        if outcome is None:
+            return
+        again = self.book.late_again(msg.barrier, msg.sender, self._now,
+                                     self.config.retry_period)
+        if not again and self.robot not in first_answerers(msg.sender, outcome.team):
+            return
+        if not self.book.answer_due(msg.barrier, msg.sender, self._now,
+                                    self.config.retry_period):
             return
         self._send(TeamMsg(sender=self.robot, kind=COMMIT, barrier=msg.barrier,
                            team=outcome.team, nodes=outcome.candidates,
