@@ -63,3 +63,26 @@ def test_the_main_node_leaves_other_robots_knowledge_unread(monkeypatch):
                                  incarnations=[1]))
     channel._receive(TeamMessage(sender="r3", kind="HEARTBEAT"))
     assert [m.kind for m in handled] == ["ACK", "HEARTBEAT"]
+
+
+def test_what_arrived_is_taken_in_before_a_tick_in_order_within_a_budget():
+    """Heartbeats that waited in the main loop's queue behind a slow item are handed to
+    the engine before it judges silence; a queue that never empties does not hold the
+    tick back for longer than the budget."""
+    import queue
+
+    from bite.ros.bite_node import drain
+    items: "queue.Queue" = queue.Queue()
+    for n in range(5):
+        items.put(("msg", n))
+    handed = []
+    assert drain(items, handed.append, budget=5.0) == 5
+    assert [n for _, n in handed] == [0, 1, 2, 3, 4] and items.empty()
+    assert drain(items, handed.append, budget=5.0) == 0, "an empty queue: at once"
+
+    def refill(item):
+        items.put(item)                  # every item handled brings another
+        time.sleep(0.01)
+    items.put(("msg", 0))
+    count = drain(items, refill, budget=0.2)
+    assert 1 <= count < 100, "it stopped at the budget, not when the queue emptied"

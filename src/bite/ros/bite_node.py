@@ -15,7 +15,7 @@ import signal
 import subprocess
 import time
 import xmlrpc.client
-from typing import List, Optional, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import roslib.packages
 import rospy
@@ -49,6 +49,7 @@ POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
 LOG_HOLD = 1.0      # a log line waits at most this long for its transition's next one
+DRAIN_BUDGET = 0.5  # at most this long taking in what arrived before a tick
 
 
 class LauncherError(Exception):
@@ -81,6 +82,29 @@ def check_registry(plan: Plan, package: str, plan_file: str) -> None:
         raise LauncherError(f"behaviour(s) {missing} ({where}) are not registered in "
                             f"{package}'s BehaviorLauncher.py (it knows {sorted(known)}); "
                             "add them to its BEHAVIORS registry or fix behaviorName")
+
+
+def drain(items: "queue.Queue[Tuple]", handle: Callable[[Tuple], None],
+          budget: float) -> int:
+    """Hand `handle` every item already in `items`, in order, until none is left or
+    `budget` seconds have gone; how many it handed.
+
+    The main loop takes one item at a time, and one item can take seconds (starting
+    three behaviour processes on a loaded machine). Ticking then would judge teammates
+    silent whose heartbeats wait in the queue (at 32 robots on two cores, teammates were
+    declared silent for 15 s, a failure timeout, and readmitted seconds later). So what
+    has arrived is taken in before the tick judges silence; the budget keeps a queue that
+    fills faster than it empties from holding this robot's own heartbeats back."""
+    began = time.monotonic()
+    handed = 0
+    while time.monotonic() - began < budget:
+        try:
+            item = items.get_nowait()
+        except queue.Empty:
+            break
+        handle(item)
+        handed += 1
+    return handed
 
 
 def urgency(action: object) -> int:
@@ -225,7 +249,8 @@ class BiteNode:
                 self._execute(self.engine.on_abandon("ROS master lost", causes.MASTER_LOST,
                                                        now))
             if now >= deadline:
-                self._execute(self.engine.on_tick(now))
+                drain(self.queue, self._dispatch, DRAIN_BUDGET)
+                self._execute(self.engine.on_tick(time.time()))
             self._log.flush_before(time.monotonic() - LOG_HOLD)
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
