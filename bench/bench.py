@@ -21,7 +21,8 @@ Figures (p50/p95 and sample counts) go to bench/results.json and bench/RESULTS.m
              recipients per update against the robots interested at the time (from the
              plan and each robot's running entries); alone it updates its part
   idle       CPU of one robot's processes while it monitors a plan that does not change
-  scale N    the sample mission at a high time scale: completed, wall time, peak memory
+  scale N    the sample mission at a high time scale, --runs times: runs completed, wall
+             time, peak memory
   memory N   the sample mission with 2 pre-started launchers per robot: the proportional
              set size (PSS) of each robot's processes, by kind (bench/memory.py); alone
              (`bench.py memory`) it updates that part of results.json and RESULTS.md
@@ -45,7 +46,7 @@ sys.path.insert(0, HERE)     # the modules next to this file, also when imported
 import memory  # noqa: E402  (bench/memory.py and the others, next to this file)
 from common import Scenario, free_port  # noqa: E402
 from scenarios import (EXCHANGE_VARIANTS, MEMORY_PRESTARTS, exchange_flags,
-                       original_reference, run_few, run_idle, run_memory, run_scale,
+                       original_reference, run_few, run_idle, run_memory, run_scale_runs,
                        run_team)  # noqa: E402
 from probes import (probe_exchange, probe_few, probe_floor, probe_idle, probe_team,
                     run_echo)  # noqa: E402
@@ -97,7 +98,7 @@ def main_scale(args: argparse.Namespace) -> int:
     RESULTS.md written again."""
     results = load_results()
     for n in args.robots:
-        figures = run_scale(n, args.time_scale, args.timeout)
+        figures = run_scale_runs(n, args.time_scale, args.timeout, args.runs)
         print("scale", json.dumps(figures), flush=True)
         replace_rows(results["scale"], figures, ("robots",))
     results["scale"].sort(key=lambda row: row["robots"])
@@ -150,7 +151,8 @@ def main_all(args: argparse.Namespace) -> int:
     print("idle", json.dumps(results["idle"]), flush=True)
     results["scale"] = []
     for n in args.scale:
-        figures = run_scale(n, args.scale_time_scale, args.scale_timeout)
+        figures = run_scale_runs(n, args.scale_time_scale, args.scale_timeout,
+                                 args.scale_runs)
         results["scale"].append(figures)
         print("scale", json.dumps(figures), flush=True)
     results["memory"] = [run_memory(n, prestart, args.scale_time_scale, args.scale_timeout)
@@ -184,6 +186,7 @@ def main() -> int:
     every.add_argument("--scale", type=int, nargs="*", default=[2, 4, 8, 16, 32])
     every.add_argument("--scale-time-scale", type=float, default=20.0)
     every.add_argument("--scale-timeout", type=float, default=1500.0)
+    every.add_argument("--scale-runs", type=int, default=3, help="runs of each team size")
     every.add_argument("--memory", type=int, nargs="*", default=[3, 8])
     dec = sub.add_parser("decisions", help="the floor and the team with pre-started "
                          "launchers, latency and CPU per decision; updates the files")
@@ -211,6 +214,7 @@ def main() -> int:
     scale.add_argument("robots", type=int, nargs="+")
     scale.add_argument("--time-scale", type=float, default=20.0)
     scale.add_argument("--timeout", type=float, default=1500.0)
+    scale.add_argument("--runs", type=int, default=3, help="runs of each team size")
     floor = sub.add_parser("probe-floor")
     floor.add_argument("samples", type=int)
     one_exchange = sub.add_parser("exchange", help="the exchange floor alone, printed")

@@ -54,11 +54,14 @@ def robot_includes(n: int, extra: str = "") -> str:
     <arg name="output" value="log"/>{extra}
   </include>''' for i in range(1, n + 1))
 
+def failure_timeout(n: int) -> float:
+    """Large teams on 2 cores start slowly and are loaded: give failure detection room
+    (the default, 2 s, up to 8 robots)."""
+    return 2.0 if n <= 8 else 15.0
+
 def common_params(n: int) -> str:
-    """Large teams on 2 cores start slowly and are loaded: give failure detection room."""
-    timeout = 2.0 if n <= 8 else 15.0
     return f'''
-  <param name="/bite/failure_timeout" value="{timeout}"/>
+  <param name="/bite/failure_timeout" value="{failure_timeout(n)}"/>
   <param name="/bite/startup_grace" value="300"/>
   <param name="/bite/method_timeout" value="300"/>'''
 

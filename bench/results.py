@@ -149,12 +149,19 @@ def render(results: dict) -> str:
               f"{idle.get('cpu_percent_of_a_core')}. Measured "
               f"{idle.get('date', results['date'])}.", "",
               "## Scale: the sample mission", "",
-              "| robots | time scale | completed | wall time | peak memory (RSS summed "
-              "over all processes: shared pages counted once per process) | measured |",
-              "|---|---|---|---|---|---|"]
+              "Each team size is run several times (`--runs`); it completed if every run "
+              "did. Wall time: the median run's.", "",
+              "| robots | time scale | failure timeout | runs completed (verdicts) | wall time "
+              "| peak memory (RSS summed over all processes: shared pages counted once per "
+              "process) | measured |",
+              "|---|---|---|---|---|---|---|"]
     for s in results["scale"]:
-        lines.append(f"| {s['robots']} | {s['time_scale']} | {s['completed']} "
-                     f"({s['verdict']}) | {s['wall_s']} s | {s['peak_memory_mib']} MiB | "
+        runs = s.get("runs", 1)
+        done = s.get("completed_runs", int(s["completed"]))
+        walls = ", ".join(f"{w} s" for w in s.get("walls_s", [s["wall_s"]]))
+        lines.append(f"| {s['robots']} | {s['time_scale']} | "
+                     f"{s.get('failure_timeout', '')} s | {done} of {runs} ({s['verdict']}) | "
+                     f"{s['wall_s']} s ({walls}) | {s['peak_memory_mib']} MiB | "
                      f"{s.get('date', results['date'])} |")
     if results.get("memory"):
         lines += ["", "## Memory per robot (bench/memory.py)", "",
@@ -293,6 +300,9 @@ def goals(results: dict) -> List[str]:
                        f"{verdict(mean <= 120)}")
     big = [s for s in results["scale"] if s["robots"] == 32]
     if big:
-        out.append(f"32 robots complete the sample mission: {big[0]['verdict']} in "
-                   f"{big[0]['wall_s']} s, {verdict(big[0]['completed'])}")
+        runs = big[0].get("runs", 1)
+        done = big[0].get("completed_runs", int(big[0]["completed"]))
+        out.append(f"32 robots complete the sample mission: {done} of {runs} runs "
+                   f"({big[0]['verdict']}; median {big[0]['wall_s']} s), "
+                   f"{verdict(big[0]['completed'])}")
     return out

@@ -8,7 +8,7 @@ from typing import List
 
 import memory
 from common import (MARKS_VARIABLE, PAUSE_VARIABLE, ROOT, Scenario, common_params,
-                    free_port, robot_includes, tree_rss)
+                    failure_timeout, free_port, robot_includes, tree_rss)
 
 
 # the exchange floors make bench measures, as (rounds, cheapest), in RESULTS.md's order
@@ -31,6 +31,20 @@ def run_few(n: int, updates: int, pause: float) -> dict:
     scenario.close()
     figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     return figures
+
+def run_scale_runs(n: int, scale: float, timeout: float, runs: int) -> dict:
+    """The sample on n robots `runs` times over: completed only if every run did (one
+    run that passes says little at 32 robots on two cores, where a run that fails is a
+    run the team split in); the median wall time, the largest peak."""
+    each = [run_scale(n, scale, timeout) for _ in range(runs)]
+    walls = sorted(r["wall_s"] for r in each)
+    return {"robots": n, "time_scale": scale, "failure_timeout": failure_timeout(n),
+            "runs": runs, "completed_runs": sum(r["completed"] for r in each),
+            "completed": all(r["completed"] for r in each),
+            "verdict": ", ".join(r["verdict"] for r in each),
+            "wall_s": walls[len(walls) // 2], "walls_s": [r["wall_s"] for r in each],
+            "peak_memory_mib": max(r["peak_memory_mib"] for r in each),
+            "date": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
 
 def run_scale(n: int, scale: float, timeout: float) -> dict:
     port = free_port()
