@@ -593,7 +593,7 @@ class Engine:
         """When this robot's READY at `barrier` is sent again: a retry period after the
         last send, twice as long after each unanswered retransmission, but never longer
         than a heartbeat period; never while the robot, left out of the barrier, waits
-        to merge back from it (each READY there draws a COMMIT from every teammate).
+        to merge back from it (each READY there only draws COMMITs it has had).
 
         Retransmissions are for READYs lost on the way (a lossy link, a connection not
         yet made). A barrier that waits long waits for a slow or failing teammate,
