@@ -57,8 +57,8 @@ def robot_includes(n: int, extra: str = "") -> str:
 def failure_timeout(n: int) -> float:
     """Large teams on 2 cores start slowly and are loaded: give failure detection room
     (the default, 2 s, up to 8 robots). At 32 the start alone keeps both cores busy for
-    about a minute (load average 250 and more: 64 nodes, each connecting to the 64
-    publishers of the team topic): with 15 s, teammates went unheard for 15 s to 56 s,
+    about a minute (load average 250 and more: each of the 32 main nodes connects to
+    the 64 publishers of the team topic, main nodes and knowledge bases): with 15 s, teammates went unheard for 15 s to 56 s,
     and 6 of 8 runs split or gave no verdict in time (2026-12-17); with 30 s, 1 of 3."""
     return 2.0 if n <= 8 else 15.0 if n <= 16 else 30.0
 
