@@ -35,6 +35,10 @@ def replace_rows(rows: List[dict], new: dict, keys: Tuple[str, ...]) -> None:
             return
     rows.append(new)
 
+def scale_runs(row: dict) -> Tuple[int, int]:
+    """(runs completed, runs) of a scale row; rows from before --runs were one run."""
+    return row.get("completed_runs", int(row["completed"])), row.get("runs", 1)
+
 def exchange_figure(results: dict, n: int, rounds: bool, cheapest: bool,
                     figure: str) -> dict:
     """One figure of one exchange floor variant ({} if it was not measured)."""
@@ -156,8 +160,7 @@ def render(results: dict) -> str:
               "process) | measured |",
               "|---|---|---|---|---|---|---|"]
     for s in results["scale"]:
-        runs = s.get("runs", 1)
-        done = s.get("completed_runs", int(s["completed"]))
+        done, runs = scale_runs(s)
         walls = ", ".join(f"{w} s" for w in s.get("walls_s", [s["wall_s"]]))
         lines.append(f"| {s['robots']} | {s['time_scale']} | "
                      f"{s.get('failure_timeout', '')} s | {done} of {runs} ({s['verdict']}) | "
@@ -300,8 +303,7 @@ def goals(results: dict) -> List[str]:
                        f"{verdict(mean <= 120)}")
     big = [s for s in results["scale"] if s["robots"] == 32]
     if big:
-        runs = big[0].get("runs", 1)
-        done = big[0].get("completed_runs", int(big[0]["completed"]))
+        done, runs = scale_runs(big[0])
         out.append(f"32 robots complete the sample mission: {done} of {runs} runs "
                    f"({big[0]['verdict']}; median {big[0]['wall_s']} s), "
                    f"{verdict(big[0]['completed'])}")

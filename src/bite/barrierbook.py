@@ -5,8 +5,8 @@ of each barrier it completed (it answers a teammate's late READY there with a CO
 that outcome, and knows a teammate still there is behind, not lost), READYs for barriers
 it has not come to yet (a faster teammate's), COMMITs that came before it did, and when it
 last answered each teammate's late READY (once per retry period, however many copies
-arrive; the first time only two teammates answer, see first_answerers). Each is bounded to the latest `limit` barriers, so a long mission keeps a
-constant memory. No plan is needed; the engine says what a barrier is.
+arrive; the first time only two teammates answer, see first_answerers). Each is bounded
+to the latest `limit` barriers, so a long mission keeps a constant memory. No plan is needed; the engine says what a barrier is.
 """
 from __future__ import annotations
 
