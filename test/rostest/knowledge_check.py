@@ -30,7 +30,7 @@ class KnowledgeCheck(unittest.TestCase):
                 if msg.kind == "HALT":
                     halted.add(msg.robot)
         subs = [rospy.Subscriber(f"/{r}/bite/status", Status, on_status) for r in ROBOTS]
-        subs += [rospy.Subscriber(f"/{r}/bite/events", Event, on_event) for r in ROBOTS]
+        event_subs = [rospy.Subscriber(f"/{r}/bite/events", Event, on_event) for r in ROBOTS]
         deadline = time.time() + 60
         while len(running) < len(ROBOTS) and time.time() < deadline:
             time.sleep(0.05)
@@ -59,12 +59,21 @@ class KnowledgeCheck(unittest.TestCase):
             time.sleep(0.05)
         self.assertEqual(len(set(values.values())), 1, f"all agree: {values}")
         self.assertIn(values["robot1"], (f"robot1-{ROUNDS - 1}", f"robot2-{ROUNDS - 1}"))
+        # bite/events is not latched: a HALT published before this node's subscription
+        # is connected is lost (it was, once, for a robot that halted 0.3 s before the
+        # connection came up), so wait for every connection first.
+        deadline = time.time() + 30
+        while (any(s.get_num_connections() == 0 for s in event_subs)
+               and time.time() < deadline):
+            time.sleep(0.05)
+        self.assertTrue(all(s.get_num_connections() for s in event_subs),
+                        "connected to every robot's bite/events")
         update["robot3"]("Done", "True")
         deadline = time.time() + 30
         while len(halted) < len(ROBOTS) and time.time() < deadline:
             time.sleep(0.05)
         self.assertEqual(sorted(halted), ROBOTS, "Done ends the plan on every robot")
-        del subs
+        del subs, event_subs
 
 
 if __name__ == "__main__":
