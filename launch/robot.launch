@@ -1,5 +1,6 @@
-<!-- One BITE robot in its own namespace: knowledge base, and the main node, which also
-     serves the standard allocation and vote methods. -->
+<!-- One BITE robot in its own namespace: the main node, which also serves the standard
+     allocation and vote methods and keeps the robot's knowledge base in its process
+     (knowledge:=false starts KnowledgeBase.py as a node of its own instead). -->
 <launch>
   <arg name="package" default="bite" doc="package whose plan.xml and BehaviorLauncher.py to run"/>
   <arg name="robot" doc="this robot's name (also its namespace)"/>
@@ -7,18 +8,21 @@
   <arg name="time_scale" default="1" doc="plan seconds per wall second (global /bite/time_scale)"/>
   <arg name="services" default="true"
        doc="BITE.py serves the standard allocation and vote methods itself (the services of StandardMethods.py, under the same names); false when your own nodes serve those names"/>
+  <arg name="knowledge" default="true"
+       doc="BITE.py keeps the robot's knowledge base in its own process (the services and topics of KnowledgeBase.py, under the same names); false starts KnowledgeBase.py as a node of its own"/>
   <arg name="output" default="screen"/>
   <arg name="respawn" default="false"
-       doc="start BITE.py and KnowledgeBase.py again when they die: the robot rejoins the team where the team is, its knowledge base is caught up"/>
+       doc="start BITE.py (and KnowledgeBase.py, with knowledge:=false) again when it dies: the robot rejoins the team where the team is, its knowledge base is caught up"/>
 
   <param name="/bite/time_scale" value="$(arg time_scale)"/>
 
   <group ns="$(arg robot)">
-    <node name="knowledge_base" pkg="bite" type="KnowledgeBase.py" respawn="$(arg respawn)"
-          args="$(arg package) $(arg robot) $(arg team)" output="log"/>
+    <node unless="$(arg knowledge)" name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
+          respawn="$(arg respawn)" args="$(arg package) $(arg robot) $(arg team)" output="log"/>
     <node name="bite" pkg="bite" type="BITE.py" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)">
       <param name="serve_standard_methods" value="$(arg services)"/>
+      <param name="serve_knowledge" value="$(arg knowledge)"/>
     </node>
   </group>
 </launch>

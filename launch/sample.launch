@@ -10,6 +10,7 @@
   <arg name="result" default="" doc="file that receives the verdict (OK/FAILED)"/>
   <arg name="required" default="true" doc="end the launch when the mission ends"/>
   <arg name="output" default="log" doc="where the robots' own logs go"/>
+  <arg name="knowledge" default="true" doc="each BITE.py keeps its robot's knowledge base in its process (false: KnowledgeBase.py nodes)"/>
   <arg name="team" value="$(eval 'robot' + ',robot'.join(map(str, range(1, int(arg('robots')) + 1))))"/>
   <arg name="listeners" value="$(eval 2 if str(arg('record')).lower() in ('true', '1') else 1)"/>
   <arg name="record_bag" value="$(eval arg('bag') if str(arg('record')).lower() in ('true', '1') else '')"/>
@@ -24,191 +25,223 @@
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 2)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot2"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 3)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot3"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 4)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot4"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 5)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot5"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 6)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot6"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 7)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot7"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 8)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot8"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 9)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot9"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 10)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot10"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 11)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot11"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 12)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot12"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 13)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot13"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 14)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot14"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 15)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot15"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 16)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot16"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 17)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot17"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 18)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot18"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 19)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot19"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 20)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot20"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 21)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot21"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 22)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot22"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 23)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot23"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 24)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot24"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 25)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot25"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 26)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot26"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 27)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot27"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 28)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot28"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 29)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot29"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 30)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot30"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 31)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot31"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
   <include if="$(eval int(arg('robots')) >= 32)" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot32"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
 </launch>

@@ -13,6 +13,8 @@ import subprocess
 import time
 from contextlib import contextmanager
 
+import pytest
+
 from rosprocs import free_port, kill_group, kill_master, kill_naming, processes_naming, \
     start_roscore, wait_until
 
@@ -69,10 +71,10 @@ class Run:
         self.core = start_core(self.port, self.env)
         self.launch = None
 
-    def start(self):
+    def start(self, knowledge="true"):
         self.launch = subprocess.Popen(
             ["roslaunch", "bite", "sample.launch", "robots:=3", "time_scale:=2",
-             "output:=screen"], env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
+             "output:=screen", f"knowledge:={knowledge}"], env=self.env, stdout=self.log, stderr=subprocess.STDOUT,
             start_new_session=True)
         assert wait_until(lambda: self.text().count("decided") >= 6, 90), \
             self.text()
@@ -101,6 +103,12 @@ class Run:
                 if path.name != "master.log"
                 for opened, exception in exceptions(path.read_text(errors="replace"))
                 if not rospy_connect_failure(opened, exception)]
+
+    def services(self):
+        """The services the master knows now (empty when it does not answer)."""
+        done = subprocess.run(["rosservice", "list"], env=self.env, capture_output=True,
+                              text=True, timeout=30)
+        return set(done.stdout.split()) if done.returncode == 0 else set()
 
     def clean_up(self):
         if self.launch is not None:
@@ -144,12 +152,17 @@ def test_the_team_halts_cleanly_when_the_master_does_not_come_back(tmp_path):
         assert "Traceback" not in out and run.tracebacks() == [], run.tracebacks() or out
 
 
-def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path):
+@pytest.mark.parametrize("knowledge", ["true", "false"])
+def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path, knowledge):
+    """knowledge: each knowledge base in its BITE.py's process, or a node of its own."""
     with sample_run(tmp_path) as run:
-        run.start()
+        run.start(knowledge)
         run.kill_master()
         time.sleep(3.0)          # the outage itself: the scenario is "back 3 s later"
         run.core = start_core(run.port, run.env)
+        wanted = {f"/robot{i}/knowledge/{s}" for i in (1, 2, 3) for s in ("get", "update")}
+        assert wait_until(lambda: wanted <= run.services(), 60), \
+            f"the knowledge bases' services registered again: {wanted - run.services()}"
         assert run.ended(240), "the launch did not end by itself\n" + run.text()
         out = run.text()
         halts = [line for line in out.splitlines() if " halt " in line]
@@ -157,6 +170,8 @@ def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path):
             assert any(robot in line and "plan finished" in line for line in halts), out
             assert any(robot in line and "a new ROS master answers" in line
                        for line in out.splitlines()), f"{robot} registered again\n{out}"
+            if knowledge == "true":
+                continue          # its knowledge base is in that process: asked above
             # and so did its knowledge base, told by its BITE.py (bite.ros.reregister)
             assert any("a new ROS master; registered" in path.read_text(errors="replace")
                        for path in run.home.rglob(f"{robot}-knowledge_base-*.log")), \

@@ -86,3 +86,25 @@ def test_what_arrived_is_taken_in_before_a_tick_in_order_within_a_budget():
     items.put(("msg", 0))
     count = drain(items, refill, budget=0.2)
     assert 1 <= count < 100, "it stopped at the budget, not when the queue emptied"
+
+
+def test_a_knowledge_base_in_the_main_nodes_process_is_handed_what_it_needs_by_call(
+        monkeypatch):
+    """robot.launch's BITE.py keeps the knowledge base in its process: the relay hands it
+    this robot's knowledge and each teammate's changed stack by call, on no topic, and
+    leaves it the READYs (and a stack it already has) as it does on the topic."""
+    import rospy
+
+    from bite.ros.outbox import Outbox
+    from bite.ros.relay import KnowledgeRelay
+    made = []
+    monkeypatch.setattr(rospy, "Publisher", lambda *a, **k: made.append(a) or _NoTopic())
+    taken = []
+    relay = KnowledgeRelay(Outbox(), "r1", local=taken.append)
+    fact = TeamMsg(sender="r2", kind="FACT", recipients=("r1",))
+    other = TeamMsg(sender="r2", kind="FACT", recipients=("r3",))
+    beat = TeamMsg(sender="r2", kind="HEARTBEAT", stack=("a",))
+    ready = TeamMsg(sender="r2", kind="READY", barrier="next:e1")
+    for msg in (fact, other, beat, beat, ready):
+        relay.offer(msg)
+    assert taken == [fact, beat] and made == [] and relay.connected()

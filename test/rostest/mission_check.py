@@ -59,11 +59,18 @@ OWN_NODES = ("bite", "knowledge_base")
 
 def robot_pids(robot: str, nodes=OWN_NODES) -> dict:
     """The process of each of the robot's own `nodes` (not its behaviour processes;
-    BITE.py serves the standard methods itself)."""
+    BITE.py serves the standard methods itself). knowledge_base is a node only where the
+    launch starts KnowledgeBase.py (robot.launch knowledge:=false); otherwise it lives in
+    BITE.py's process, and there is no other process to find."""
     pids = {}
     master = rosgraph.Master("/mission_check")
     for node in [f"/{robot}/{n}" for n in nodes]:
-        uri = master.lookupNode(node)
+        try:
+            uri = master.lookupNode(node)
+        except rosgraph.MasterError:
+            if node.endswith("/knowledge_base"):
+                continue
+            raise
         _code, _msg, pids[node] = xmlrpc.client.ServerProxy(uri).getPid("/mission_check")
     return pids
 

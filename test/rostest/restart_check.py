@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""restart_3.test: robot2's BITE.py and knowledge base die while it patrols and roslaunch
-starts them again; restart_kb_3.test: robot1's knowledge base alone, while it waits for
+"""restart_3.test: robot2's BITE.py, and with it the knowledge base in its process, dies
+while it patrols and roslaunch starts it again; restart_kb_3.test: robot1's knowledge base
+alone (a node of its own there, robot.launch knowledge:=false), while it waits for
 information (it counts the searchers' reports).
 
 What a user checks: when BITE.py restarted, its teammates say it started again, it is
@@ -32,7 +33,7 @@ ROBOTS = ["robot1", "robot2", "robot3"]
 CHILDREN_OF_PATROL = ("search_enemy", "wait_for_information")
 CONDITION_KEYS = ("Attack", "AllRobotsReachedDestination", "EnemyDestroyed",
                   "OddNumberOfEnemiesDestroyed", "EnemyFound", "ReachedDestination")
-ARGS = argparse.Namespace(victim="robot2", kill=["bite", "knowledge_base"])
+ARGS = argparse.Namespace(victim="robot2", kill=["bite"])
 
 
 def node_pid(name: str):
@@ -163,8 +164,9 @@ class RestartCheck(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--victim", default="robot2")
-    parser.add_argument("--kill", default="bite,knowledge_base",
-                        help="the victim's nodes to SIGKILL, comma-separated")
+    parser.add_argument("--kill", default="bite",
+                        help="the victim's nodes to SIGKILL, comma-separated (bite, "
+                             "knowledge_base where it is a node of its own)")
     parsed, _rostest_args = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     ARGS.victim, ARGS.kill = parsed.victim, parsed.kill.split(",")
     rospy.init_node("restart_check")

@@ -13,6 +13,7 @@ import os
 import queue
 import signal
 import subprocess
+import threading
 import time
 import xmlrpc.client
 from typing import Callable, List, Optional, Sequence, Tuple
@@ -33,6 +34,7 @@ from bite.stackfeed import StackFeed, StatusView, status_view
 from bite.ros.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.counters import counters_to_ros
+from bite.ros.kb_node import LINGER as KB_LINGER, KnowledgeBaseNode
 from bite.ros.methods import MethodCaller
 from bite.ros.services_node import serve_in_main_node
 from bite.ros.outbox import Outbox
@@ -146,7 +148,8 @@ class BiteNode:
         self.status_pub = self.outbox.publisher(name("bite/status"), Status, latch=True)
         # The knowledge base needs the running entries only, once settled: bite/status
         # also changes with every READY a barrier collects, and would wake it at each one.
-        self.stack_pub = self.outbox.publisher(name(STACK_TOPIC), Status, latch=True)
+        self.stack_pub = None if settings.serve_knowledge else self.outbox.publisher(
+            name(STACK_TOPIC), Status, latch=True)
         # Those that only need to know when the robot is done (the standard service
         # nodes) listen here, not to every status change of every transition.
         self.halted_pub = self.outbox.publisher(name(HALTED_TOPIC), String, latch=True)
@@ -156,16 +159,28 @@ class BiteNode:
         self._masters = FIRST_MASTER
         self.masters_pub = self.outbox.publisher(name(MASTERS_TOPIC), UInt32, latch=True)
         self.masters_pub.publish(UInt32(data=self._masters))
-        self.inform_pub = self.outbox.publisher(name("knowledge/inform"), FactList)
-        self.changes_sub = rospy.Subscriber(
-            name("knowledge/changes"), FactList,
-            lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
-            queue_size=1000, tcp_nodelay=True)
         auth = Authenticator(settings.key) if settings.key else None
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
-        self.relay = KnowledgeRelay(self.outbox, settings.robot, name(RELAY_TOPIC))
+        # The robot's knowledge base: in this process (~serve_knowledge, robot.launch),
+        # handed what it needs by call, or KnowledgeBase.py's node, over the robot's topics
+        self.knowledge: Optional[KnowledgeBaseNode] = None
+        self._knowledge_thread: Optional[threading.Thread] = None
+        self.inform_pub = self.changes_sub = None
+        if settings.serve_knowledge:
+            self.knowledge = KnowledgeBaseNode(
+                settings, plan, lambda facts: self.queue.put(("facts", tuple(facts))),
+                self.outbox)
+            self.relay = KnowledgeRelay(self.outbox, settings.robot,
+                                        local=self.knowledge.take_team)
+        else:
+            self.inform_pub = self.outbox.publisher(name("knowledge/inform"), FactList)
+            self.changes_sub = rospy.Subscriber(
+                name("knowledge/changes"), FactList,
+                lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
+                queue_size=1000, tcp_nodelay=True)
+            self.relay = KnowledgeRelay(self.outbox, settings.robot, name(RELAY_TOPIC))
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
@@ -215,7 +230,10 @@ class BiteNode:
         return before == mark
 
     def run(self) -> int:
-        self._wait_for_knowledge_base(10.0)
+        if self.knowledge is not None:
+            self._knowledge_thread = self.knowledge.start_thread()
+        else:
+            self._wait_for_knowledge_base(10.0)
         self._wait_for_listeners(self.settings.wait_for_listeners, 15.0)
         self._execute(self.engine.start(time.time(), rejoin=self._started_before()))
         next_poll = 0.0
@@ -261,6 +279,9 @@ class BiteNode:
                 break
         self._log.flush_before(float("inf"))
         self.spawner.shutdown()
+        if self._knowledge_thread is not None:
+            # it answers teammates' late requests for a moment after the halt (kb_node)
+            self._knowledge_thread.join(KB_LINGER + 1.0)
         self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
                                                   self.engine.counters))
         self.outbox.flush(2.0)
@@ -375,7 +396,10 @@ class BiteNode:
         self.methods.call(action)
 
     def _inform(self, action: Inform) -> None:
-        self.inform_pub.publish(FactList(facts=[fact_to_ros(f) for f in action.facts]))
+        if self.knowledge is not None:
+            self.knowledge.take_inform(action.facts)
+        else:
+            self.inform_pub.publish(FactList(facts=[fact_to_ros(f) for f in action.facts]))
 
     def _halt(self, action: Halt) -> None:
         self.halt = action
@@ -434,7 +458,10 @@ class BiteNode:
         self.status_pub.publish(status)
         # the knowledge base reads the same status, when bite.stackfeed says it needs it
         if self._stack_feed.news(view) is not None:
-            self.stack_pub.publish(status)
+            if self.knowledge is not None:
+                self.knowledge.take_stack(status)
+            else:
+                self.stack_pub.publish(status)
 
     # ------------------------------------------------------------- signals
     def _install_signal_handlers(self) -> None:

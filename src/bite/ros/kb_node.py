@@ -7,13 +7,21 @@ reads from the team channel itself), takes the facts the main node collected at
 barriers (`knowledge/inform`) and its running entries (`knowledge/stack`), and exchanges fact
 versions with teammates: it sends on the team channel and receives what its main node
 passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
+
+The same node lives in BITE.py's process when robot.launch asks for it (`~serve_knowledge`,
+bite.ros.bite_node): the same services and topics for behaviours and users, but the main
+node hands it team messages, barrier facts and its stack by call (`take_team`,
+`take_inform`, `take_stack`) and it hands the main node its condition facts by call
+(`to_engine`), on no topic of their own, and it runs in a thread of that process. A
+process of its own held about 23 MiB per robot, and each of those hand-overs was a
+publication, a reception and a wake of another process at every decision.
 """
 from __future__ import annotations
 
 import functools
 import threading
 import time
-from typing import Optional, Sequence
+from typing import Callable, Optional, Sequence
 
 import rospy
 from bite.msg import Counters as CountersMsg, Delivery, FactList, Status, TeamMessage
@@ -23,8 +31,9 @@ from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetK
 from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge import Fact
 from bite.knowledge import TEAM_KEY
-from bite.messages import Send
+from bite.messages import Send, TeamMsg
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
 from bite.ros.reregister import follow_main_node
@@ -40,8 +49,16 @@ LINGER = 3.0   # after the robot halted, keep answering NACKs this long
 
 
 class KnowledgeBaseNode:
-    def __init__(self, settings: RobotSettings, plan: Plan) -> None:
+    def __init__(self, settings: RobotSettings, plan: Plan,
+                 to_engine: Optional[Callable[[Sequence[Fact]], None]] = None,
+                 outbox: Optional[Outbox] = None) -> None:
+        """`to_engine` given: in the main node's process, which calls take_team,
+        take_inform and take_stack, and is given the condition facts by `to_engine`;
+        `outbox` then is the main node's sending thread. Otherwise KnowledgeBase.py's
+        node, on the robot's topics."""
         self.settings = settings
+        self.in_main_node = to_engine is not None
+        self._engine_feed = to_engine
         self._handlers = {Send: self._send, Deliver: self._deliver,
                           ToEngine: self._to_engine}
         # a millisecond clock: every start larger than the one before (bite.kb)
@@ -51,20 +68,25 @@ class KnowledgeBaseNode:
         self.wake = threading.Event()
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
-        self.outbox = Outbox()     # one sending thread for the robot's own topics
+        # one sending thread for the robot's own topics (the main node's, in its process)
+        self.outbox = outbox if outbox is not None else Outbox()
         name = functools.partial(robot_name, settings.robot)
         self.deliveries_pub = self.outbox.publisher(name("knowledge/deliveries"), Delivery)
-        self.changes_pub = self.outbox.publisher(name("knowledge/changes"), FactList)
+        self.changes_pub = None if self.in_main_node else self.outbox.publisher(
+            name("knowledge/changes"), FactList)
         self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    None, self.kb.counters, auth)
-        rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team, queue_size=10000,
-                         tcp_nodelay=True)
-        rospy.Subscriber(name("knowledge/inform"), FactList, self._on_inform,
-                         queue_size=1000, tcp_nodelay=True)
-        rospy.Subscriber(name(relay.STACK_TOPIC), Status, self._on_status, queue_size=100)
+        if not self.in_main_node:
+            rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team,
+                             queue_size=10000, tcp_nodelay=True)
+            rospy.Subscriber(name("knowledge/inform"), FactList,
+                             lambda m: self.take_inform(facts_from_ros(m.facts)),
+                             queue_size=1000, tcp_nodelay=True)
+            rospy.Subscriber(name(relay.STACK_TOPIC), Status, self.take_stack,
+                             queue_size=100)
         rospy.Service(name("knowledge/get"), GetKnowledge, self._get)
         rospy.Service(name("knowledge/update"), Update, self._update)
         rospy.Service(name("knowledge/broadcast"), Broadcast,
@@ -84,14 +106,20 @@ class KnowledgeBaseNode:
             with self.lock:
                 self.kb.counters.count(self.kb.counters.dropped, "malformed")
             return
+        self.take_team(msg)
+
+    def take_team(self, msg: TeamMsg) -> None:
+        """A team message the main node accepted, that this knowledge base needs."""
         with self.lock:
             self._execute(self.kb.on_message(msg, time.time()))
 
-    def _on_inform(self, msg: FactList) -> None:
+    def take_inform(self, facts: Sequence[Fact]) -> None:
+        """The facts the main node collected at a barrier."""
         with self.lock:
-            self._execute(self.kb.on_inform(facts_from_ros(msg.facts), time.time()))
+            self._execute(self.kb.on_inform(facts, time.time()))
 
-    def _on_status(self, msg: Status) -> None:
+    def take_stack(self, msg: Status) -> None:
+        """The main node's status, when its settled running entries changed."""
         items = [StackItem(e.node, e.id, tuple(e.team), 0.0) for e in msg.stack if e.running]
         with self.lock:
             if not self.team_known and msg.stack:
@@ -145,11 +173,28 @@ class KnowledgeBaseNode:
                                              fact=fact_to_ros(action.fact)))
 
     def _to_engine(self, action: ToEngine) -> None:
-        self.changes_pub.publish(FactList(facts=[fact_to_ros(action.fact)]))
+        if self._engine_feed is not None:
+            self._engine_feed((action.fact,))
+        else:
+            self.changes_pub.publish(FactList(facts=[fact_to_ros(action.fact)]))
+
+    def start_thread(self) -> threading.Thread:
+        """In the main node's process: tick the core in a thread of its own (`ticks`),
+        which ends as run() does; the main node waits for it before it ends."""
+        thread = threading.Thread(target=self.ticks, name="bite-knowledge", daemon=True)
+        thread.start()
+        return thread
 
     def run(self) -> int:
-        """Tick the core at its deadlines until the robot halted (plus a linger)."""
+        """KnowledgeBase.py: tick the core at its deadlines until the robot halted (plus
+        a linger), having registered again whenever the main node did."""
         follow_main_node(self.settings.robot)
+        self.ticks()
+        self.outbox.flush(2.0)
+        return 0
+
+    def ticks(self) -> None:
+        """Tick the core at its deadlines until the robot halted (plus a linger)."""
         next_counters = 0.0
         while not rospy.is_shutdown():
             now = time.time()
@@ -164,5 +209,3 @@ class KnowledgeBaseNode:
                 break
             self.wake.clear()
             self.wake.wait(timeout=max(0.005, min(deadline, next_counters) - time.time()))
-        self.outbox.flush(2.0)
-        return 0

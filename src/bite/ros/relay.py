@@ -4,12 +4,14 @@ Only the main node of a robot subscribes to the team topic. Every team message i
 delivered to one subscriber per robot instead of two, which halves the team channel's
 work: the knowledge base never reads the READYs and heartbeats it has no use for. What
 it does need (bite.kbfeed), already checked and authenticated by the main node's channel,
-goes to it on the robot's own `knowledge/team` topic.
+goes to it on the robot's own `knowledge/team` topic, or, when the knowledge base lives
+in the main node's process (`~serve_knowledge`), by a call.
 """
 from __future__ import annotations
 
 import threading
 import time
+from typing import Callable, Optional
 
 from bite.msg import TeamMessage
 
@@ -23,17 +25,24 @@ STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled runni
 
 
 class KnowledgeRelay:
-    def __init__(self, outbox: Outbox, robot: str, topic: str = TOPIC) -> None:
-        self.publisher = outbox.publisher(topic, TeamMessage)
+    def __init__(self, outbox: Outbox, robot: str, topic: str = TOPIC,
+                 local: Optional[Callable[[TeamMsg], None]] = None) -> None:
+        """`local`: the knowledge base's own intake, in this process (no topic)."""
+        self._local = local
+        self.publisher = None if local is not None else outbox.publisher(topic, TeamMessage)
         self._lock = threading.Lock()
         self._feed = KnowledgeFeed(robot)
 
     def connected(self) -> bool:
-        return self.publisher.get_num_connections() > 0
+        return self.publisher is None or self.publisher.get_num_connections() > 0
 
     def offer(self, msg: TeamMsg) -> None:
         """Pass `msg` on if the knowledge base needs it (any receiving thread)."""
         with self._lock:
             wanted = self._feed.wants(msg, time.monotonic())
-        if wanted:
+        if not wanted:
+            return
+        if self._local is not None:
+            self._local(msg)
+        else:
             self.publisher.publish(team_to_ros(msg))

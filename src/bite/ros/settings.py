@@ -66,6 +66,8 @@ class RobotSettings:
     wait_for_listeners: int = 0
     # robot.launch (services:=true) has BITE.py serve the standard methods itself
     serve_standard_methods: bool = False
+    # robot.launch (knowledge:=true) has BITE.py keep the knowledge base in its process
+    serve_knowledge: bool = False
     # /bite's parameters as read at start (Parameters), which BITE.py tells a new master
     team_parameters: Mapping[str, object] = field(default_factory=dict, compare=False)
 
@@ -189,6 +191,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
         master_timeout=float(param("master_timeout", 30.0)),
         wait_for_listeners=int(param("wait_for_listeners", 0)),
         serve_standard_methods=_flag(param("serve_standard_methods", False)),
+        serve_knowledge=_flag(param("serve_knowledge", False)),
         team_parameters=param.shared)
     try:
         settings.engine_config()
