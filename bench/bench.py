@@ -225,11 +225,15 @@ def main() -> int:
     one_exchange.add_argument("--cheapest", action="store_true",
                               help="READYs to one member, which sends COMMIT to all, and "
                                    "no publisher queues")
+    one_exchange.add_argument("--kb-process", action="store_true",
+                              help="with --rounds: each knowledge base a process of its "
+                                   "own (robot.launch knowledge:=false), not in the peer's")
     exchange = sub.add_parser("probe-exchange")
     exchange.add_argument("robots", type=int)
     exchange.add_argument("count", type=int)
     exchange.add_argument("--rounds", action="store_true")
     exchange.add_argument("--cheapest", action="store_true")
+    exchange.add_argument("--kb-process", action="store_true")
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
@@ -266,12 +270,13 @@ def main() -> int:
         time.sleep(2.0)
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
                                         str(args.count),
-                                        *exchange_flags(args.rounds, args.cheapest)),
+                                        *exchange_flags(args.rounds, args.cheapest,
+                                                        args.kb_process)),
                          indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
         print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
-                                        args.cheapest)))
+                                        args.cheapest, args.kb_process)))
     elif args.command == "probe-few":
         print(json.dumps(probe_few(args.robots, args.updates)))
     elif args.command == "few":

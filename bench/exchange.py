@@ -12,13 +12,17 @@ starts the peers and vote services as `exchange.py peer|vote` processes, sends t
 one at a time, a pause apart, and returns the latencies: from the fact sent to the last
 peer's vote answered.
 
-With `rounds` (probe(..., rounds=True)) each robot also has the other processes a robot
-of the required architecture has, and each does the least a decision asks of it: the
-peer passes the fact to its knowledge base stand-in, tells the running behaviour process
-to stop, and after the vote publishes the DECISION event (read by the probe, as the real
-benchmark reads them), assigns the next entry to a second behaviour process, which
-attaches to the knowledge base (the Attach service), and publishes its new stack to the
-knowledge base. This is the floor of the whole architecture: the figure any
+With `rounds` (probe(..., rounds=True)) each robot also has the other parts a robot of
+the architecture has, and each does the least a decision asks of it: the peer passes the
+fact to its knowledge base, tells the running behaviour process to stop, and after the
+vote publishes the DECISION event (read by the probe, as the real benchmark reads them),
+assigns the next entry to a second behaviour process, which attaches to the knowledge
+base (the Attach service), and hands its new stack to the knowledge base. The knowledge
+base is in the peer's process, as robot.launch has it (BITE.py's `~serve_knowledge`):
+the fact and the stack are handed over by call, which costs nothing here, and the peer
+serves Attach. With `kb_process` it is a process of its own (KnowledgeBase.py's node, as
+robot.launch with knowledge:=false and the original's launch files have it), reached on
+the robot's topics. This is the floor of the whole architecture: the figure any
 implementation of it with rospy on the machine pays, before it does any work of its own.
 
 The robot's own topics are written without a queue, straight from the sending thread,
@@ -113,25 +117,31 @@ def run_behavior(robot: str, index: str) -> int:
 class _Rounds:
     """A peer's part of the architecture floor: what it tells its other processes."""
 
-    def __init__(self, robot: str) -> None:
+    def __init__(self, robot: str, kb_process: bool) -> None:
         import rospy
         from bite.msg import Event, Status, TeamMessage
+        from bite.srv import Attach, AttachResponse
         from std_msgs.msg import String
         self._now = rospy.Time.now
         self._event, self._status, self._string = Event, Status, String
         self.robot = robot
         # written without a queue, as bite.ros.outbox writes a robot's own topics
-        self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
-                                  queue_size=None)
+        self.kb = self.stack = None
+        if kb_process:
+            self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
+                                      queue_size=None)
+            self.stack = rospy.Publisher(_robot_topic(robot, "stack"), Status,
+                                         queue_size=None, latch=True)
+        else:
+            rospy.Service(_robot_topic(robot, "attach"), Attach, lambda req: AttachResponse())
         self.controls = [rospy.Publisher(_robot_topic(robot, f"control{i}"), String,
                                          queue_size=None, latch=True) for i in (0, 1)]
         self.events = rospy.Publisher(EVENTS, Event, queue_size=None)
-        self.stack = rospy.Publisher(_robot_topic(robot, "stack"), Status,
-                                     queue_size=None, latch=True)
         self.count = 0
 
     def on_fact(self, msg: object) -> None:
-        self.kb.publish(msg)
+        if self.kb is not None:
+            self.kb.publish(msg)
         self.controls[self.count % 2].publish(self._string(data="stop"))
 
     def on_decided(self, team: List[str]) -> None:
@@ -141,12 +151,13 @@ class _Rounds:
                                         barrier="next:e"))
         self.count += 1
         self.controls[self.count % 2].publish(self._string(data="assign"))
-        self.stack.publish(self._status(stamp=self._now(), robot=self.robot,
-                                        phase="MONITORING"))
+        if self.stack is not None:
+            self.stack.publish(self._status(stamp=self._now(), robot=self.robot,
+                                            phase="MONITORING"))
 
 
 def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
-             cheapest: bool = False) -> int:
+             cheapest: bool = False, kb_process: bool = False) -> int:
     """READY to all on each fact; when all READYs are in, vote; then mark the time.
     With `rounds`, also the rest of a decision's messages to the robot's own processes.
     With `cheapest`, READY to robot1 only, which sends COMMIT to all once it has all, and
@@ -163,7 +174,7 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
     name = _robot_topic(robot, "vote")
     rospy.wait_for_service(name)
     vote = rospy.ServiceProxy(name, Vote, persistent=True)
-    extra = _Rounds(robot) if rounds else None
+    extra = _Rounds(robot, kb_process) if rounds else None
     readies: Dict[str, set] = {}
     decided: set = set()
     leader = team[0] if cheapest else ""
@@ -213,7 +224,7 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
 
 
 def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
-          cheapest: bool = False) -> dict:
+          cheapest: bool = False, kb_process: bool = False) -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
@@ -222,10 +233,11 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
     robots = [f"robot{i}" for i in range(1, n + 1)]
     commands = [["vote", r] for r in robots]
     if rounds:
-        commands += [["kb", r] for r in robots]
+        commands += [["kb", r] for r in robots if kb_process]
         commands += [["behavior", r, str(i)] for r in robots for i in (0, 1)]
     commands += [["peer", r, str(n), marks, "rounds" if rounds else "-",
-                  "cheapest" if cheapest else "-"] for r in robots]
+                  "cheapest" if cheapest else "-", "kb" if kb_process else "-"]
+                 for r in robots]
     procs = [subprocess.Popen([sys.executable, me] + c) for c in commands]
     try:
         rospy.init_node("bench_exchange")
@@ -267,7 +279,8 @@ def main() -> int:
         return run_vote(sys.argv[2])
     if command == "peer":
         return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4],
-                        sys.argv[5] == "rounds", sys.argv[6] == "cheapest")
+                        sys.argv[5] == "rounds", sys.argv[6] == "cheapest",
+                        sys.argv[7] == "kb")
     if command == "kb":
         return run_kb(sys.argv[2])
     if command == "behavior":

@@ -43,17 +43,19 @@ def probe_floor(samples: int) -> dict:
     return {"one_hop_ms": summary(got)}
 
 def probe_exchange(n: int, count: int, rounds: bool = False,
-                   cheapest: bool = False) -> dict:
+                   cheapest: bool = False, kb_process: bool = False) -> dict:
     """The decision's message exchange alone (bench/exchange.py) for n robots; with
-    `rounds`, the messages of the rest of the architecture too; `cheapest`: with the
+    `rounds`, the messages of the rest of the architecture too (`kb_process`: with the
+    knowledge base a process of its own, not in the main node's); `cheapest`: with the
     cheapest barrier (READYs to one member, its COMMIT to all) instead of BITE's, and
     every message written without a queue."""
     sys.path.insert(0, HERE)
     import exchange
     sampler = BusySampler.of_this_scenario()
-    got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest)
+    got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest, kb_process=kb_process)
     sampler.stop()
     return {"robots": n, "rounds": rounds, "cheapest": cheapest,
+            **({"kb_process": True} if kb_process else {}),
             "latency_ms": summary(got["samples"]),
             "cpu_per_decision": sampler.cpu_per_decision(got["windows"])}
 
