@@ -185,18 +185,16 @@ def render(results: dict) -> str:
         if floor:
             lines += ["", f"A process that only imports rospy (after bite.ros, as BITE's "
                       f"processes do) holds {floor} MiB alone (bench/memory.py, rospy_floor; "
-                      "alone, its shared pages count whole). A robot of the sample runs "
-                      "BITE.py (which serves the standard methods itself), KnowledgeBase.py "
-                      "and one behaviour process per entry of its stack: three at the "
-                      "sample's deepest (initialize > patrol > wait_for_information), and for "
-                      "a moment more while a transition's stopped processes end and the next "
-                      "ones start. With one process per behaviour and per node, as the "
-                      f"original's interfaces ask, five processes are about "
-                      f"{round(5 * floor)} MiB, and each pre-started launcher adds about "
-                      f"{round(floor)} MiB: pre-started launchers within 120 MiB per robot "
-                      "would need behaviours that share a process, which the interfaces "
-                      "rule out, not leaner code in them. What each process no longer "
-                      "imports is in docs/architecture.md (Memory)."]
+                      "alone, its shared pages count whole). A robot of the sample "
+                      "(robot.launch) runs BITE.py, which serves the standard methods and "
+                      "keeps the knowledge base in its process, and one behaviour process "
+                      "per entry of its stack: three at the sample's deepest (initialize > "
+                      "patrol > wait_for_information), and for a moment more while a "
+                      "transition's stopped processes end and the next ones start; each "
+                      "pre-started launcher is one more such process. A launch file "
+                      "that starts KnowledgeBase.py (the original's, or robot.launch with "
+                      "knowledge:=false) adds one more such process per robot. What each "
+                      "process no longer imports is in docs/architecture.md (Memory)."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (its sleeps, from the project book): "
