@@ -1,5 +1,6 @@
 """bite.ros.lean: BITE's processes import rospy and roslaunch without numpy, setuptools
-and pyparsing, and whatever wants them later still gets them."""
+and pyparsing, and with ssl, xml.dom.minidom, html and multiprocessing put off until their
+first use (bite.ros.standin), and whatever wants them later still gets them."""
 import json
 import subprocess
 import sys
@@ -66,3 +67,37 @@ def test_rospy_comes_without_pyparsing_and_conditions_still_evaluate():
     assert seen["condition"] is True, seen
     assert seen["condition_module"].endswith("catkin_pkg/condition.py"), seen
     assert seen["package_parsed"] == "p", seen
+
+
+DEFERRED_PROBE = """
+import json, sys
+import bite.ros, rospy, bite.behavior
+from bite.ros.lean import DEFERRED
+seen = {"deferred": {n: type(sys.modules[n]).__name__ for n in DEFERRED}}
+import http.client
+seen["https"] = hasattr(http.client, "HTTPSConnection")
+import ssl
+seen["ssl"] = ssl.create_default_context().verify_mode == ssl.CERT_REQUIRED
+import html.parser
+seen["html"] = [html.escape("<a>"), html.parser.HTMLParser.__name__]
+from multiprocessing import cpu_count
+import multiprocessing.pool
+seen["multiprocessing"] = [cpu_count() > 0, multiprocessing.pool.Pool.__name__]
+import xml.dom.minidom
+seen["minidom"] = xml.dom.minidom.parseString("<a b='1'/>").documentElement.getAttribute("b")
+seen["after"] = {n: type(sys.modules[n]).__name__ for n in DEFERRED}
+print(json.dumps(seen))
+"""
+
+
+def test_rarely_used_modules_wait_for_their_first_use_and_then_work_as_usual():
+    done = subprocess.run([sys.executable, "-c", DEFERRED_PROBE], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    seen = json.loads(done.stdout.strip().splitlines()[-1])
+    assert set(seen["deferred"].values()) == {"StandIn"}, seen
+    assert seen["https"] and seen["ssl"], seen
+    assert seen["html"] == ["&lt;a&gt;", "HTMLParser"], seen
+    assert seen["multiprocessing"] == [True, "Pool"], seen
+    assert seen["minidom"] == "1", seen
+    assert set(seen["after"].values()) == {"module"}, seen

@@ -1,7 +1,8 @@
 """rospy and roslaunch without what they import and never use: less memory and start time.
 
-A robot runs five or more rospy processes (BITE.py, KnowledgeBase.py, the method services,
-one per behaviour), so whatever each imports for nothing is paid five times per robot.
+A robot runs four or more rospy processes (BITE.py, one per behaviour and per pre-started
+launcher, KnowledgeBase.py and the method services where a launch file starts them), so
+whatever each imports for nothing is paid that many times per robot.
 Imported by `bite.ros` before anything imports rospy or roslaunch; each step is without
 effect once the module it guards is in.
 
@@ -22,14 +23,25 @@ effect once the module it guards is in.
   package parser, which imports `catkin_pkg.condition` for one function,
   `evaluate_condition`, and that module imports pyparsing whole. Only a process that
   reads a package.xml with conditions calls it (BITE.py, once, finding BehaviorLauncher.py).
-  A stand-in module takes its place until any of its names is used, then imports the real
-  one and hands over to it.
+  A stand-in module (bite.ros.standin) takes its place until any of its names is used,
+  then imports the real one and hands over to it.
+- ssl, xml.dom.minidom, html, multiprocessing (about 1.6 MiB per process together):
+  see DEFERRED. Each has a stand-in until its first use.
 """
-import importlib
-import importlib.util
 import sys
-import types
 import warnings
+
+from bite.ros.standin import stand_in
+
+# Imported at the top of modules that rospy imports, and used only in calls that no BITE
+# process makes: http.client's HTTPS (ssl), package manifests' XML parser
+# (xml.dom.minidom, for roslib's and rospkg's manifests: BITE.py, which reads them
+# through roslaunch, imports it anyway), the HTML escaping of http.server's and
+# xmlrpc.server's error pages and documentation (html), catkin_pkg's parallel search
+# for packages (multiprocessing). Measured (Pss_Anon after importing bite.ros, rospy and
+# bite.behavior, each imported before or not; 15.3 MiB with all four, 13.7 without):
+# about 0.75, 0.35, 0.35 and 0.2 MiB per process.
+DEFERRED = ("ssl", "xml.dom.minidom", "html", "multiprocessing")
 
 
 def _import_genpy_without_numpy() -> None:
@@ -67,35 +79,25 @@ def _import_catkin_pkg_without_pyparsing() -> None:
     if "catkin_pkg.condition" in sys.modules or "pyparsing" in sys.modules:
         return
     try:
-        spec = importlib.util.find_spec("catkin_pkg.condition")
+        module = stand_in("catkin_pkg.condition")
     except ImportError:
         return
-    if spec is None:
+    if module is None:
         return
-    stand_in = types.ModuleType("catkin_pkg.condition", "bite.ros.lean's stand-in: the real "
-                                "module is imported at the first use of any of its names")
-
-    def real() -> types.ModuleType:
-        if sys.modules.get("catkin_pkg.condition") is stand_in:
-            del sys.modules["catkin_pkg.condition"]
-        module = importlib.import_module("catkin_pkg.condition")
-        return module
 
     def evaluate_condition(condition: object, context: object) -> object:
-        return real().evaluate_condition(condition, context)
+        return module.real().evaluate_condition(condition, context)
 
-    def __getattr__(name: str) -> object:  # noqa: N807 - a module's __getattr__ (PEP 562)
-        if name.startswith("__"):
-            # what the import system asks of any module (__path__, __file__, ...)
-            raise AttributeError(name)
-        return getattr(real(), name)
+    # catkin_pkg.package takes this name at its import (`from .condition import ...`)
+    module.evaluate_condition = evaluate_condition
 
-    stand_in.evaluate_condition = evaluate_condition  # type: ignore[attr-defined]
-    stand_in.__getattr__ = __getattr__  # type: ignore[attr-defined]
-    stand_in.__spec__ = spec
-    sys.modules["catkin_pkg.condition"] = stand_in
+
+def _defer_unused_imports() -> None:
+    for name in DEFERRED:
+        stand_in(name)
 
 
 _import_genpy_without_numpy()
 _import_distutils_without_setuptools()
 _import_catkin_pkg_without_pyparsing()
+_defer_unused_imports()
