@@ -31,8 +31,7 @@ from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetK
 from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
-from bite.knowledge import Fact
-from bite.knowledge import TEAM_KEY
+from bite.knowledge import TEAM_KEY, Fact
 from bite.messages import Send, TeamMsg
 from bite.plan import Plan
 from bite.ros.channel import TeamChannel
