@@ -56,8 +56,7 @@ class KnowledgeBaseNode:
         `outbox` then is the main node's sending thread. Otherwise KnowledgeBase.py's
         node, on the robot's topics."""
         self.settings = settings
-        self.in_main_node = to_engine is not None
-        self._engine_feed = to_engine
+        self._engine_feed = to_engine     # None: KnowledgeBase.py's node, on topics
         self._handlers = {Send: self._send, Deliver: self._deliver,
                           ToEngine: self._to_engine}
         # a millisecond clock: every start larger than the one before (bite.kb)
@@ -71,14 +70,14 @@ class KnowledgeBaseNode:
         self.outbox = outbox if outbox is not None else Outbox()
         name = functools.partial(robot_name, settings.robot)
         self.deliveries_pub = self.outbox.publisher(name("knowledge/deliveries"), Delivery)
-        self.changes_pub = None if self.in_main_node else self.outbox.publisher(
+        self.changes_pub = None if to_engine is not None else self.outbox.publisher(
             name("knowledge/changes"), FactList)
         self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    None, self.kb.counters, auth)
-        if not self.in_main_node:
+        if to_engine is None:
             rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team,
                              queue_size=10000, tcp_nodelay=True)
             rospy.Subscriber(name("knowledge/inform"), FactList,
