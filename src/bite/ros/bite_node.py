@@ -318,9 +318,12 @@ class BiteNode:
         facts); a DIGEST, ACK or NACK is only the knowledge bases' business (only a
         main node's own messages show it alive: bite.engine), so it does not wake the
         main loop."""
-        self.relay.offer(msg)
         if msg.kind in ENGINE_KINDS or msg.kind == FACT:
+            # the engine first: its READY is what the team waits for, and the knowledge
+            # base's share (which may wake its thread and the sending one) can follow.
+            # KnowledgeBase.py in its own process takes the two feeds in either order.
             self.queue.put(("msg", msg))
+        self.relay.offer(msg)
 
     def _dispatch(self, item: Tuple) -> None:
         now = time.time()

@@ -64,6 +64,7 @@ class KnowledgeBaseNode:
                                 KbConfig(), incarnation=int(time.time() * 1000))
         self.lock = threading.RLock()
         self.wake = threading.Event()
+        self._wait_until = 0.0      # when the ticking thread looks again (under the lock)
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
         # one sending thread for the robot's own topics (the main node's, in its process)
@@ -127,7 +128,7 @@ class KnowledgeBaseNode:
             self._execute(self.kb.on_local_stack(items, time.time(), msg.failed))
             if msg.phase == "HALTED" and self.halted_at is None:
                 self.halted_at = time.time()
-        self.wake.set()
+                self.wake.set()          # its linger starts now
 
     def _get(self, req: GetKnowledge) -> GetKnowledgeResponse:
         """A key's value ('False' when unknown). `Team`, unless something wrote it, is
@@ -160,8 +161,13 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ actions
     def _execute(self, actions: Sequence[object]) -> None:
+        """Carry out the core's actions (under the lock). The ticking thread is woken
+        only when the core now wants it sooner than it was going to look: waking it
+        after every message cost a thread hand-over per fact, READY and stack, on the
+        cores a decision needs (bench/PROFILE.md)."""
         carry_out(self._handlers, actions, "KnowledgeBase.py")
-        self.wake.set()
+        if self.kb.next_deadline() < self._wait_until:
+            self.wake.set()
 
     def _send(self, action: Send) -> None:
         self.channel.send(action.msg)
@@ -196,14 +202,15 @@ class KnowledgeBaseNode:
         next_counters = 0.0
         while not rospy.is_shutdown():
             now = time.time()
-            with self.lock:
-                self._execute(self.kb.on_tick(now))
-                deadline = self.kb.next_deadline()
             if now >= next_counters:
                 next_counters = now + 2.0
                 self.counters_pub.publish(counters_to_ros(self.settings.robot,
                                                           "knowledge_base", self.kb.counters))
-            if self.halted_at is not None and now - self.halted_at > LINGER:
-                break
-            self.wake.clear()
-            self.wake.wait(timeout=max(0.005, min(deadline, next_counters) - time.time()))
+            with self.lock:
+                self._execute(self.kb.on_tick(now))
+                if self.halted_at is not None and now - self.halted_at > LINGER:
+                    break
+                ends = self.halted_at + LINGER if self.halted_at is not None else next_counters
+                self._wait_until = min(self.kb.next_deadline(), next_counters, ends)
+                self.wake.clear()       # under the lock: no wake-up is lost in between
+            self.wake.wait(timeout=max(0.005, self._wait_until - time.time()))
