@@ -108,3 +108,55 @@ def test_a_knowledge_base_in_the_main_nodes_process_is_handed_what_it_needs_by_c
     for msg in (fact, other, beat, beat, ready):
         relay.offer(msg)
     assert taken == [fact, beat] and made == [] and relay.connected()
+
+
+def test_a_knowledge_base_asks_again_for_a_missing_version_at_once_not_at_its_next_tick(
+        monkeypatch):
+    """The knowledge base in BITE.py's process sleeps to its next deadline, and is woken
+    only when a message makes that deadline earlier. A FACT that shows a gap (sequence 2
+    of a teammate, 1 never came) must bring its NACK within the core's short delay, not
+    at the thread's next regular look (2 s here: the counters; the digest is 30 s)."""
+    import threading
+
+    import rospy
+
+    from bite.kb import KbConfig
+    from bite.knowledge import Fact
+    from bite.plan import load_plan
+    from bite.ros import kb_node, settings as robot_settings
+    sent = []
+    nacked = threading.Event()
+
+    class _Topic(_NoTopic):
+        def publish(self, msg):
+            sent.append(msg)
+            if getattr(msg, "kind", "") == "NACK":
+                nacked.set()
+
+        def get_num_connections(self):
+            return 1
+
+    for name in ("Publisher", "Subscriber", "Service"):
+        monkeypatch.setattr(rospy, name, _Topic)
+    monkeypatch.setattr(kb_node, "KbConfig", lambda: KbConfig(digest_period=30.0))
+    monkeypatch.setattr(rospy.rostime, "_rostime_initialized", True)   # wall time, no node
+    made = robot_settings.read_settings(["bite", "r1", "r1,r2"], "BITE.py", need_team=True,
+                                        param=robot_settings.Parameters({}, {}))
+    plan_file, deps_file = robot_settings.plan_paths(made)
+    node = kb_node.KnowledgeBaseNode(made, load_plan(plan_file, deps_file),
+                                     to_engine=lambda facts: None)
+    thread = node.start_thread()
+    try:
+        deadline = time.time() + 5.0
+        while node._wait_until <= time.time() and time.time() < deadline:
+            time.sleep(0.005)               # its first look done: it sleeps to a deadline
+        assert node._wait_until > time.time() + 0.5, "it sleeps to its next deadline"
+        node.take_team(TeamMsg(sender="r2", kind="FACT", recipients=("r1",), seqs=(2,),
+                               incarnation=1, facts=(Fact(1, "r2", "Seen", "True"),)))
+        assert nacked.wait(1.0), "no NACK within 1 s of the gap"
+        nack = [m for m in sent if getattr(m, "kind", "") == "NACK"][0]
+        assert (nack.recipients, list(nack.seqs)) == (["r2"], [1])
+    finally:
+        node.halted_at = time.time() - kb_node.LINGER - 1.0
+        node.wake.set()
+        thread.join(2.0)
