@@ -28,24 +28,23 @@ import sys
 import time
 from typing import Dict, List, Optional, Tuple
 
+from cpu import window
+
+from bite.procs import command_line
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-Sample = Tuple[float, Dict[str, int]]
+Sample = Tuple[float, Dict[str, float]]
 WINDOW = 0.12        # s after a fact made: longer than an 8-robot decision's p95
 BASELINE_BEFORE = 0.4
 PERIOD = 0.005
 
 
 def find_process(match: List[str]) -> Optional[int]:
-    """The pid whose command line holds every string of `match` as an argument."""
+    """The pid whose command line holds every string of `match` as an argument (or as
+    the last part of a path)."""
     for entry in os.listdir("/proc"):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f"/proc/{entry}/cmdline") as handle:
-                args = handle.read().split("\0")
-        except OSError:
-            continue
-        if all(any(a == m or a.endswith("/" + m) for a in args) for m in match):
+        args = command_line(int(entry)) if entry.isdigit() else None
+        if args and all(any(a == m or a.endswith("/" + m) for a in args) for m in match):
             return int(entry)
     return None
 
@@ -67,8 +66,9 @@ def thread_names(pid: int) -> Dict[str, str]:
     return {tid: " | ".join(parts) for tid, parts in names.items()}
 
 
-def snapshot(pid: int) -> Dict[str, int]:
-    row: Dict[str, int] = {}
+def snapshot(pid: int) -> Dict[str, float]:
+    """tid -> nanoseconds it has run so far."""
+    row: Dict[str, float] = {}
     for tid in os.listdir(f"/proc/{pid}/task"):
         try:
             with open(f"/proc/{pid}/task/{tid}/schedstat") as handle:
@@ -79,14 +79,10 @@ def snapshot(pid: int) -> Dict[str, int]:
 
 
 def between(samples: List[Sample], start: float, end: float) -> Optional[Dict[str, float]]:
-    """Each thread's run time (ms) from the last sample at or before `start` to the first
-    at or after `end`."""
-    before = [s for s in samples if s[0] <= start]
-    after = [s for s in samples if s[0] >= end]
-    if not before or not after:
-        return None
-    first, last = before[-1][1], after[0][1]
-    return {tid: (ns - first.get(tid, 0)) / 1e6 for tid, ns in last.items()}
+    """Each thread's run time (ms) between two wall times, from the samples around them
+    (cpu.window, which does the same for kinds of process)."""
+    got = window(samples, start, end)
+    return None if got is None else {tid: ns / 1e6 for tid, ns in got.items()}
 
 
 def report(per_thread: Dict[str, float], names: Dict[str, str]) -> None:

@@ -163,8 +163,8 @@ class KnowledgeBaseNode:
     def _execute(self, actions: Sequence[object]) -> None:
         """Carry out the core's actions (under the lock). The ticking thread is woken
         only when the core now wants it sooner than it was going to look: waking it
-        after every message cost a thread hand-over per fact, READY and stack, on the
-        cores a decision needs (bench/PROFILE.md)."""
+        after every message cost a thread hand-over per team message and stack taken,
+        on the cores a decision needs (bench/PROFILE.md)."""
         carry_out(self._handlers, actions, "KnowledgeBase.py")
         if self.kb.next_deadline() < self._wait_until:
             self.wake.set()
@@ -210,7 +210,8 @@ class KnowledgeBaseNode:
                 self._execute(self.kb.on_tick(now))
                 if self.halted_at is not None and now - self.halted_at > LINGER:
                     break
-                ends = self.halted_at + LINGER if self.halted_at is not None else next_counters
-                self._wait_until = min(self.kb.next_deadline(), next_counters, ends)
+                self._wait_until = min(self.kb.next_deadline(), next_counters)
+                if self.halted_at is not None:
+                    self._wait_until = min(self._wait_until, self.halted_at + LINGER)
                 self.wake.clear()       # under the lock: no wake-up is lost in between
             self.wake.wait(timeout=max(0.005, self._wait_until - time.time()))
