@@ -228,12 +228,17 @@ def main() -> int:
     one_exchange.add_argument("--kb-process", action="store_true",
                               help="with --rounds: each knowledge base a process of its "
                                    "own (robot.launch knowledge:=false), not in the peer's")
+    one_exchange.add_argument("--work", default="",
+                              help="what each peer's receiving thread also does with each "
+                                   "team message: convert (BITE.py's conversion and "
+                                   "checks) or spin:MICROSECONDS of CPU")
     exchange = sub.add_parser("probe-exchange")
     exchange.add_argument("robots", type=int)
     exchange.add_argument("count", type=int)
     exchange.add_argument("--rounds", action="store_true")
     exchange.add_argument("--cheapest", action="store_true")
     exchange.add_argument("--kb-process", action="store_true")
+    exchange.add_argument("--work", default="")
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
@@ -271,12 +276,12 @@ def main() -> int:
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
                                         str(args.count),
                                         *exchange_flags(args.rounds, args.cheapest,
-                                                        args.kb_process)),
+                                                        args.kb_process, args.work)),
                          indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
         print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
-                                        args.cheapest, args.kb_process)))
+                                        args.cheapest, args.kb_process, args.work)))
     elif args.command == "probe-few":
         print(json.dumps(probe_few(args.robots, args.updates)))
     elif args.command == "few":

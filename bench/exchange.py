@@ -49,7 +49,7 @@ import tempfile
 import threading
 import time
 import warnings
-from typing import Dict, List, Optional
+from typing import Callable, Dict, List, Optional
 
 TOPIC = "/bench/exchange/team"
 EVENTS = "/bench/exchange/events"
@@ -156,12 +156,45 @@ class _Rounds:
                                             phase="MONITORING"))
 
 
+def per_message_work(work: str, n: int) -> Optional[Callable[[object], None]]:
+    """What `work` (bench.py exchange --work) has a peer do with each team message in the
+    thread that receives it, before it queues it: `convert`, what BITE.py's receiving
+    thread does (bite.ros.channel: the core's message made from the ROS one, and the
+    checks that count and drop a malformed or foreign one); `spin:US`, US microseconds
+    of this thread's own CPU in a loop, a cost known alone whatever the load; empty,
+    nothing (the floor)."""
+    if not work:
+        return None
+    if work == "convert":
+        from bite.ros.convert import team_from_ros
+        from bite.validate import refusal
+        team = frozenset(f"robot{i}" for i in range(1, n + 1)) | {"driver"}
+
+        def convert(msg: object) -> None:
+            cause = refusal(team_from_ros(msg), team)
+            if cause is not None:   # the floor's messages are BITE's shape: never, or a bug
+                print(f"bench/exchange: BITE's checks refuse a floor {msg.kind} "  # type: ignore[attr-defined]
+                      f"({cause})", file=sys.stderr, flush=True)
+        return convert
+    if work.startswith("spin:"):
+        seconds = float(work[len("spin:"):]) / 1e6
+
+        def spin(_msg: object) -> None:
+            end = time.thread_time() + seconds
+            while time.thread_time() < end:
+                pass
+        return spin
+    raise SystemExit(f"unknown --work {work!r}: convert or spin:MICROSECONDS")
+
+
 def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
-             cheapest: bool = False, kb_process: bool = False) -> int:
+             cheapest: bool = False, kb_process: bool = False, work: str = "") -> int:
     """READY to all on each fact; when all READYs are in, vote; then mark the time.
     With `rounds`, also the rest of a decision's messages to the robot's own processes.
     With `cheapest`, READY to robot1 only, which sends COMMIT to all once it has all, and
-    no queue for the team's messages either."""
+    no queue for the team's messages either. With `work`, each team message also costs
+    the receiving thread that work (per_message_work): what a known piece of BITE's
+    per-message work costs a decision in place."""
     import rospy
     from bite.msg import TeamMessage
     from bite.srv import Vote
@@ -170,7 +203,15 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
     inbox: "queue.Queue[object]" = queue.Queue()
     team_queue: Optional[int] = None if cheapest else TEAM_QUEUE
     pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=team_queue)
-    rospy.Subscriber(TOPIC, TeamMessage, inbox.put, queue_size=1000, tcp_nodelay=True)
+
+    extra_work = per_message_work(work, n)
+
+    def take(msg: object) -> None:
+        if extra_work is not None:
+            extra_work(msg)
+        inbox.put(msg)
+
+    rospy.Subscriber(TOPIC, TeamMessage, take, queue_size=1000, tcp_nodelay=True)
     name = _robot_topic(robot, "vote")
     rospy.wait_for_service(name)
     vote = rospy.ServiceProxy(name, Vote, persistent=True)
@@ -224,7 +265,7 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
 
 
 def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
-          cheapest: bool = False, kb_process: bool = False) -> dict:
+          cheapest: bool = False, kb_process: bool = False, work: str = "") -> dict:
     import rospy
     from bite.msg import Event, TeamMessage
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
@@ -236,7 +277,7 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
         commands += [["kb", r] for r in robots if kb_process]
         commands += [["behavior", r, str(i)] for r in robots for i in (0, 1)]
     commands += [["peer", r, str(n), marks, "rounds" if rounds else "-",
-                  "cheapest" if cheapest else "-", "kb" if kb_process else "-"]
+                  "cheapest" if cheapest else "-", "kb" if kb_process else "-", work or "-"]
                  for r in robots]
     procs = [subprocess.Popen([sys.executable, me] + c) for c in commands]
     try:
@@ -251,7 +292,7 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
         time.sleep(2.0)                      # the peers' own connections to each other
         sent: Dict[str, float] = {}
         for i in range(count + 2):
-            barrier = str(i)
+            barrier = f"round:{i}"          # a BITE barrier's shape, kind:subject
             sent[barrier] = time.time()
             pub.publish(_message("FACT", "driver", barrier, []))
             time.sleep(pause)
@@ -268,7 +309,7 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
                 barrier, _robot, stamp = line.split()
                 done.setdefault(barrier, []).append(float(stamp))
         os.unlink(marks)
-    measured = [b for b in sent if int(b) >= 2 and len(done.get(b, ())) == n]  # 0, 1: warm-up
+    measured = [b for b in sent if int(b.split(":")[1]) >= 2 and len(done.get(b, ())) == n]  # 0, 1: warm-up
     return {"robots": n, "samples": sorted(max(done[b]) - sent[b] for b in measured),
             "windows": [(sent[b], max(done[b])) for b in measured]}
 
@@ -280,7 +321,8 @@ def main() -> int:
     if command == "peer":
         return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4],
                         sys.argv[5] == "rounds", sys.argv[6] == "cheapest",
-                        sys.argv[7] == "kb")
+                        sys.argv[7] == "kb",
+                        "" if sys.argv[8] == "-" else sys.argv[8])
     if command == "kb":
         return run_kb(sys.argv[2])
     if command == "behavior":

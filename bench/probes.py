@@ -43,19 +43,23 @@ def probe_floor(samples: int) -> dict:
     return {"one_hop_ms": summary(got)}
 
 def probe_exchange(n: int, count: int, rounds: bool = False,
-                   cheapest: bool = False, kb_process: bool = False) -> dict:
+                   cheapest: bool = False, kb_process: bool = False,
+                   work: str = "") -> dict:
     """The decision's message exchange alone (bench/exchange.py) for n robots; with
     `rounds`, the messages of the rest of the architecture too (`kb_process`: with the
     knowledge base a process of its own, not in the main node's); `cheapest`: with the
     cheapest barrier (READYs to one member, its COMMIT to all) instead of BITE's, and
-    every message written without a queue."""
+    every message written without a queue; `work`: what each peer's receiving thread
+    also does with each team message (exchange.per_message_work)."""
     sys.path.insert(0, HERE)
     import exchange
     sampler = BusySampler.of_this_scenario()
-    got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest, kb_process=kb_process)
+    got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest, kb_process=kb_process,
+                         work=work)
     sampler.stop()
     return {"robots": n, "rounds": rounds, "cheapest": cheapest,
             **({"kb_process": True} if kb_process else {}),
+            **({"work": work} if work else {}),
             "latency_ms": summary(got["samples"]),
             "cpu_per_decision": sampler.cpu_per_decision(got["windows"])}
 

@@ -201,8 +201,12 @@ def render(results: dict) -> str:
               f"{ref['vote_then_leaf']} s when the new node is a leaf, "
               f"{ref['vote_then_expansion']} s when it expands; its measured median was "
               f"{ref['measured_by_ROS-ON-DEBIAN_median']} s.", ""]
+    measured = goals(results)
     lines += ["## Goals (issue #21), as measured in this run", ""] + \
-        [f"- {text}" for text in goals(results)] + [""]
+        [f"- {text}" for text in measured] + [""]
+    if any(text.endswith("NOT met") for text in measured):
+        lines += ["Why a goal is not met, measured: bench/PROFILE.md, 'Why the goals are not "
+                  "met'.", ""]
     return "\n".join(lines)
 
 def exchange_cpu(results: dict, n: int) -> dict:

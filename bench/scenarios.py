@@ -14,9 +14,11 @@ from common import (MARKS_VARIABLE, PAUSE_VARIABLE, ROOT, Scenario, common_param
 # the exchange floors make bench measures, as (rounds, cheapest), in RESULTS.md's order
 EXCHANGE_VARIANTS = ((False, False), (True, False), (False, True), (True, True))
 
-def exchange_flags(rounds: bool, cheapest: bool, kb_process: bool = False) -> List[str]:
+def exchange_flags(rounds: bool, cheapest: bool, kb_process: bool = False,
+                   work: str = "") -> List[str]:
     """The probe-exchange options of one variant."""
-    return ["--rounds"] * rounds + ["--cheapest"] * cheapest + ["--kb-process"] * kb_process
+    return ["--rounds"] * rounds + ["--cheapest"] * cheapest + \
+        ["--kb-process"] * kb_process + (["--work", work] if work else [])
 
 def run_few(n: int, updates: int, pause: float) -> dict:
     """bench/plans/few.xml on n robots on a private master, measured by probe-few."""

@@ -11,6 +11,7 @@ vote's) are not named and mostly not seen.
 
     python3 bench/threads.py team 8 robot4    # BITE.py of robot4, toggle plan, 2 pre-started
     python3 bench/threads.py floor 8 robot4   # the whole-architecture floor's peer
+    python3 bench/threads.py floor 8 robot4 spin:30   # its peers doing work per message
 
 `team`: windows of 120 ms from each fact made (the marks file), less the same length
 0.4 s before it (heartbeats and the rest of an idle team). `floor`: the peer's CPU over
@@ -136,9 +137,11 @@ def run_team(n: int, robot: str) -> int:
     return 0
 
 
-def run_floor(n: int, robot: str) -> int:
+def run_floor(n: int, robot: str, work: str = "") -> int:
+    """`work`: what each peer also does with each team message (bench.py exchange --work)."""
     bench = subprocess.Popen([sys.executable, os.path.join(HERE, "bench.py"), "exchange",
-                              str(n), "--rounds", "--count", "40"], stdout=subprocess.DEVNULL)
+                              str(n), "--rounds", "--count", "40"] +
+                             (["--work", work] if work else []), stdout=subprocess.DEVNULL)
     pid = None
     while pid is None and bench.poll() is None:
         time.sleep(0.1)
@@ -153,18 +156,21 @@ def run_floor(n: int, robot: str) -> int:
     last, ended = snapshot(pid), time.time()
     bench.wait()
     decisions = (ended - began) / 0.3         # exchange.py's pause between facts
-    print(f"the floor's peer {robot}, {n} robots: {decisions:.0f} decisions")
+    print(f"the floor's peer {robot}, {n} robots: {decisions:.0f} decisions"
+          + (f", work {work} per team message" if work else ""))
     report({tid: (ns - first.get(tid, 0)) / 1e6 / decisions for tid, ns in last.items()},
            names)
     return 0
 
 
 def main() -> int:
-    if len(sys.argv) != 4 or sys.argv[1] not in ("team", "floor"):
+    if not (len(sys.argv) == 4 and sys.argv[1] == "team" or
+            len(sys.argv) in (4, 5) and sys.argv[1] == "floor"):
         print(__doc__.split("\n\n")[2], file=sys.stderr)
         return 2
-    run = run_team if sys.argv[1] == "team" else run_floor
-    return run(int(sys.argv[2]), sys.argv[3])
+    if sys.argv[1] == "team":
+        return run_team(int(sys.argv[2]), sys.argv[3])
+    return run_floor(int(sys.argv[2]), sys.argv[3], *sys.argv[4:])
 
 
 if __name__ == "__main__":

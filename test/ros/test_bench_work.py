@@ -1,0 +1,43 @@
+"""bench/exchange.py's per-message work (`bench.py exchange --work`): the floor's messages
+are of the shape BITE's checks accept, so `convert` measures the path a real team
+message takes and not the cheaper refusal of a malformed one; `spin:US` costs the
+receiving thread at least that much CPU."""
+import os
+import sys
+import time
+
+import pytest
+
+from bite.ros.convert import team_from_ros
+from bite.validate import refusal
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "bench"))
+import exchange  # noqa: E402
+
+TEAM = [f"robot{i}" for i in range(1, 9)]
+
+
+def test_the_floors_messages_pass_bites_checks():
+    members = frozenset(TEAM) | {"driver"}
+    for kind, sender, team in (("READY", "robot3", TEAM), ("FACT", "driver", [])):
+        msg = exchange._message(kind, sender, "round:4", team)
+        assert refusal(team_from_ros(msg), members) is None, kind
+
+
+def test_convert_work_reports_a_refused_message(capsys):
+    convert = exchange.per_message_work("convert", 8)
+    convert(exchange._message("READY", "robot3", "no-colon", TEAM))
+    assert "missing_barrier" in capsys.readouterr().err
+
+
+def test_spin_work_costs_at_least_its_microseconds_of_cpu():
+    spin = exchange.per_message_work("spin:2000", 8)
+    began = time.thread_time()
+    spin(None)
+    assert time.thread_time() - began >= 0.002
+
+
+def test_no_work_and_unknown_work():
+    assert exchange.per_message_work("", 8) is None
+    with pytest.raises(SystemExit, match="convert or spin"):
+        exchange.per_message_work("sleep", 8)
