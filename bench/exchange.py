@@ -60,6 +60,10 @@ warnings.filterwarnings("ignore", message="The publisher should be created with 
                         "explicit keyword argument 'queue_size'", category=SyntaxWarning)
 
 
+def _robots(n: int) -> List[str]:
+    return [f"robot{i}" for i in range(1, n + 1)]
+
+
 def _robot_topic(robot: str, name: str) -> str:
     return f"/bench/exchange/{robot}/{name}"
 
@@ -156,11 +160,12 @@ class _Rounds:
                                             phase="MONITORING"))
 
 
-def per_message_work(work: str, n: int) -> Optional[Callable[[object], None]]:
-    """What `work` (bench.py exchange --work) has a peer do with each team message in the
-    thread that receives it, before it queues it: `convert`, what BITE.py's receiving
-    thread does (bite.ros.channel: the core's message made from the ROS one, and the
-    checks that count and drop a malformed or foreign one); `spin:US`, US microseconds
+def per_message_work(work: str, robot: str, n: int) -> Optional[Callable[[object], None]]:
+    """What `work` (bench.py exchange --work) has `robot`'s peer do with each team message
+    in the thread that receives it, before it queues it: `convert`, what BITE.py's
+    receiving thread does (bite.ros.channel: its own message, which rospy hands back,
+    left at once; any other made the core's message and checked, so that a malformed or
+    foreign one would be counted and dropped); `spin:US`, US microseconds
     of this thread's own CPU in a loop, a cost known alone whatever the load; empty,
     nothing (the floor)."""
     if not work:
@@ -168,9 +173,11 @@ def per_message_work(work: str, n: int) -> Optional[Callable[[object], None]]:
     if work == "convert":
         from bite.ros.convert import team_from_ros
         from bite.validate import refusal
-        team = frozenset(f"robot{i}" for i in range(1, n + 1)) | {"driver"}
+        team = frozenset(_robots(n)) | {"driver"}
 
         def convert(msg: object) -> None:
+            if msg.sender == robot:  # type: ignore[attr-defined]
+                return
             cause = refusal(team_from_ros(msg), team)
             if cause is not None:   # the floor's messages are BITE's shape: never, or a bug
                 print(f"bench/exchange: BITE's checks refuse a floor {msg.kind} "  # type: ignore[attr-defined]
@@ -198,13 +205,13 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
     import rospy
     from bite.msg import TeamMessage
     from bite.srv import Vote
-    team = [f"robot{i}" for i in range(1, n + 1)]
+    team = _robots(n)
     rospy.init_node("peer", anonymous=True)
     inbox: "queue.Queue[object]" = queue.Queue()
     team_queue: Optional[int] = None if cheapest else TEAM_QUEUE
     pub = rospy.Publisher(TOPIC, TeamMessage, queue_size=team_queue)
 
-    extra_work = per_message_work(work, n)
+    extra_work = per_message_work(work, robot, n)
 
     def take(msg: object) -> None:
         if extra_work is not None:
@@ -271,7 +278,7 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
     os.close(handle)
     me = os.path.abspath(__file__)
-    robots = [f"robot{i}" for i in range(1, n + 1)]
+    robots = _robots(n)
     commands = [["vote", r] for r in robots]
     if rounds:
         commands += [["kb", r] for r in robots if kb_process]
@@ -309,7 +316,7 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
                 barrier, _robot, stamp = line.split()
                 done.setdefault(barrier, []).append(float(stamp))
         os.unlink(marks)
-    measured = [b for b in sent if int(b.split(":")[1]) >= 2 and len(done.get(b, ())) == n]  # 0, 1: warm-up
+    measured = [b for b in list(sent)[2:] if len(done.get(b, ())) == n]  # the first 2: warm-up
     return {"robots": n, "samples": sorted(max(done[b]) - sent[b] for b in measured),
             "windows": [(sent[b], max(done[b])) for b in measured]}
 

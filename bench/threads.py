@@ -30,6 +30,7 @@ import time
 from typing import Dict, List, Optional, Tuple
 
 from cpu import window
+from scenarios import exchange_flags
 
 from bite.procs import command_line
 
@@ -140,8 +141,8 @@ def run_team(n: int, robot: str) -> int:
 def run_floor(n: int, robot: str, work: str = "") -> int:
     """`work`: what each peer also does with each team message (bench.py exchange --work)."""
     bench = subprocess.Popen([sys.executable, os.path.join(HERE, "bench.py"), "exchange",
-                              str(n), "--rounds", "--count", "40"] +
-                             (["--work", work] if work else []), stdout=subprocess.DEVNULL)
+                              str(n), "--count", "40"] +
+                             exchange_flags(True, False, work=work), stdout=subprocess.DEVNULL)
     pid = None
     while pid is None and bench.poll() is None:
         time.sleep(0.1)

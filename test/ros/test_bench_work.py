@@ -25,19 +25,25 @@ def test_the_floors_messages_pass_bites_checks():
 
 
 def test_convert_work_reports_a_refused_message(capsys):
-    convert = exchange.per_message_work("convert", 8)
+    convert = exchange.per_message_work("convert", "robot1", 8)
     convert(exchange._message("READY", "robot3", "no-colon", TEAM))
     assert "missing_barrier" in capsys.readouterr().err
 
 
+def test_convert_work_leaves_the_peers_own_message_as_bites_channel_does(capsys):
+    convert = exchange.per_message_work("convert", "robot3", 8)
+    convert(exchange._message("READY", "robot3", "no-colon", TEAM))
+    assert capsys.readouterr().err == ""
+
+
 def test_spin_work_costs_at_least_its_microseconds_of_cpu():
-    spin = exchange.per_message_work("spin:2000", 8)
+    spin = exchange.per_message_work("spin:2000", "robot1", 8)
     began = time.thread_time()
     spin(None)
     assert time.thread_time() - began >= 0.002
 
 
 def test_no_work_and_unknown_work():
-    assert exchange.per_message_work("", 8) is None
+    assert exchange.per_message_work("", "robot1", 8) is None
     with pytest.raises(SystemExit, match="convert or spin"):
-        exchange.per_message_work("sleep", 8)
+        exchange.per_message_work("sleep", "robot1", 8)
