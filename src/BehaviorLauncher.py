@@ -4,7 +4,7 @@
 Copy this file and BehaviorBase.py into your package's src/ (chmod +x this one), then list
 your behaviours in BEHAVIORS: the behaviorName used in plan.xml -> "module:Class", with the
 module found next to this file. BITE.py checks at start (with --list) that every behaviour
-of the plan is registered here. The process itself is bite's (`bite.behavior.launch`).
+of the plan is registered here. The process itself is bite's (`bite.ros.behavior.launch`).
 """
 import os
 import sys
@@ -12,7 +12,7 @@ import sys
 # Appended, not prepended: a catkin package named like a folder here stays importable.
 sys.path.append(os.path.dirname(os.path.realpath(__file__)))
 
-from bite.behavior import launch  # noqa: E402
+from bite.ros.behavior import launch  # noqa: E402
 
 BEHAVIORS = {
     "Initialize": "sample.initialize:Initialize",

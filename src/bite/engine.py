@@ -59,6 +59,7 @@ from bite import causes
 from bite.answerbook import AnswerBook
 from bite.answers import Answer
 from bite.barrierbook import NO_OUTCOME, BarrierBook, Outcome, first_answerers
+from bite.crashnote import CrashNote
 from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
                                kind_of, merge_prefix, merge_subject, parse_merge,
                                repair_subject)
@@ -79,6 +80,14 @@ IDLE = "IDLE"
 JOINING = "JOINING"   # restarted: waiting for the team to take it back (Engine.start)
 
 
+# What a robot does when one of its behaviours crashed once more than max_restarts allows:
+# "halt" (not ok, the exception as its reason: the robot cannot do its part, and the team
+# goes on without it as without a robot that stopped), or "wait" (the entry stays on the
+# stack: its termination conditions, which a parent's behaviour or a teammate may still
+# bring about, end it). README, "When a behaviour fails", argues the default.
+GAVE_UP_POLICIES = ("halt", "wait")
+
+
 @dataclass(frozen=True)
 class EngineConfig:
     """Timing and policy knobs; seconds on whatever clock the shell feeds in. These are
@@ -89,6 +98,7 @@ class EngineConfig:
     retry_period: float = 0.2
     failure_timeout: float = 2.0
     max_restarts: int = 2
+    on_gave_up: str = "halt"         # a behaviour that gave up: halt the robot, or wait
     remember_barriers: int = 512
     startup_grace: float = 10.0      # a teammate never heard from is failed only after this
     stack_announce_delay: float = 0.1  # from settling to the heartbeat with the new stack
@@ -107,6 +117,9 @@ def config_problems(config: EngineConfig) -> List[str]:
     problems += [f"{name} must not be negative (it is {getattr(config, name)})"
                  for name in ("startup_grace", "stack_announce_delay", "max_restarts")
                  if getattr(config, name) < 0]
+    if config.on_gave_up not in GAVE_UP_POLICIES:
+        problems.append(f"on_gave_up must be one of {', '.join(GAVE_UP_POLICIES)} (it is "
+                        f"'{config.on_gave_up}')")
     if config.remember_barriers < 1:
         problems.append(f"remember_barriers must be at least 1 (it is "
                         f"{config.remember_barriers})")
@@ -404,8 +417,10 @@ class Engine:
             return self._method_failed(message)
         return self._flush()
 
-    def on_behavior_exit(self, entry_id: str, code: int, now: float) -> List[object]:
-        """A behaviour process ended by itself: restart it per policy, or report it."""
+    def on_behavior_exit(self, entry_id: str, code: int, now: float,
+                         crash: Optional[CrashNote] = None) -> List[object]:
+        """A behaviour process ended by itself: restart it per policy, or report it; the
+        exception it crashed with, when it left one (`crash`), goes into the FAILURE."""
         self._advance(now)
         entry = self.running.get(entry_id)
         if entry is None:
@@ -416,15 +431,25 @@ class Engine:
                         "on the stack until its termination conditions hold",
                         causes.BEHAVIOUR_RETURNED)
             return self._flush()
+        error = crash.error if crash else ""
+        crashed = (f"behaviour {behavior} crashed{crash.place() if crash else ''} "
+                   f"(exit {code})" + (f": {error}" if error else ""))
+        log = f" (log: {crash.log})" if crash and crash.log else ""
         tries = self._restarts.get(entry_id, 0)
         if tries < self.config.max_restarts:
             self._restarts[entry_id] = tries + 1
-            self._event("FAILURE", entry, f"behaviour crashed (exit {code}); restart "
-                        f"{tries + 1} of {self.config.max_restarts}", causes.BEHAVIOUR_CRASHED)
+            self._event("FAILURE", entry, f"{crashed}; restart {tries + 1} of "
+                        f"{self.config.max_restarts}{log}", causes.BEHAVIOUR_CRASHED,
+                        error=error)
             self._out.append(StartEntry(entry, behavior))
-        else:
-            self._event("FAILURE", entry, f"behaviour crashed (exit {code}); gave up "
-                        f"after {tries} restarts", causes.BEHAVIOUR_GAVE_UP)
+            return self._flush()
+        self._event("FAILURE", entry, f"{crashed}; gave up after {tries} restarts"
+                    f"{' (the robot halts)' if self.config.on_gave_up == 'halt' else ''}"
+                    f"{log}", causes.BEHAVIOUR_GAVE_UP, error=error)
+        if self.config.on_gave_up == "halt" and self.phase != HALTED:
+            self._halt(Halt(False, f"behaviour {behavior} of '{entry.node}' gave up after "
+                            f"{tries} restarts" + (f": {error}" if error else "") + log,
+                            causes.BEHAVIOUR_GAVE_UP))
         return self._flush()
 
     def on_abandon(self, reason: str, cause: str, now: float) -> List[object]:
@@ -1296,7 +1321,7 @@ class Engine:
 
     def _event(self, kind: str, entry: Optional[Entry], detail: str = "", cause: str = "",
                barrier: str = "", team: Tuple[str, ...] = (), node: str = "",
-               peer: str = "") -> None:
+               peer: str = "", error: str = "") -> None:
         """An event about the stack entry `entry`; one about robots (a failure, a
         readmission, the halt) has no entry and names them in `team`, and a merge at
         the root names the root's `node` and the members, before any entry exists. A
@@ -1306,7 +1331,7 @@ class Engine:
         behavior = self.plan.node(node).behavior if node else ""
         self._out.append(EngineEvent(
             kind, node, behavior, team, entry.params if entry else "",
-            entry.ident if entry else "", detail, cause, barrier, peer))
+            entry.ident if entry else "", detail, cause, barrier, peer, error))
 
     def _send(self, msg: TeamMsg) -> None:
         self._counter += 1

@@ -118,6 +118,7 @@ class EngineEvent:
     cause: str = ""
     barrier: str = ""
     peer: str = ""          # a DISAGREEMENT's other side; node, team, params: own answer
+    error: str = ""         # a crashed behaviour's exception, "Type: message"
 
 
 @dataclass(frozen=True)

@@ -13,14 +13,17 @@ from __future__ import annotations
 
 import argparse
 import io
+import json
 import os
 import re
 import shutil
+import subprocess
 import sys
 import tokenize
 import xml.etree.ElementTree as ET
 from typing import Dict, List, Optional, Sequence, Tuple
 
+from bite.behaviorload import registered
 from bite.plan import ERROR, WARNING, Problem
 from bite.scaffold import SRC      # bite's src/, where the files to copy are
 WRITTEN = ("BehaviorBase.py", "BehaviorLauncher.py")
@@ -170,6 +173,43 @@ def findings_in(package: str) -> List[Problem]:
     return found
 
 
+def import_findings(package: str, table: Dict[str, str]) -> List[Problem]:
+    """Each behaviour of `table` whose class the launcher could not load, with the file
+    and line the error came from: its modules are imported as BehaviorLauncher.py
+    imports them (bite.behaviorload), without ROS, in a process of their own."""
+    src = os.path.join(package, "src")
+    if not table or not os.path.isdir(src):
+        return []
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        p for p in sys.path if p and os.path.isdir(p)))
+    try:
+        done = subprocess.run([sys.executable, "-m", "bite.behaviorload", src,
+                               json.dumps(table)], capture_output=True, text=True,
+                              timeout=120, env=env, cwd=src)
+    except subprocess.TimeoutExpired:
+        return [finding("src/BehaviorLauncher.py", 1, "importing the behaviours' modules "
+                        "took over 120 s", "make their top level quick (no waiting at "
+                        "import)", must=True)]
+    found = []
+    for line in done.stdout.splitlines():
+        try:
+            failure = json.loads(line)
+        except ValueError:
+            continue
+        path = os.path.relpath(failure["file"], package) if failure["file"] else \
+            "src/BehaviorLauncher.py"
+        found.append(finding(path, failure["line"] or 1, f"behaviour '{failure['behavior']}' "
+                             f"({failure['target']}) cannot be imported: {failure['error']}",
+                             "fix this import; the launcher loads the module as this "
+                             "check did", must=True))
+    if done.returncode != 0 and not found:
+        found.append(finding("src/BehaviorLauncher.py", 1, "the behaviours' modules could "
+                             "not be imported: " + (done.stderr.strip().splitlines() or
+                                                    ["no message"])[-1],
+                             "fix what it names", must=True))
+    return found
+
+
 def port(package: str, check: bool) -> int:
     plan = os.path.join(package, "plan.xml")
     if not os.path.isfile(plan):
@@ -202,6 +242,13 @@ def port(package: str, check: bool) -> int:
         if name == "BehaviorLauncher.py":
             os.chmod(path, 0o755)
     findings += findings_in(package)
+    # the table the launcher has once ported: the one on disk unless --check would rewrite it
+    launcher = os.path.join(package, "src", "BehaviorLauncher.py")
+    written = None if check and "src/BehaviorLauncher.py" in changes or \
+        not os.path.isfile(launcher) else registered(launcher)
+    unreadable = {f.file for f in findings if f.severity == ERROR}   # e.g. Python 2
+    findings += [f for f in import_findings(package, table if written is None else written)
+                 if f.file not in unreadable]
     verb = "would rewrite" if check else "rewrote"
     for change in changes:
         backup = "" if check or not os.path.exists(os.path.join(package, change + ".orig")) \

@@ -412,9 +412,9 @@ class Simulation:
         def told() -> None:
             if robot.alive and robot.behaviors.get(entry.ident) is not None and \
                     robot.behaviors[entry.ident].ended:
-                del robot.behaviors[entry.ident]
+                note = robot.behaviors.pop(entry.ident).crash
                 self._apply(robot, robot.engine.on_behavior_exit(entry.ident, code,
-                                                                 self.now))
+                                                                 self.now, note))
         self.at(0.0, self._when_running(robot, told))
 
     def _write(self, robot: SimRobot, key: str, value: str, to: Sequence[str] = ()) -> None:

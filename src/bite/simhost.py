@@ -21,9 +21,7 @@ runs on ROS only.
 """
 from __future__ import annotations
 
-import ast
 import collections
-import importlib
 import itertools
 import logging
 import os
@@ -35,6 +33,8 @@ from typing import (Callable, Deque, Dict, Iterable, Iterator, List, Mapping, Op
 import greenlet
 
 from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
+from bite.behaviorload import load, registered
+from bite.crashnote import CrashNote, summary
 from bite.knowledge import Fact
 
 _LOG = logging.getLogger("bite.sim")
@@ -44,15 +44,9 @@ SLEEPS_AFTER_STOP = 100   # a run() still sleeping after that many, stopped, is 
 def registry_of(launcher: str) -> Dict[str, str]:
     """The BEHAVIORS table of a BehaviorLauncher.py (name -> "module:Class"), read
     without running the file (it imports rospy)."""
-    with open(launcher, encoding="utf-8") as handle:
-        tree = ast.parse(handle.read(), launcher)
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(
-                isinstance(t, ast.Name) and t.id == "BEHAVIORS" for t in node.targets):
-            table = ast.literal_eval(node.value)
-            if isinstance(table, dict) and all(
-                    isinstance(k, str) and isinstance(v, str) for k, v in table.items()):
-                return dict(table)
+    table = registered(launcher)
+    if table is not None:
+        return table
     raise ValueError(f"{launcher}: no BEHAVIORS = {{'Name': 'module:Class', ...}} table; "
                      "list your behaviours there as BehaviorLauncher.py does")
 
@@ -68,11 +62,10 @@ class BehaviorClasses(Mapping[str, type]):
 
     def __getitem__(self, name: str) -> type:
         if name not in self._loaded:
-            module_name, _, class_name = self.table[name].partition(":")
             folder = os.path.dirname(os.path.realpath(self.launcher))
             if folder not in sys.path:
                 sys.path.append(folder)
-            cls = getattr(importlib.import_module(module_name), class_name)
+            cls = load(self.table, name, folder)
             if not (isinstance(cls, type) and issubclass(cls, BehaviorBase)):
                 raise TypeError(f"{self.launcher}: {self.table[name]} is not a "
                                 "BehaviorBase subclass")
@@ -116,6 +109,7 @@ class SimProcess:
         self.behavior: Optional[BehaviorBase] = None
         self.attached = False
         self.ended = False           # stopped, killed or crashed: nothing more reaches it
+        self.crash: Optional[CrashNote] = None   # the exception it crashed with
         self._seen: Set[Tuple[str, int]] = set()
         self._inbox: Deque[Tuple[str, str, str]] = collections.deque()
         self._delivering = False
@@ -227,7 +221,7 @@ class SimProcess:
         except greenlet.GreenletExit:
             raise
         except Exception:  # noqa: BLE001 - a crash is reported by exit code
-            self._crash("run")
+            self._crash("run" if self.attached else "__init__")
 
     def _receive(self, key: str, value: str, origin: str) -> None:
         behavior = self.behavior
@@ -240,6 +234,8 @@ class SimProcess:
             self._crash("onReceive")
 
     def _crash(self, where: str) -> None:
+        """The exception being handled ends the process, as on ROS: exit code 1 and the
+        exception's note (bite.crashnote) for the engine."""
         if self.ended or (self.behavior is not None and self.behavior.isStopped()):
             return
         _LOG.warning("%s %s crashed in %s()\n%s", self.robot, self.name, where,
@@ -247,6 +243,8 @@ class SimProcess:
         self.ended = True
         if self.behavior is not None:
             self.behavior._stopped.set()
+        error = sys.exc_info()[1]
+        self.crash = CrashNote(summary(error), f"{where}()") if error else None
         self._exited(1)
         if greenlet.getcurrent() is not self._glet:
             self._finish()

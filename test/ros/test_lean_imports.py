@@ -71,7 +71,7 @@ def test_rospy_comes_without_pyparsing_and_conditions_still_evaluate():
 
 DEFERRED_PROBE = """
 import json, sys
-import bite.ros, rospy, bite.behavior
+import bite.ros, rospy, bite.ros.behavior
 from bite.ros.lean import DEFERRED
 seen = {"deferred": {n: type(sys.modules[n]).__name__ for n in DEFERRED}}
 import http.client

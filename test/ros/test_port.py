@@ -60,6 +60,9 @@ def original(tmp_path):
     (package / "src" / "BehaviorLauncher.py").write_text(OLD_LAUNCHER)
     allocate = package / "src" / "Allocate.py"
     allocate.write_text(allocate.read_text().replace("len(team) // 2", "len(team) / 2"))
+    # many packages of the original's time have one (a catkin_python_setup left-over); with
+    # it, 2to3's import fixer takes BehaviorBase.py for a sibling module of a package
+    (package / "src" / "__init__.py").write_text("")
     (package / "src" / "tools").mkdir()
     (package / "src" / "tools" / "report.py").write_text('print "the team is done"\n')
     return package
@@ -103,13 +106,59 @@ def test_port_writes_the_two_files_keeps_backups_and_touches_nothing_else(origin
     assert "rewrote" not in port(str(original)).stdout, "a second run has nothing to do"
 
 
-def test_the_ported_package_runs_after_its_python_3_conversion(original, tmp_path):
+def lib2to3(*paths):
+    """The README's step 4: 2to3 with all its default fixers, written in place."""
+    done = subprocess.run(["/usr/bin/python3", "-m", "lib2to3", "-w", "-n", *map(str, paths)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done
+
+
+def test_2to3_makes_the_base_class_import_relative_and_the_launcher_loads_it(original):
+    """2to3's import fixer rewrites `from BehaviorBase import BehaviorBase` into the
+    relative form (BehaviorBase.py sits next to the file); the launcher loads both."""
     assert port(str(original)).returncode == 0
-    # the author's part: the Python 3 conversion of what bite_port listed
+    lib2to3(*sorted((original / "src").glob("*.py")))
+    assert "from .BehaviorBase import BehaviorBase" in \
+        (original / "src" / "behaviors.py").read_text()
+    assert port("--check", str(original)).returncode == 1   # tools/report.py: Python 2
+
+
+def test_check_fails_for_a_behaviour_that_cannot_be_imported_naming_file_and_line(original):
+    assert port(str(original)).returncode == 0
+    behaviors = original / "src" / "behaviors.py"
+    lines = behaviors.read_text().splitlines()
+    at = next(n for n, text in enumerate(lines) if text.startswith("from BehaviorBase"))
+    lines.insert(at + 1, "import bite_no_such_module")
+    behaviors.write_text("\n".join(lines) + "\n")
+    (original / "src" / "tools" / "report.py").write_text('print("the team is done")\n')
     allocate = original / "src" / "Allocate.py"
     allocate.write_text(allocate.read_text().replace("len(team) / 2", "len(team) // 2"))
-    (original / "src" / "tools" / "report.py").write_text('print("the team is done")\n')
-    assert port("--check", str(original)).returncode == 0
+    done = port("--check", str(original))
+    assert done.returncode == 1, done.stdout
+    assert f"src/behaviors.py:{at + 2}: error: behaviour 'Start' (behaviors:Start) cannot " \
+        "be imported: ModuleNotFoundError: No module named 'bite_no_such_module'" in \
+        done.stdout, done.stdout
+
+
+def test_the_ported_package_runs_after_the_readmes_steps(original, tmp_path):
+    """README "Porting a package from the original BITE", step for step: --check, the
+    port, 2to3 on the package's own code, `//` where --check says, --check exits 0, run
+    the package's own launch file. No line is edited by hand beyond what --check lists."""
+    assert port("--check", str(original)).returncode == 1
+    assert port(str(original)).returncode == 0
+    listed = port("--check", str(original)).stdout
+    # step 4: the Python 3 conversion of the package's own code: 2to3 on every file of
+    # src/ and on each file --check calls not Python 3, then `//` where --check says
+    python2 = [line.split(":", 1)[0] for line in listed.splitlines()
+               if ": error: not Python 3" in line]
+    assert python2 == ["src/tools/report.py"], listed
+    lib2to3(*sorted((original / "src").glob("*.py")), *[original / p for p in python2])
+    allocate = original / "src" / "Allocate.py"
+    assert "src/Allocate.py:" in listed and "use '//'" in listed
+    allocate.write_text(allocate.read_text().replace("len(team) / 2", "len(team) // 2"))
+    check = port("--check", str(original))
+    assert check.returncode == 0, check.stdout
     result = tmp_path / "result"
     run = tmp_path / "run.launch"
     run.write_text(f'''<launch>

@@ -3,9 +3,12 @@
 
 --expect crash     each robot reports the crashing behaviour restarted, then given up
 --expect stubborn  each robot reports the stubborn process killed after the grace period
-Both: every robot halts normally and no behaviour process of the run is left.
+--expect gave_up   each robot's behaviour fails at import, is restarted, gives up, and
+                   the robot halts not ok naming the exception (on_gave_up: halt)
+crash and stubborn: every robot halts normally. All: no behaviour process is left.
 """
 import argparse
+import os
 import subprocess
 import sys
 import threading
@@ -18,6 +21,8 @@ from bite import causes
 from bite.msg import Event
 
 ARGS = argparse.Namespace()
+CRASH = "RuntimeError: this behaviour crashes on purpose"          # sample.faulty.Crash
+NO_MODULE = "ModuleNotFoundError: No module named 'bite_no_such_module'"  # bite_broken
 
 
 def leftovers(run_id):
@@ -49,15 +54,30 @@ class EventsCheck(unittest.TestCase):
             with lock:
                 mine = [e for e in events if e.robot == robot]
             halt = [e for e in mine if e.kind == "HALT"]
-            self.assertEqual(halt[0].cause, causes.PLAN_FINISHED, f"{robot} halted normally")
             failures = [e.detail for e in mine if e.kind == "FAILURE"]
-            if ARGS.expect == "crash":
+            if ARGS.expect == "gave_up":
+                self.assertEqual(halt[0].cause, causes.BEHAVIOUR_GAVE_UP, halt[0].detail)
+                self.assertIn(NO_MODULE, halt[0].detail, "the halt names the exception")
+            else:
+                self.assertEqual(halt[0].cause, causes.PLAN_FINISHED,
+                                 f"{robot} halted normally")
+            if ARGS.expect in ("crash", "gave_up"):
                 # started again twice (max_restarts), then given up
+                node, error = ("crasher", CRASH) if ARGS.expect == "crash" else \
+                    ("work", NO_MODULE)
                 crashes = (causes.BEHAVIOUR_CRASHED, causes.BEHAVIOUR_GAVE_UP)
-                self.assertEqual([(e.node, e.cause) for e in mine
-                                  if e.kind == "FAILURE" and e.cause in crashes],
-                                 [("crasher", causes.BEHAVIOUR_CRASHED)] * 2 +
-                                 [("crasher", causes.BEHAVIOUR_GAVE_UP)], failures)
+                crashed = [e for e in mine if e.kind == "FAILURE" and e.cause in crashes]
+                self.assertEqual([(e.node, e.cause) for e in crashed],
+                                 [(node, causes.BEHAVIOUR_CRASHED)] * 2 +
+                                 [(node, causes.BEHAVIOUR_GAVE_UP)], failures)
+                for event in crashed:
+                    # the exception where people look: the field, the prose, the log
+                    self.assertEqual(event.error, error, event.detail)
+                    self.assertIn(error, event.detail)
+                    log = event.detail.rsplit("(log: ", 1)[-1].rstrip(")")
+                    self.assertTrue(os.path.isfile(log), event.detail)
+                    with open(log, encoding="utf-8", errors="replace") as handle:
+                        self.assertIn("Traceback (most recent call last)", handle.read())
             elif ARGS.expect == "stubborn":
                 killed = [e for e in mine if e.kind == "FAILURE" and
                           e.cause == causes.BEHAVIOUR_KILLED]
@@ -77,7 +97,7 @@ class EventsCheck(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--robots", required=True)
-    parser.add_argument("--expect", choices=["crash", "stubborn"], required=True)
+    parser.add_argument("--expect", choices=["crash", "stubborn", "gave_up"], required=True)
     parser.add_argument("--grace", type=float, default=1.0)
     parser.add_argument("--timeout", type=float, default=120)
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])

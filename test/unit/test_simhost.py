@@ -9,6 +9,7 @@ import pytest
 
 from bite import causes
 from bite.behaviorbase import BehaviorBase
+from bite.engine import EngineConfig
 from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact
 from bite.plan import load_plan
 from bite.sim import Simulation
@@ -193,7 +194,8 @@ def test_the_crash_plan_restarts_the_crashing_behaviour_then_gives_up_as_on_ros(
     """test/rostest/crash.test's plan, in the simulation with the same behaviours."""
     plan = load_plan(os.path.join(ROOT, "test", "plans", "crash.xml"),
                      os.path.join(ROOT, "dependencies.xml"))
-    sim = Simulation(plan, ["robot1", "robot2"], seed=1, params={"/bite/finish_after": 15})
+    sim = Simulation(plan, ["robot1", "robot2"], seed=1, params={"/bite/finish_after": 15},
+                     engine_config=EngineConfig(on_gave_up="wait"))   # as crash.test
     assert sim.run(until=200) and sim.halted_ok()
     for robot in ("robot1", "robot2"):
         crashes = [(t.node, t.cause) for t in sim.lines(robot, "FAILURE")]

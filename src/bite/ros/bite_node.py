@@ -252,8 +252,8 @@ class BiteNode:
             if now >= next_poll:
                 next_poll = now + POLL
                 self.spawner.refill(quiet=self.engine.barrier is None)
-                for ident, code in self.spawner.poll():
-                    self._execute(self.engine.on_behavior_exit(ident, code, now))
+                for ident, code, crash in self.spawner.poll():
+                    self._execute(self.engine.on_behavior_exit(ident, code, now, crash))
                 while self.spawner.killed:
                     entry = self.spawner.killed.pop(0)
                     self._publish_event(EngineEvent(

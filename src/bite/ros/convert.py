@@ -50,7 +50,7 @@ def event_to_ros(robot: str, event: EngineEvent) -> Event:
     return Event(stamp=rospy.Time.now(), robot=robot, kind=event.kind, node=event.node,
                  behavior=event.behavior, team=list(event.team), params=event.params,
                  entry=event.entry, detail=event.detail, cause=event.cause,
-                 barrier=event.barrier, peer=event.peer)
+                 barrier=event.barrier, peer=event.peer, error=event.error)
 
 
 def stack_to_ros(stack: Iterable[Entry], running: Iterable[str],

@@ -151,6 +151,14 @@ class Mission:
             print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
 
 
+def gave_up_lines(events: List[Event]) -> List[str]:
+    """Each behaviour that crashed once too often, by robot, with its exception: what a
+    user debugging a mission looks for first (bite.crashnote)."""
+    return [f"{e.robot} behaviour {e.behavior} of '{e.node}': " +
+            (e.error or "no exception reported (killed, or it exited with an error code)")
+            for e in events if e.kind == "FAILURE" and e.cause == causes.BEHAVIOUR_GAVE_UP]
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="bite_mission")
     parser.add_argument("--robots", type=int, default=0, help="robots robot1..robotN")
@@ -208,6 +216,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         else:
             problems = check_sample(mission.events, robots) if args.sample and ok and \
                 not mission.failed and not mission.gone else []
+        gave_up = gave_up_lines(mission.events)
     verdict = "OK" if ok and not problems else "FAILED"
     print(f"mission {verdict}: {len(robots)} robots, {len(mission.failed)} failed, "
           f"{len(mission.gone)} gone, " + ("healed, " if healed else "") +
@@ -215,7 +224,10 @@ def main(argv: Optional[List[str]] = None) -> int:
           (f", bag {args.record}" if args.record else ""), flush=True)
     for problem in problems:
         print("  problem:", problem, flush=True)
+    for line in gave_up:
+        print("  gave up:", line, flush=True)
     if args.result:
         with open(args.result, "w", encoding="utf-8") as handle:
-            handle.write("\n".join([verdict] + problems) + "\n")
+            handle.write("\n".join([verdict] + problems +
+                                   [f"gave up: {line}" for line in gave_up]) + "\n")
     return 0 if verdict == "OK" else 1

@@ -54,6 +54,7 @@ class RobotSettings:
     startup_grace: float
     grace: float
     max_restarts: int
+    on_gave_up: str
     method_timeout: float
     fuse: str
     ranking: Tuple[str, ...]
@@ -75,7 +76,8 @@ class RobotSettings:
         """The engine's timing as set (checked by read_settings), ROS_ENGINE otherwise."""
         return replace(ROS_ENGINE, heartbeat_period=self.heartbeat_period,
                        retry_period=self.retry_period, failure_timeout=self.failure_timeout,
-                       startup_grace=self.startup_grace, max_restarts=self.max_restarts)
+                       startup_grace=self.startup_grace, max_restarts=self.max_restarts,
+                       on_gave_up=self.on_gave_up)
 
     def policy(self) -> FusePolicy:
         """A fresh FUSE policy as set (checked by read_settings): the main node's engine
@@ -179,6 +181,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
         team_topic=str(param("team_topic", "/bite/team")),
         grace=float(param("stop_grace", 2.0)),
         max_restarts=int(param("max_restarts", ROS_ENGINE.max_restarts)),
+        on_gave_up=str(param("on_gave_up", ROS_ENGINE.on_gave_up)),
         **timing,
         method_timeout=float(param("method_timeout", 30.0)),
         fuse=fuse,

@@ -21,7 +21,9 @@ from __future__ import annotations
 import os
 import re
 import shlex
+import shutil
 import signal
+import tempfile
 import threading
 import time
 from collections import deque
@@ -32,6 +34,8 @@ import roslaunch
 import rospy
 from std_msgs.msg import String
 
+from bite import crashnote
+from bite.crashnote import CrashNote
 from bite.messages import Entry
 from bite.ros import slow_process_monitor
 from bite.ros.master_watch import master_refuses
@@ -98,6 +102,9 @@ class Spawner:
         self._running: Dict[str, _Running] = {}
         self.killed: List[Entry] = []     # stopped entries killed after the grace period
         self._terminated: Deque[str] = deque(maxlen=64)
+        # where a crashing behaviour process leaves its exception (bite.crashnote)
+        self.crash_dir = tempfile.mkdtemp(
+            prefix=f"bite-crash-{re.sub(r'[^A-Za-z0-9_]', '_', robot)}-")
         self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
         slow_process_monitor.slow_down()
@@ -140,7 +147,8 @@ class Spawner:
                                    namespace=robot_namespace(self.robot), args=args,
                                    output=self.output,
                                    env_args=[("BITE_PARENT_PID", str(os.getpid())),
-                                             ("BITE_STOP_GRACE", f"{self.grace:g}")])
+                                             ("BITE_STOP_GRACE", f"{self.grace:g}"),
+                                             (crashnote.ENV, self.crash_dir)])
 
     def _launch_standby(self) -> None:
         self._counter += 1
@@ -221,9 +229,10 @@ class Spawner:
     def refilling(self) -> bool:
         return bool(self._refills)
 
-    def poll(self) -> List[Tuple[str, int]]:
-        """Processes that ended by themselves since the last poll: (entry id, exit code).
-        Also kills stopped processes whose grace period is over (see `killed`)."""
+    def poll(self) -> List[Tuple[str, int, Optional[CrashNote]]]:
+        """Processes that ended by themselves since the last poll: (entry id, exit code,
+        the exception it crashed with, if it left a note). Also kills stopped processes
+        whose grace period is over (see `killed`)."""
         ended = []
         now = time.monotonic()
         with self._lock:
@@ -251,7 +260,9 @@ class Spawner:
                     self.killed.append(running.entry)
             elif not alive:
                 code = running.process.exit_code
-                ended.append((ident, -1 if code is None else int(code)))
+                pid = getattr(running.process, "pid", None)
+                note = crashnote.take(self.crash_dir, pid) if isinstance(pid, int) else None
+                ended.append((ident, -1 if code is None else int(code), note))
                 self._forget(ident)
         return ended
 
@@ -285,6 +296,7 @@ class Spawner:
             self._launch.stop()
         except Exception:  # noqa: BLE001 - shutting down; nothing left to save
             pass
+        shutil.rmtree(self.crash_dir, ignore_errors=True)
 
     @staticmethod
     def _kill(running: _Running) -> None:

@@ -1,0 +1,3 @@
+<data>
+  <behavior name="Work"><dependency>Done</dependency></behavior>
+</data>
