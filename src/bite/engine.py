@@ -537,7 +537,11 @@ class Engine:
         if self._check_termination():
             return
         while self._pending_repairs and self.phase == MONITORING:
-            self._judge_repair(self._pending_repairs.pop())
+            # in name order, as every teammate judges them: not a set's hash order,
+            # which differs from one process to the next
+            member = min(self._pending_repairs)
+            self._pending_repairs.discard(member)
+            self._judge_repair(member)
 
     def _react(self) -> None:
         """A condition fact changed: it may end an entry (barriers re-check on READYs)."""
