@@ -847,7 +847,8 @@ class Engine:
                         self.barrier.left_out_by.add(msg.sender)
                     self.barrier.counts[msg.sender] = tuple(msg.team)   # (merges widen)
             else:
-                self._drop("not_a_member")
+                # counted, and nothing else lost: its facts were informed above
+                self.counters.count(self.counters.dropped, "not_a_member")
         else:
             self.book.early_ready(msg.barrier, msg.sender, facts, tuple(msg.nodes),
                                   tuple(msg.team))

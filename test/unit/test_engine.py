@@ -4,8 +4,8 @@ import pytest
 from bite import causes
 from bite.engine import Engine, EngineConfig
 from bite.knowledge import Fact
-from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Send,
-                           StartEntry, StopEntry, TeamMsg)
+from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Inform,
+                           Send, StartEntry, StopEntry, TeamMsg)
 from helpers import sample_plan
 
 PLAN = sample_plan()
@@ -308,3 +308,25 @@ def test_a_config_that_cannot_work_is_refused_with_what_to_change():
     with pytest.raises(ValueError, match="max_restarts must not be negative"):
         EngineConfig(max_restarts=-1)
     assert EngineConfig(heartbeat_period=0.9, failure_timeout=2.0).failure_timeout == 2.0
+
+
+def test_a_ready_from_a_non_member_still_tells_the_knowledge_base_its_new_facts():
+    """r3 is in the team but not in the sub-team deciding at this barrier: its READY is
+    not counted there, but the condition facts it brings are new knowledge, which the
+    knowledge base must hear (an Inform) like those of any other READY."""
+    team = ("r1", "r2", "r3")
+    engine = Engine("r1", PLAN, team)
+    mine = ready_of(engine.start(0.0))[0]
+    for peer in ("r2", "r3"):
+        out = engine.on_message(TeamMsg(sender=peer, kind=READY, barrier=mine.barrier,
+                                        team=team), 0.01)
+    call = of(out, CallAllocate)[0]
+    engine.on_allocate_answer(call.request, "move_to_destination", ("r1", "r2"), "", 0.02)
+    out = engine.on_fact(Fact(1, "r1", "AllRobotsReachedDestination", "True"), 0.1)
+    vote = ready_of(out)[0]
+    assert vote.barrier.startswith("next:") and vote.team == ("r1", "r2")
+    news = Fact(5, "r3", "OddNumberOfEnemiesDestroyed", "True")
+    out = engine.on_message(TeamMsg(sender="r3", kind=READY, barrier=vote.barrier,
+                                    team=team, facts=(news,)), 0.2)
+    assert [a.facts for a in of(out, Inform)] == [(news,)], out
+    assert engine.counters.dropped.get("not_a_member") == 1
