@@ -1,0 +1,67 @@
+"""What one robot's engine asks its shell to do, in the order it asks: the Outbox.
+
+Every part of the engine that acts (the coordinator, the plan stack) puts its actions
+here, and each entry point hands the shell what it collected (`take`), so the shell
+carries them out in exactly the order they were decided. It also numbers the team
+messages this robot sends (their `counter`, which receivers use to see duplicates) and
+keeps the robot's message counters. One thread owns it, the engine's.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import List, Optional, Tuple
+
+from bite.messages import Counters, EngineEvent, Entry, Send, TeamMsg
+from bite.plan import Plan
+
+
+class Outbox:
+    """The actions of one robot's engine, in order, and its message counters."""
+
+    def __init__(self, plan: Plan, incarnation: int) -> None:
+        self.plan = plan
+        self.incarnation = incarnation
+        self.counters = Counters()
+        self._counter = 0
+        self._actions: List[object] = []
+
+    def put(self, action: object) -> None:
+        self._actions.append(action)
+
+    def extend(self, actions: List[object]) -> None:
+        self._actions.extend(actions)
+
+    def take(self) -> List[object]:
+        """The actions collected since the last take, in order; the outbox is empty."""
+        actions, self._actions = self._actions, []
+        return actions
+
+    def send(self, msg: TeamMsg, now: float) -> None:
+        """`msg` to the team, numbered and stamped with this robot's incarnation."""
+        self._counter += 1
+        self.counters.count(self.counters.sent, msg.kind)
+        self._actions.append(Send(replace(msg, counter=self._counter,
+                                          incarnation=self.incarnation, stamp=now)))
+
+    def received(self, kind: str) -> None:
+        table = self.counters.received          # (once per message: no further call)
+        table[kind] = table.get(kind, 0) + 1
+
+    def dropped(self, cause: str) -> None:
+        """A message left unread (bite.validate's causes and the engine's own): counted,
+        and nothing else the message already brought about is lost."""
+        self.counters.count(self.counters.dropped, cause)
+
+    def event(self, kind: str, entry: Optional[Entry], detail: str = "", cause: str = "",
+              barrier: str = "", team: Tuple[str, ...] = (), node: str = "",
+              peer: str = "", error: str = "") -> None:
+        """An event about the stack entry `entry`; one about robots (a failure, a
+        readmission, the halt) has no entry and names them in `team`, and a merge at
+        the root names the root's `node` and the members, before any entry exists. A
+        disagreement names the teammate whose answer contradicts this robot's, `peer`."""
+        if entry is not None:
+            node, team = entry.node, entry.team
+        behavior = self.plan.node(node).behavior if node else ""
+        self._actions.append(EngineEvent(
+            kind, node, behavior, team, entry.params if entry else "",
+            entry.ident if entry else "", detail, cause, barrier, peer, error))

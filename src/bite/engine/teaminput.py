@@ -1,0 +1,227 @@
+"""What the team says, and what its silence means, for one robot: the TeamInput.
+
+The coordinator hands it every message of the team channel and, at each tick, the
+question who fell silent. It reads each message with the part that owns what it is about
+(Peers: who is heard, restarted, halted, and their stacks; the Rendezvous: READYs and
+COMMITs; the Healer: what a readmitted teammate's stack or a COMMIT that leaves this
+robot out calls for) and has the Transitions carry out what follows. It keeps no state
+of its own.
+"""
+from __future__ import annotations
+
+from typing import Iterable, Tuple
+
+from bite import causes
+from bite.answerbook import AnswerBook
+from bite.barrierbook import Outcome
+from bite.engine.barrier import Barrier
+from bite.engine.config import HALTED
+from bite.engine.healer import Healer
+from bite.engine.outbox import Outbox
+from bite.engine.peers import Peers
+from bite.engine.planstack import PlanStack
+from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous
+from bite.engine.transitions import Transitions
+from bite.knowledge import Fact, KnowledgeStore
+from bite.liveness import DIVERGED
+from bite.messages import COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, Inform, TeamMsg
+
+
+class TeamInput:
+    """Team messages and silences, read for one robot."""
+
+    def __init__(self, robot: str, team: Tuple[str, ...], facts: KnowledgeStore,
+                 out: Outbox, stack: PlanStack, peers: Peers, rendezvous: Rendezvous,
+                 healer: Healer, answers: AnswerBook, steps: Transitions) -> None:
+        self.robot, self.team, self.facts, self.out = robot, team, facts, out
+        self.stack, self.peers, self.rendezvous = stack, peers, rendezvous
+        self.healer, self.answers, self.steps = healer, answers, steps
+
+    def message(self, msg: TeamMsg) -> None:
+        """A message from the team channel (any kind; the engine keeps its own)."""
+        sender, steps = msg.sender, self.steps
+        if sender == self.robot:
+            return
+        if sender not in self.team:
+            self.out.dropped("foreign_sender")
+            return
+        if msg.kind == FACT:
+            # knowledge, even from a robot declared failed: its knowledge base takes it too
+            self._on_fact_message(msg)
+        restarted = self.peers.heard(msg, steps.now)
+        if steps.phase == HALTED:
+            # finished: it only answers late READYs, also of a robot it had as failed
+            if msg.kind in ENGINE_KINDS:
+                self.out.received(msg.kind)
+            if msg.kind == READY:
+                self._answer_late_ready(msg)
+            return
+        if msg.sender in self.peers.failed:
+            if not self._from_failed(msg, restarted):
+                return
+        elif restarted and msg.kind == HEARTBEAT:
+            self.out.event("READMIT", None, f"robot '{msg.sender}' started again "
+                           f"(incarnation {msg.incarnation}): it rejoins", causes.RESTARTED,
+                           team=(msg.sender,))
+            self.peers.unsettled.add(msg.sender)
+            self.peers.restarted.add(msg.sender)
+        kind = msg.kind
+        if kind == HEARTBEAT:
+            self.out.received(kind)
+            self._on_heartbeat(msg)
+        elif kind == READY:
+            self.out.received(kind)
+            self._on_ready(msg)
+        elif kind == COMMIT:
+            self.out.received(kind)
+            self._on_commit(msg)
+
+    def _conditions(self, facts: Iterable[Fact]) -> Tuple[Fact, ...]:
+        keys = self.stack.condition_keys
+        return tuple(f for f in facts if f.key in keys)
+
+    def _on_fact_message(self, msg: TeamMsg) -> None:
+        """A teammate's knowledge base sent facts to this robot: take the condition facts
+        here, as on_fact would. The local knowledge base reads the same message and
+        keeps the facts, but does not hand teammates' facts back (bite.kb.ToEngine): one
+        process hop and two messages less per fact, and a termination the fact causes
+        is noticed that hop earlier."""
+        if self.robot in msg.recipients and \
+                self.facts.fuse_all(list(self._conditions(msg.facts))):
+            self.steps.react()
+
+    def _from_failed(self, msg: TeamMsg, restarted: bool) -> bool:
+        """A message from a teammate held failed: True when it is readmitted by it and
+        the message is read on. That it finished is so whether or not it hears this
+        robot: counted (otherwise a robot holding the finished half failed never saw
+        half the team halt, and ran on alone once they had gone quiet)."""
+        peers = self.peers
+        if restarted:
+            # remembered now: the heartbeat that readmits it may be a later one
+            peers.restarted.add(msg.sender)
+        if msg.kind == HEARTBEAT and msg.phase == HALTED and msg.sender not in peers.halted:
+            peers.halted.add(msg.sender)
+            self.steps.finish_with(msg.sender)
+            if self.steps.phase == HALTED:
+                return False
+        if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
+            self.out.dropped("from_failed")
+            return False
+        self.steps.readmit(msg.sender, msg.incarnation)
+        return True
+
+    def _on_heartbeat(self, msg: TeamMsg) -> None:
+        peers, sender = self.peers, msg.sender
+        peers.heartbeat(msg, self.steps.now)
+        if msg.answers:
+            for mine, peer, theirs in self.answers.heard(sender, msg.answers):
+                self.steps.disagreement(mine, peer, theirs)
+        if sender in peers.halted and (sender in peers.unsettled or
+                                       sender in peers.declared_me):
+            # it finished apart from this robot (heard again, or it left us out)
+            peers.unsettled.discard(sender)
+            self.steps.finish_with(sender)
+        elif sender in peers.unsettled:
+            settled, intent = self.healer.reconcile(sender, self.steps.phase)
+            self.steps.carry_out(intent)
+            if settled:
+                peers.unsettled.discard(sender)
+
+    def _on_ready(self, msg: TeamMsg) -> None:
+        facts = self._conditions(msg.facts)
+        new = self.facts.fuse_all(facts)
+        if new:
+            self.out.put(Inform(tuple(new)))
+        place = self.rendezvous.place(msg, facts)
+        barrier = self.rendezvous.open
+        if place == LATE:
+            self._answer_late_ready(msg)
+        elif place == OPEN and barrier is not None:
+            if barrier.merge and barrier.outcome is None and self.robot in msg.team:
+                # a merge its starters named with more members: wait for them too
+                self.steps.widen_merge(msg.barrier, msg.team, 0)
+            if self.rendezvous.take(msg, facts) == NOT_A_MEMBER:
+                self.out.dropped("not_a_member")   # its facts were informed above
+        else:
+            intent = self.healer.from_ready(msg.barrier) or \
+                self.healer.join_merge(msg.barrier, msg.team, self.steps.phase)
+            if intent is not None:
+                self.steps.carry_out(intent)
+                return
+        if new:
+            self.steps.react()
+        if self.rendezvous.open is not None:
+            self.steps.try_complete(self.rendezvous.open)
+
+    def _answer_late_ready(self, msg: TeamMsg) -> None:
+        commit = self.rendezvous.late_answer(msg, self.steps.now)
+        if commit is not None:
+            self.out.send(commit, self.steps.now)
+
+    def _on_commit(self, msg: TeamMsg) -> None:
+        barrier = self.rendezvous.undecided()
+        if msg.team and self.robot not in msg.team and barrier is not None and \
+                barrier.ident == msg.barrier:
+            self._decided_without_me(msg, barrier)
+            return
+        if not msg.team or self.robot not in msg.team:
+            self.out.dropped("bad_commit")
+            return
+        outcome = Outcome(tuple(msg.team), tuple(msg.nodes), self._conditions(msg.facts))
+        barrier = self.rendezvous.open
+        if barrier is not None and barrier.ident == msg.barrier:
+            if barrier.outcome is None:
+                self.steps.decide(barrier, outcome)
+        elif msg.barrier not in self.rendezvous.book:
+            self.rendezvous.book.early_commit(msg.barrier, outcome)
+
+    def _decided_without_me(self, msg: TeamMsg, barrier: Barrier) -> None:
+        """A COMMIT for the barrier this robot waits at leaves it out."""
+        peers, now = self.peers, self.steps.now
+        live = [m for m in barrier.members if m != self.robot and m not in peers.halted
+                and self.rendezvous.awaited(m, barrier, now)]
+        if msg.sender in peers.halted and not msg.nodes and \
+                (not live or peers.half_halted()):
+            # the team found nothing to go on with while this robot was out, and has
+            # finished: so does this robot (it ends the plan, or runs the entry as a
+            # leaf), as with finish_with
+            self.steps.decide(barrier, Outcome(tuple(msg.team), (),
+                                               self._conditions(msg.facts)))
+        elif msg.sender in peers.halted:
+            # it went on without this robot and has finished since: nothing to merge
+            # with, nor wait for
+            peers.departed.add(msg.sender)
+            barrier.left_out_by.discard(msg.sender)
+            self.steps.try_complete(barrier)
+        else:
+            self.steps.carry_out(self.healer.left_out(msg, now))
+
+    def silences(self) -> None:
+        """Teammates silent past their timeout are declared failed (one that had halted
+        has departed: apart, if this robot is not done with it); members heard at
+        another barrier for too long have diverged."""
+        steps, peers = self.steps, self.peers
+        for member, timeout in peers.newly_silent(steps.now):
+            if member in peers.halted:
+                # done lingering, and this robot is still not done with it: apart
+                peers.departed.add(member)
+                steps.finish_with(member, gone=True)
+                if steps.phase == HALTED:
+                    return
+                continue
+            steps.declare_failed(member, f"robot '{member}' silent for more than "
+                                         f"{timeout:.3g} s: declared failed",
+                                 causes.ROBOT_SILENT)
+        barrier = self.rendezvous.undecided()
+        if barrier is not None:
+            waiting = self.rendezvous.waiting_for(steps.now)
+            for member, elsewhere, timeout in peers.diverged(
+                    waiting, barrier.ident, barrier.entered, self.rendezvous.book,
+                    steps.now):
+                steps.declare_failed(
+                    member, f"robot '{member}' is heard but has been at barrier "
+                            f"'{elsewhere or 'none'}', not '{barrier.ident}', for "
+                            f"more than {DIVERGED * timeout:g} s: declared failed",
+                    causes.ROBOT_DIVERGED)
+        if self.rendezvous.open is not None:
+            steps.try_complete(self.rendezvous.open)
