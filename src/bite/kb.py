@@ -32,6 +32,7 @@ from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact, FusePolicy, KnowledgeSto
 from bite.messages import (ACK, DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters,
                            Send, TeamMsg)
 from bite.plan import Plan
+from bite.receipts import Receipts
 from bite.stackinfo import StackItem, parse_stack
 from bite.validate import sequences_fit
 
@@ -88,11 +89,7 @@ class KnowledgeBase:
         self._own: List[Tuple[float, Fact]] = []
         self._next_seq: Dict[str, int] = {}
         self._sent: Dict[str, Dict[int, Tuple[Tuple[Fact, ...], bool]]] = {}
-        self._got: Dict[str, Set[int]] = {}
-        self._contig: Dict[str, int] = {}
-        self._known_last: Dict[str, int] = {}
-        self._gap_since: Dict[str, float] = {}
-        self._nacked: Dict[str, float] = {}
+        self.receipts = Receipts()          # what came of each teammate's sequences
         # per teammate, the last of our sequences it acknowledged having, in order, of this
         # start of ours (absent: it has not acknowledged this start)
         self._acked: Dict[str, int] = {}
@@ -219,30 +216,21 @@ class KnowledgeBase:
             peers = tuple(sorted(self._owed))
             self._owed.clear()
             self._send(TeamMsg(sender=self.robot, kind=ACK, recipients=peers,
-                               seqs=tuple(self._contig.get(p, 0) for p in peers),
+                               seqs=tuple(self.receipts.contig(p) for p in peers),
                                incarnations=tuple(self._peer_incarnations.get(p, 0)
                                                   for p in peers)))
-        for origin, since in list(self._gap_since.items()):
-            if now - since >= self.config.nack_delay and \
-                    now - self._nacked.get(origin, -1e9) >= self.config.retry_period:
-                missing = self._missing(origin)
-                if not missing:
-                    del self._gap_since[origin]
-                    continue
-                self._nacked[origin] = now
-                self._send(TeamMsg(sender=self.robot, kind=NACK, recipients=(origin,),
-                                   seqs=tuple(missing[:64])))
+        for origin, missing in self.receipts.due(now, self.config.nack_delay,
+                                                 self.config.retry_period):
+            self._send(TeamMsg(sender=self.robot, kind=NACK, recipients=(origin,),
+                               seqs=tuple(missing[:64])))
         return self._flush()
 
     def next_deadline(self) -> float:
         deadline = self._next_digest
         if self._owed:
             deadline = min(deadline, min(self._owed.values()) + self.config.ack_delay)
-        for origin, since in self._gap_since.items():
-            deadline = min(deadline, max(since + self.config.nack_delay,
-                                         self._nacked.get(origin, -1e9) +
-                                         self.config.retry_period))
-        return deadline
+        return self.receipts.next_due(deadline, self.config.nack_delay,
+                                      self.config.retry_period)
 
     # ------------------------------------------------------------ internals
     def _recipients(self, key: str) -> Tuple[str, ...]:
@@ -288,30 +276,12 @@ class KnowledgeBase:
         if self.robot not in msg.recipients:
             return
         seq = msg.seqs[msg.recipients.index(self.robot)]
-        got = self._got.setdefault(msg.sender, set())
-        contig = self._contig.get(msg.sender, 0)
-        if seq <= contig or seq in got:
+        if not self.receipts.take(msg.sender, seq, self._now):
             self.counters.count(self.counters.dropped, "duplicate")
             return
-        got.add(seq)
-        while contig + 1 in got:
-            contig += 1
-            got.discard(contig)
-        self._contig[msg.sender] = contig
-        if self._missing(msg.sender):
-            self._gap_since.setdefault(msg.sender, self._now)
-        else:
-            self._gap_since.pop(msg.sender, None)
         for fact in msg.facts:
             if self.store.fuse(fact) and not msg.catchup:
                 self._took(fact)
-
-    def _missing(self, origin: str) -> List[int]:
-        """Sequences of `origin` known to exist (seen or digested) but not received."""
-        got = self._got.get(origin, set())
-        top = max(self._known_last.get(origin, 0), max(got, default=0))
-        contig = self._contig.get(origin, 0)
-        return [s for s in range(contig + 1, top + 1) if s not in got]
 
     def _on_nack(self, msg: TeamMsg) -> None:
         if msg.recipients != (self.robot,):
@@ -328,11 +298,8 @@ class KnowledgeBase:
         what we have: answered by an ACK (soon, with the others due)."""
         if self.robot not in msg.recipients:
             return
-        last = msg.seqs[msg.recipients.index(self.robot)]
-        if last > self._known_last.get(msg.sender, 0):
-            self._known_last[msg.sender] = last
-        if self._missing(msg.sender):
-            self._gap_since.setdefault(msg.sender, self._now)
+        self.receipts.told_last(msg.sender, msg.seqs[msg.recipients.index(self.robot)],
+                                self._now)
         self._owed.setdefault(msg.sender, self._now)
 
     def _on_ack(self, msg: TeamMsg) -> None:
@@ -389,9 +356,8 @@ class KnowledgeBase:
         identity (bite.behavior). It is caught up too (fused, not handed to its
         behaviours) with the believed versions of every key it needs, whoever made
         them: its own from before the restart are only here now."""
-        for table in (self._got, self._contig, self._known_last, self._gap_since,
-                      self._nacked, self._acked):
-            table.pop(peer, None)
+        self.receipts.forget(peer)
+        self._acked.pop(peer, None)
         keys = set(self.condition_keys)
         for item in self.peer_entries.get(peer, {}).values():
             if item.node in self.plan.nodes:
