@@ -30,22 +30,12 @@ from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inf
 from bite.plan import Plan
 from bite.behaviorbase import BehaviorBase
 from bite.simhost import SimProcess, sample_behaviors
+from bite.simlinks import Links, NetConfig
 from bite.stackfeed import StackFeed, status_view
 from bite.validate import refusal
 
 
-RTO_MIN, RTO_MAX = 0.2, 120.0   # Linux's TCP retransmission timeout, least and most
 LINGER = 5.0   # as bite.ros.bite_node: how long a halted robot still answers teammates
-
-
-@dataclass(frozen=True)
-class NetConfig:
-    """The network: mean one-way delay, its jitter, and per-copy loss/duplication."""
-
-    delay: float = 0.002
-    jitter: float = 0.002
-    drop: float = 0.0
-    duplicate: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -134,9 +124,7 @@ class Simulation:
         self._queue: List[Tuple[float, int, Callable[[], None]]] = []
         self._seq = itertools.count()
         self._ticks: Dict[str, float] = {}
-        self._cuts: List[Tuple[str, str, float, float]] = []
-        self._lossy: List[Tuple[str, str, float, float, float]] = []
-        self._stream_last: Dict[Tuple[str, str], float] = {}   # by (sender, receiver)
+        self.links = Links(net, self.rng)      # the network between the robots
         self._restarts_until = 0.0   # a robot is due to start again until then
         self._pauses: List[Tuple[str, float, float]] = []
         team = tuple(sorted(robots))
@@ -211,21 +199,11 @@ class Simulation:
         robot.behaviors.clear()
 
     def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
-        """`receiver` hears nothing from `sender` between virtual times `start` and `end`
-        (one direction of one link: an overloaded robot, a flaky radio), while both go
-        on hearing everyone else."""
-        self._cuts.append((sender, receiver, start, end))
+        self.links.cut(sender, receiver, start, end)
 
     def lossy(self, sender: str, receiver: str, loss: float, start: float,
               end: float) -> None:
-        """The link from `sender` to `receiver` loses each packet with probability `loss`
-        between virtual times `start` and `end`, and is a TCP connection, as rospy's
-        are: nothing is lost, but a lost packet is sent again after a retransmission
-        timeout that doubles at each further loss, and what was sent after it waits
-        behind it (head-of-line blocking). At 20 % loss a stall of seconds is common,
-        while every message still arrives, in order: unlike `cut`, or the network's
-        drop, which loses single messages."""
-        self._lossy.append((sender, receiver, loss, start, end))
+        self.links.lossy(sender, receiver, loss, start, end)
 
     def pause(self, name: str, start: float, end: float) -> None:
         """Robot `name` is frozen between virtual times `start` and `end` (SIGSTOP, an
@@ -247,30 +225,6 @@ class Simulation:
                 return
             action()
         return run
-
-    def _loss(self, sender: str, receiver: str) -> float:
-        return max((loss for s, r, loss, start, end in self._lossy
-                    if s == sender and r == receiver and start <= self.now < end),
-                   default=0.0)
-
-    def _stream_delay(self, sender: str, receiver: str, loss: float) -> float:
-        """When a message sent now over a lossy TCP link arrives, from now: the
-        network's delay, plus a retransmission timeout (Linux's least, 0.2 s, doubled
-        at each loss) for each time it is lost in a row, and no sooner than the one
-        sent before it on the link."""
-        stall, timeout = 0.0, RTO_MIN
-        while self.rng.random() < loss:
-            stall += timeout
-            timeout = min(2 * timeout, RTO_MAX)
-        when = self.now + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
-        link = (sender, receiver)
-        when = max(when, self._stream_last.get(link, 0.0) + 1e-6)
-        self._stream_last[link] = when
-        return when - self.now
-
-    def _is_cut(self, sender: str, receiver: str) -> bool:
-        return any(s == sender and r == receiver and start <= self.now < end
-                   for s, r, start, end in self._cuts)
 
     def run(self, until: float = 3600.0, max_events: int = 5_000_000) -> bool:
         """Run until every live robot halted (True) or `until` virtual seconds pass."""
@@ -318,19 +272,9 @@ class Simulation:
     def _broadcast(self, sender: str, msg: TeamMsg) -> None:
         self.messages += 1
         for name, robot in self.robots.items():
-            if name == sender or self._is_cut(sender, name):
+            if name == sender:
                 continue
-            loss = self._loss(sender, name)
-            if loss or (sender, name) in self._stream_last:
-                # (once lossy, in order for good: nothing overtakes what is held)
-                self.at(self._stream_delay(sender, name, loss), self._when_running(
-                    robot, lambda r=robot, m=msg: self._receive(r, m)))
-                continue
-            copies = 0 if self.rng.random() < self.net.drop else 1
-            if copies and self.rng.random() < self.net.duplicate:
-                copies = 2
-            for _ in range(copies):
-                delay = max(0.0, self.rng.gauss(self.net.delay, self.net.jitter))
+            for delay in self.links.delays(sender, name, self.now):
                 self.at(delay, self._when_running(
                     robot, lambda r=robot, m=msg: self._receive(r, m)))
 

@@ -1,0 +1,86 @@
+"""The simulated network between the robots: the Links.
+
+Every team message is broadcast; each copy to each robot is delayed (a mean one-way
+delay with jitter), and by NetConfig dropped or duplicated, unless the link is cut (one
+direction: the receiver hears nothing from the sender for a while) or lossy: a TCP
+connection that loses packets and sends them again, so that nothing is lost but what
+follows a lost packet waits behind it. The random draws come from the simulation's one
+generator, in the order the copies are sent, so a seed replays the same run.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from typing import Dict, List, Tuple
+
+RTO_MIN, RTO_MAX = 0.2, 120.0   # Linux's TCP retransmission timeout, least and most
+
+
+@dataclass(frozen=True)
+class NetConfig:
+    """The network: mean one-way delay, its jitter, and per-copy loss/duplication."""
+
+    delay: float = 0.002
+    jitter: float = 0.002
+    drop: float = 0.0
+    duplicate: float = 0.0
+
+
+class Links:
+    """When each copy of a message reaches each robot, if it does."""
+
+    def __init__(self, net: NetConfig, rng: random.Random) -> None:
+        self.net = net
+        self.rng = rng
+        self._cuts: List[Tuple[str, str, float, float]] = []
+        self._lossy: List[Tuple[str, str, float, float, float]] = []
+        self._stream_last: Dict[Tuple[str, str], float] = {}   # by (sender, receiver)
+
+    def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
+        """`receiver` hears nothing from `sender` between virtual times `start` and `end`
+        (one direction of one link: an overloaded robot, a flaky radio), while both go
+        on hearing everyone else."""
+        self._cuts.append((sender, receiver, start, end))
+
+    def lossy(self, sender: str, receiver: str, loss: float, start: float,
+              end: float) -> None:
+        """The link from `sender` to `receiver` loses each packet with probability `loss`
+        between virtual times `start` and `end`, and is a TCP connection, as rospy's
+        are: nothing is lost, but a lost packet is sent again after a retransmission
+        timeout that doubles at each further loss, and what was sent after it waits
+        behind it (head-of-line blocking). At 20 % loss a stall of seconds is common,
+        while every message still arrives, in order: unlike `cut`, or the network's
+        drop, which loses single messages."""
+        self._lossy.append((sender, receiver, loss, start, end))
+
+    def delays(self, sender: str, receiver: str, now: float) -> List[float]:
+        """From `now`, when each copy of a message `sender` sends now reaches
+        `receiver` (none: cut, or dropped)."""
+        if any(s == sender and r == receiver and start <= now < end
+               for s, r, start, end in self._cuts):
+            return []
+        loss = max((lost for s, r, lost, start, end in self._lossy
+                    if s == sender and r == receiver and start <= now < end), default=0.0)
+        if loss or (sender, receiver) in self._stream_last:
+            # (once lossy, in order for good: nothing overtakes what is held)
+            return [self._stream_delay(sender, receiver, loss, now)]
+        copies = 0 if self.rng.random() < self.net.drop else 1
+        if copies and self.rng.random() < self.net.duplicate:
+            copies = 2
+        return [max(0.0, self.rng.gauss(self.net.delay, self.net.jitter))
+                for _ in range(copies)]
+
+    def _stream_delay(self, sender: str, receiver: str, loss: float, now: float) -> float:
+        """When a message sent now over a lossy TCP link arrives, from now: the
+        network's delay, plus a retransmission timeout (Linux's least, 0.2 s, doubled
+        at each loss) for each time it is lost in a row, and no sooner than the one
+        sent before it on the link."""
+        stall, timeout = 0.0, RTO_MIN
+        while self.rng.random() < loss:
+            stall += timeout
+            timeout = min(2 * timeout, RTO_MAX)
+        when = now + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
+        link = (sender, receiver)
+        when = max(when, self._stream_last.get(link, 0.0) + 1e-6)
+        self._stream_last[link] = when
+        return when - now
