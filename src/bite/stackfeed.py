@@ -15,29 +15,12 @@ from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from bite.engine import HALTED, Engine
-from bite.messages import Entry
+from bite.engine.view import StatusView
 from bite.stackinfo import StackItem
 
 
-@dataclass(frozen=True)
-class StatusView:
-    """What a robot's status says (ROS: bite/status): its phase, its stack and which of
-    its entries run, the barrier it is at and whom it waits for there, the teammates it
-    holds failed. Two equal views publish the same status, so a shell publishes one only
-    when the view changed; the knowledge base's news is a part of it."""
-
-    phase: str
-    stack: Tuple[Entry, ...]
-    running: Tuple[str, ...]         # idents of the running entries, sorted
-    barrier: str
-    waiting_for: Tuple[str, ...]
-    failed: Tuple[str, ...]          # sorted
-
-
 def status_view(engine: Engine) -> StatusView:
-    return StatusView(engine.phase, tuple(engine.stack), tuple(sorted(engine.running)),
-                      engine.barrier.ident if engine.barrier else "",
-                      engine.waiting_for(), tuple(sorted(engine.failed)))
+    return engine.view()
 
 
 @dataclass(frozen=True)

@@ -74,6 +74,7 @@ from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
 from bite.engine.teaminput import TeamInput
 from bite.engine.transitions import Transitions
+from bite.engine.view import StatusView
 from bite.knowledge import Fact, FusePolicy, KnowledgeStore
 from bite.messages import Counters, Entry, Halt, TeamMsg
 from bite.plan import Plan
@@ -258,6 +259,18 @@ class Engine:
     @property
     def counters(self) -> Counters:
         return self.out.counters
+
+    def view(self) -> StatusView:
+        """The robot's status now, one snapshot (bite.engine.view)."""
+        barrier = self.rendezvous.open
+        return StatusView(self.steps.phase, tuple(self.plan_stack.entries),
+                          tuple(sorted(self.plan_stack.running)),
+                          barrier.ident if barrier else "", self.waiting_for(),
+                          tuple(sorted(self.peers.failed)))
+
+    def deciding(self) -> bool:
+        """Whether a barrier is open (the team decides; a shell puts other work off)."""
+        return self.rendezvous.open is not None
 
     def peers_done(self) -> bool:
         """Every teammate has halted: nobody can still need our COMMITs or heartbeats.

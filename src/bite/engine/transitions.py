@@ -290,8 +290,6 @@ class Transitions:
 
     def carry_out(self, intent: Optional[Intent]) -> None:
         """What the Healer decided (None: nothing)."""
-        if intent is None:
-            return
         if isinstance(intent, Repair):
             self.start_repair(intent)
         elif isinstance(intent, Merge):

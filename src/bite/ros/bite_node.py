@@ -20,7 +20,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 
 import roslib.packages
 import rospy
-from bite.msg import Counters as CountersMsg, Event, FactList, Status
+from bite.msg import FactList, Status
 from std_msgs.msg import String, UInt32
 
 from bite import causes
@@ -39,14 +39,14 @@ from bite.ros.methods import MethodCaller
 from bite.ros.services_node import serve_in_main_node
 from bite.ros.outbox import Outbox
 from bite.ros.master_watch import MasterWatch
-from bite.ros.reregister import FIRST_MASTER, MASTERS_TOPIC, register_again
+from bite.ros.reregister import FIRST_MASTER, register_again
 from bite.ros.names import robot_name
-from bite.ros.relay import STACK_TOPIC, TOPIC as RELAY_TOPIC, KnowledgeRelay
+from bite.ros.relay import TOPIC as RELAY_TOPIC, KnowledgeRelay
+from bite.ros.robottopics import RobotTopics
 from bite.ros.settings import RobotSettings
 from bite.ros.spawner import Spawner
 from bite.ros.steplog import StepLog
 
-HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
 LINGER = 5.0        # after Halt, at most this long answering teammates' late READYs
@@ -123,6 +123,27 @@ def urgency(action: object) -> int:
     return 1
 
 
+def connect_knowledge(settings: RobotSettings, plan: Plan, outbox: Outbox,
+                      to_engine: Callable[[tuple], None]) -> tuple:
+    """The robot's knowledge base: in this process (~serve_knowledge, robot.launch),
+    handed what it needs by call, or KnowledgeBase.py's node, over the robot's topics.
+    (the knowledge base in this process or None, the relay of team messages to it, the
+    publisher of informs and the subscriber of changes when it is a node of its own)."""
+    name = functools.partial(robot_name, settings.robot)
+    if settings.serve_knowledge:
+        knowledge = KnowledgeBaseNode(
+            settings, plan, lambda facts: to_engine(("facts", tuple(facts))), outbox)
+        return (knowledge, KnowledgeRelay(outbox, settings.robot, local=knowledge.take_team),
+                None, None)
+    inform_pub = outbox.publisher(name("knowledge/inform"), FactList)
+    changes_sub = rospy.Subscriber(
+        name("knowledge/changes"), FactList,
+        lambda m: to_engine(("facts", facts_from_ros(m.facts))),
+        queue_size=1000, tcp_nodelay=True)
+    return None, KnowledgeRelay(outbox, settings.robot, name(RELAY_TOPIC)), inform_pub, \
+        changes_sub
+
+
 class BiteNode:
     """Wires the engine to the team channel, the knowledge base, services and processes."""
 
@@ -143,44 +164,16 @@ class BiteNode:
         # the robot's own topics go out through one sending thread (bite.ros.outbox); the
         # team topic keeps rospy's queued publisher (bite.ros.channel)
         self.outbox = Outbox()
-        name = functools.partial(robot_name, settings.robot)
-        self.events_pub = self.outbox.publisher(name("bite/events"), Event)
-        self.status_pub = self.outbox.publisher(name("bite/status"), Status, latch=True)
-        # The knowledge base needs the running entries only, once settled: bite/status
-        # also changes with every READY a barrier collects, and would wake it at each one.
-        self.stack_pub = None if settings.serve_knowledge else self.outbox.publisher(
-            name(STACK_TOPIC), Status, latch=True)
-        # Those that only need to know when the robot is done (the standard service
-        # nodes) listen here, not to every status change of every transition.
-        self.halted_pub = self.outbox.publisher(name(HALTED_TOPIC), String, latch=True)
-        self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
-        # The robot's other processes register again when this count of masters goes up
-        # (bite.ros.reregister), so that only this node asks the master how it is.
+        self.topics = RobotTopics(self.outbox, settings.robot, settings.serve_knowledge)
         self._masters = FIRST_MASTER
-        self.masters_pub = self.outbox.publisher(name(MASTERS_TOPIC), UInt32, latch=True)
-        self.masters_pub.publish(UInt32(data=self._masters))
+        self.topics.masters.publish(UInt32(data=self._masters))
         auth = Authenticator(settings.key) if settings.key else None
         if auth is None:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
-        # The robot's knowledge base: in this process (~serve_knowledge, robot.launch),
-        # handed what it needs by call, or KnowledgeBase.py's node, over the robot's topics
-        self.knowledge: Optional[KnowledgeBaseNode] = None
+        self.knowledge, self.relay, self.inform_pub, self.changes_sub = connect_knowledge(
+            settings, plan, self.outbox, self.queue.put)
         self._knowledge_thread: Optional[threading.Thread] = None
-        self.inform_pub = self.changes_sub = None
-        if settings.serve_knowledge:
-            self.knowledge = KnowledgeBaseNode(
-                settings, plan, lambda facts: self.queue.put(("facts", tuple(facts))),
-                self.outbox)
-            self.relay = KnowledgeRelay(self.outbox, settings.robot,
-                                        local=self.knowledge.take_team)
-        else:
-            self.inform_pub = self.outbox.publisher(name("knowledge/inform"), FactList)
-            self.changes_sub = rospy.Subscriber(
-                name("knowledge/changes"), FactList,
-                lambda m: self.queue.put(("facts", facts_from_ros(m.facts))),
-                queue_size=1000, tcp_nodelay=True)
-            self.relay = KnowledgeRelay(self.outbox, settings.robot, name(RELAY_TOPIC))
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, self.engine.counters, auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
@@ -251,7 +244,7 @@ class BiteNode:
             now = time.time()
             if now >= next_poll:
                 next_poll = now + POLL
-                self.spawner.refill(quiet=self.engine.barrier is None)
+                self.spawner.refill(quiet=not self.engine.deciding())
                 for ident, code, crash in self.spawner.poll():
                     self._execute(self.engine.on_behavior_exit(ident, code, now, crash))
                 while self.spawner.killed:
@@ -272,7 +265,7 @@ class BiteNode:
             self._log.flush_before(time.monotonic() - LOG_HOLD)
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
-                self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
+                self.topics.counters.publish(counters_to_ros(self.settings.robot, "bite",
                                                           self.engine.counters))
             if self.halt is not None and self.spawner.pending() == 0 and \
                     (self.engine.peers_done() or now - self._halt_time > LINGER):
@@ -282,7 +275,7 @@ class BiteNode:
         if self._knowledge_thread is not None:
             # it answers teammates' late requests for a moment after the halt (kb_node)
             self._knowledge_thread.join(KB_LINGER + 1.0)
-        self.counters_pub.publish(counters_to_ros(self.settings.robot, "bite",
+        self.topics.counters.publish(counters_to_ros(self.settings.robot, "bite",
                                                   self.engine.counters))
         self.outbox.flush(2.0)
         if self.halt is None:
@@ -304,12 +297,12 @@ class BiteNode:
         monitor), so a recorded run contains its very first decision."""
         deadline = time.time() + timeout
         while count > 0 and not rospy.is_shutdown() and time.time() < deadline:
-            if self.events_pub.get_num_connections() >= count:
+            if self.topics.events.get_num_connections() >= count:
                 return
             time.sleep(0.01)
-        if count > 0 and self.events_pub.get_num_connections() < count:
+        if count > 0 and self.topics.events.get_num_connections() < count:
             rospy.logwarn("bite: only %d of %d expected listeners on bite/events after "
-                          "%.0f s; starting anyway", self.events_pub.get_num_connections(),
+                          "%.0f s; starting anyway", self.topics.events.get_num_connections(),
                           count, timeout)
 
     def _on_team(self, msg: TeamMsg) -> None:
@@ -367,7 +360,7 @@ class BiteNode:
                 rospy.logwarn(f"bite: cannot register with the new ROS master: {error}")
                 return          # still lost; the watch says when it answers again
             self._masters += 1
-            self.masters_pub.publish(UInt32(data=self._masters))
+            self.topics.masters.publish(UInt32(data=self._masters))
             detail = (f"a new ROS master answers at {uri}: registered {count} topics and "
                       f"services and {len(self._params)} parameter trees again")
         self._master_lost_at = None
@@ -385,7 +378,7 @@ class BiteNode:
     def _deciding(self) -> bool:
         """At a barrier (collecting READYs, or waiting for its method's answer): the
         log lines wait for the decision's."""
-        return self.engine.barrier is not None
+        return self.engine.deciding()
 
     def _send(self, action: Send) -> None:
         self.channel.send(action.msg)
@@ -407,7 +400,7 @@ class BiteNode:
     def _halt(self, action: Halt) -> None:
         self.halt = action
         self._halt_time = time.time()
-        self.halted_pub.publish(String(data=action.reason))
+        self.topics.halted.publish(String(data=action.reason))
 
     def _start(self, action: StartEntry) -> None:
         if self._master_lost_at is not None:
@@ -424,7 +417,7 @@ class BiteNode:
                                                        time.time()))
 
     def _publish_event(self, event: EngineEvent) -> None:
-        self.events_pub.publish(event_to_ros(self.settings.robot, event))
+        self.topics.events.publish(event_to_ros(self.settings.robot, event))
         team = ",".join(event.team)
         text = f"{event.kind} {event.node}"
         if event.kind in ("START", "STOP", "DECISION") and event.node:
@@ -458,13 +451,13 @@ class BiteNode:
             stack=stack_to_ros(view.stack, view.running, self.behaviors),
             barrier=view.barrier, waiting_for=list(view.waiting_for),
             failed=list(view.failed))
-        self.status_pub.publish(status)
+        self.topics.status.publish(status)
         # the knowledge base reads the same status, when bite.stackfeed says it needs it
         if self._stack_feed.news(view) is not None:
             if self.knowledge is not None:
                 self.knowledge.take_stack(status)
             else:
-                self.stack_pub.publish(status)
+                self.topics.stack.publish(status)
 
     # ------------------------------------------------------------- signals
     def _install_signal_handlers(self) -> None:
