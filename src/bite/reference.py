@@ -1,7 +1,7 @@
 """A reference interpreter of BITE's algorithm for generated missions (bite.missions).
 
-It is written apart from the engine (it imports nothing of bite.engine, bite.plan or the
-messages) and as plainly as the algorithm's lines, so that the two can disagree: each
+It is written apart from the engine and the generator (it imports nothing of bite: it
+reads a mission through the plain description below, Mission) and as plainly as the algorithm's lines, so that the two can disagree: each
 robot is a Python generator that runs lines 0-44 on its own stack, and a scheduler moves
 time from one behaviour delay to the next. There is no network: knowledge W is one
 shared dictionary (every INFORM has arrived at once), waitForTeam is a rendezvous of the
@@ -22,11 +22,40 @@ from __future__ import annotations
 import heapq
 import itertools
 from dataclasses import dataclass, field
-from typing import Dict, Generator, List, Optional, Sequence, Tuple
-
-from bite.missions import Mission
+from typing import Any, Callable, Dict, Generator, List, Mapping, Optional, Protocol, \
+    Sequence, Tuple
 
 Run = Tuple[str, Tuple[str, ...], str]            # (node, team, params)
+
+
+class NodeDescription(Protocol):
+    """One plan node of a mission, as bite.missions.NodeSpec describes it."""
+
+    name: str
+    children: Tuple[str, ...]
+    followers: Tuple[str, ...]
+    preconds: Tuple[str, ...]
+    termconds: Tuple[str, ...]
+    delay: Optional[float]
+    writes: Tuple[Tuple[str, str], ...]
+    allocate: str
+    vote: str
+
+
+class Mission(Protocol):
+    """The plain description of a mission the reference reads (bite.missions.Mission
+    is one): it imports nothing of the generator, so that it stays independent of what
+    it checks."""
+
+    robots: Tuple[str, ...]
+    nodes: Tuple[NodeDescription, ...]          # the root first
+    initial: Tuple[Tuple[str, str], ...]
+
+    def node(self, name: str) -> NodeDescription: ...
+
+    def by_name(self) -> Mapping[str, NodeDescription]: ...
+
+    def method(self, name: str) -> Callable[..., Any]: ...
 
 
 @dataclass
@@ -93,17 +122,42 @@ class _World:
         return any(running is entry for running in self.running[robot].values())
 
 
+def _entry(S: List[_Entry], b: str, R: Tuple[str, ...], v: str) -> _Entry:
+    return _Entry(b, R, v, tuple((e.node, e.team) for e in S) + ((b, R),))
+
+
+def _terminated(world: _World, S: List[_Entry]) -> List[_Entry]:
+    nodes = world.mission.by_name()
+    return [e for e in S if nodes[e.node].termconds and world.test(nodes[e.node].termconds)]
+
+
+def _expand(world: _World, robot: str, S: List[_Entry], b: str, R: Tuple[str, ...],
+            v: str) -> Generator[object, None, None]:
+    """Lines 4-13 for one robot: push b, and expand while nothing terminated."""
+    mission = world.mission
+    nodes = mission.by_name()
+    S.append(_entry(S, b, R, v))                                  # 4
+    while not _terminated(world, S) and nodes[b].children:        # 5
+        A = nodes[b].children                                     # 6
+        C = [a for a in A if world.test(nodes[a].preconds)]       # 7
+        yield _Barrier(("expand", S[-1].place), R)                # 8-10 (W is shared)
+        C = [a for a in A if world.test(nodes[a].preconds)]       # 11
+        if not C:
+            break                                                 # runs as a leaf
+        world.calls.append((nodes[b].allocate, tuple(C), R))
+        world.decisions += 1
+        answer = mission.method(nodes[b].allocate)(C, R, robot)   # 12
+        b, R, v = answer.node, tuple(sorted(answer.team)), answer.params
+        S.append(_entry(S, b, R, v))                              # 13
+
+
 def _robot(world: _World, robot: str) -> Generator[object, None, None]:
     """Lines 0-44 for one robot; `yield` is waiting (for the team, or in monitoring)."""
     mission = world.mission
     nodes = mission.by_name()
 
-    def entry(b: str, R: Tuple[str, ...], v: str) -> _Entry:
-        return _Entry(b, R, v, tuple((e.node, e.team) for e in S) + ((b, R),))
-
     def terminated() -> List[_Entry]:
-        return [e for e in S if nodes[e.node].termconds and
-                world.test(nodes[e.node].termconds)]
+        return _terminated(world, S)
 
     v = ""                                                        # 0
     S: List[_Entry] = []                                          # 1
@@ -113,19 +167,7 @@ def _robot(world: _World, robot: str) -> Generator[object, None, None]:
     goto = 4
     while True:
         if goto == 4:
-            S.append(entry(b, R, v))                              # 4
-            while not terminated() and nodes[b].children:         # 5
-                A = nodes[b].children                             # 6
-                C = [a for a in A if world.test(nodes[a].preconds)]   # 7
-                yield _Barrier(("expand", S[-1].place), R)        # 8-10 (W is shared)
-                C = [a for a in A if world.test(nodes[a].preconds)]   # 11
-                if not C:
-                    break                                         # runs as a leaf
-                world.calls.append((nodes[b].allocate, tuple(C), R))
-                world.decisions += 1
-                answer = mission.method(nodes[b].allocate)(C, R, robot)   # 12
-                b, R, v = answer.node, tuple(sorted(answer.team)), answer.params
-                S.append(entry(b, R, v))                          # 13
+            yield from _expand(world, robot, S, b, R, v)          # 4-13
             if not terminated():
                 for t in T:                                       # 14
                     if t not in S:

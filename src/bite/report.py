@@ -86,81 +86,124 @@ def _pct(values: List[float], q: float) -> str:
     return f"{1000 * ordered[min(len(ordered) - 1, int(round(q * (len(ordered) - 1))))]:.1f} ms"
 
 
+@dataclass(frozen=True)
+class _Scale:
+    """Seconds of the run to x pixels of the timeline."""
+
+    start: float
+    span: float
+    left: int
+    width: int
+
+    def x(self, t: float) -> float:
+        return self.left + (t - self.start) / self.span * (self.width - self.left - 10)
+
+
+MARKED = ("DECISION", "FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT")
+
+
+def _bars(bars: List[Bar], robot: str, top: int, row_h: int, scale: _Scale,
+          end: float) -> List[str]:
+    """One robot's entries as bars, one row per stack depth."""
+    out = []
+    for bar in (b for b in bars if b.robot == robot):
+        x0, x1 = scale.x(bar.start), scale.x(bar.stop if bar.stop is not None else end)
+        y = top + 4 + bar.depth * row_h
+        label = bar.node + (f" ({bar.params})" if bar.params else "")
+        tip = (f"{robot}: {label} team [{', '.join(bar.team)}] entry {bar.entry} "
+               f"{bar.start - scale.start:.2f}-{(bar.stop or end) - scale.start:.2f} s")
+        out.append(f'<g><title>{html.escape(tip)}</title><rect x="{x0:.1f}" y="{y}" '
+                   f'width="{max(x1 - x0, 1):.1f}" height="{row_h - 3}" rx="3" '
+                   f'fill="{colour(bar.node)}" opacity="0.9"/>')
+        if x1 - x0 > 7 * len(label):
+            out.append(f'<text x="{x0 + 3:.1f}" y="{y + 10}" fill="white">'
+                       f'{html.escape(label)}</text>')
+        out.append("</g>")
+    return out
+
+
+def _marks(run: BagRun, robot: str, cy: float, scale: _Scale) -> List[str]:
+    """One robot's decisions, failures, repairs and halt as marks on its lane."""
+    out = []
+    for e in run.events:
+        if e.robot != robot or e.kind not in MARKED:
+            continue
+        cx = scale.x(e.stamp)
+        tip = html.escape(f"{robot} {e.kind} {e.node} [{', '.join(e.team)}] "
+                          f"{e.params} {e.detail}")
+        if e.kind == "DECISION":
+            out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
+                       f'<title>{tip}</title></path>')
+        elif e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE"):
+            mark, fill = {"FAILURE": ("✕", "#d00"), "DISAGREEMENT": ("≠", "#c60"),
+                          "READMIT": ("↺", "#080"), "MERGE": ("⋈", "#080")}[e.kind]
+            out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
+                       f'text-anchor="middle">{mark}<title>{tip}</title></text>')
+        else:
+            out.append(f'<rect x="{cx - 3:.1f}" y="{cy - 5}" width="6" height="8" '
+                       f'fill="#000"><title>{tip}</title></rect>')
+    return out
+
+
+def _knowledge(run: BagRun, top: int, strip_h: int, scale: _Scale) -> List[str]:
+    """FACT messages over time, as a histogram strip under the lanes."""
+    out = [f'<text x="6" y="{top + 14}" font-weight="bold">knowledge</text>']
+    bins = [0] * 200
+    for msg in run.team:
+        if msg.kind == "FACT":
+            bins[min(199, int((msg.stamp - scale.start) / scale.span * 200))] += 1
+    peak = max(bins + [1])
+    step = (scale.width - scale.left - 10) / 200
+    for i, count in enumerate(bins):
+        if count:
+            h = (strip_h - 6) * count / peak
+            bx = scale.left + i * (scale.width - scale.left - 10) / 200
+            out.append(f'<rect x="{bx:.1f}" y="{top + strip_h - h:.1f}" '
+                       f'width="{step:.1f}" height="{h:.1f}" fill="#888">'
+                       f'<title>{count} FACT messages</title></rect>')
+    return out
+
+
 def timeline_svg(run: BagRun, width: int = 1200) -> str:
     robots = run.robots()
     bars = bars_of(run.events)
     start = min([e.stamp for e in run.events] + [run.start or 0])
     end = max([e.stamp for e in run.events] + [run.end or start + 1])
-    span = max(end - start, 1e-6)
-    left, lane_h, row_h = 110, 0, 16
-    depth = max([b.depth for b in bars] + [0]) + 1
-    lane_h = depth * row_h + 18
+    scale = _Scale(start, max(end - start, 1e-6), 110, width)
+    row_h = 16
+    lane_h = (max([b.depth for b in bars] + [0]) + 1) * row_h + 18
     strip_h = 40
     height = 30 + lane_h * len(robots) + strip_h + 30
-
-    def x(t: float) -> float:
-        return left + (t - start) / span * (width - left - 10)
-
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
            f'font-family="Helvetica, Arial, sans-serif" font-size="10">']
     for i in range(11):
-        t = start + span * i / 10
-        out.append(f'<line x1="{x(t):.1f}" y1="20" x2="{x(t):.1f}" y2="{height - 20}" '
-                   'stroke="#eee"/>')
-        out.append(f'<text x="{x(t):.1f}" y="14" text-anchor="middle" fill="#666">'
+        t = start + scale.span * i / 10
+        out.append(f'<line x1="{scale.x(t):.1f}" y1="20" x2="{scale.x(t):.1f}" '
+                   f'y2="{height - 20}" stroke="#eee"/>')
+        out.append(f'<text x="{scale.x(t):.1f}" y="14" text-anchor="middle" fill="#666">'
                    f'{t - start:.1f} s</text>')
     for lane, robot in enumerate(robots):
         top = 24 + lane * lane_h
         out.append(f'<rect x="0" y="{top}" width="{width}" height="{lane_h - 4}" '
                    f'fill="{"#fafafa" if lane % 2 else "#f3f5f8"}"/>')
         out.append(f'<text x="6" y="{top + 14}" font-weight="bold">{html.escape(robot)}</text>')
-        for bar in (b for b in bars if b.robot == robot):
-            x0, x1 = x(bar.start), x(bar.stop if bar.stop is not None else end)
-            y = top + 4 + bar.depth * row_h
-            label = bar.node + (f" ({bar.params})" if bar.params else "")
-            tip = (f"{robot}: {label} team [{', '.join(bar.team)}] entry {bar.entry} "
-                   f"{bar.start - start:.2f}-{(bar.stop or end) - start:.2f} s")
-            out.append(f'<g><title>{html.escape(tip)}</title><rect x="{x0:.1f}" y="{y}" '
-                       f'width="{max(x1 - x0, 1):.1f}" height="{row_h - 3}" rx="3" '
-                       f'fill="{colour(bar.node)}" opacity="0.9"/>')
-            if x1 - x0 > 7 * len(label):
-                out.append(f'<text x="{x0 + 3:.1f}" y="{y + 10}" fill="white">'
-                           f'{html.escape(label)}</text>')
-            out.append("</g>")
-        for e in run.events:
-            if e.robot != robot or e.kind not in ("DECISION", "FAILURE", "DISAGREEMENT",
-                                                  "READMIT", "MERGE", "HALT"):
-                continue
-            cx, cy = x(e.stamp), top + lane_h - 8
-            tip = html.escape(f"{robot} {e.kind} {e.node} [{', '.join(e.team)}] "
-                              f"{e.params} {e.detail}")
-            if e.kind == "DECISION":
-                out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
-                           f'<title>{tip}</title></path>')
-            elif e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE"):
-                mark, fill = {"FAILURE": ("✕", "#d00"), "DISAGREEMENT": ("≠", "#c60"),
-                              "READMIT": ("↺", "#080"), "MERGE": ("⋈", "#080")}[e.kind]
-                out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
-                           f'text-anchor="middle">{mark}<title>{tip}</title></text>')
-            else:
-                out.append(f'<rect x="{cx - 3:.1f}" y="{cy - 5}" width="6" height="8" '
-                           f'fill="#000"><title>{tip}</title></rect>')
-    top = 24 + lane_h * len(robots) + 6
-    out.append(f'<text x="6" y="{top + 14}" font-weight="bold">knowledge</text>')
-    bins = [0] * 200
-    for msg in run.team:
-        if msg.kind == "FACT":
-            bins[min(199, int((msg.stamp - start) / span * 200))] += 1
-    peak = max(bins + [1])
-    for i, count in enumerate(bins):
-        if count:
-            h = (strip_h - 6) * count / peak
-            bx = left + i * (width - left - 10) / 200
-            out.append(f'<rect x="{bx:.1f}" y="{top + strip_h - h:.1f}" width="'
-                       f'{(width - left - 10) / 200:.1f}" height="{h:.1f}" fill="#888">'
-                       f'<title>{count} FACT messages</title></rect>')
+        out += _bars(bars, robot, top, row_h, scale, end)
+        out += _marks(run, robot, top + lane_h - 8, scale)
+    out += _knowledge(run, 24 + lane_h * len(robots) + 6, strip_h, scale)
     out.append("</svg>")
     return "\n".join(out)
+
+
+def _message_counts(run: BagRun) -> Tuple[Dict[str, int], Dict[str, int]]:
+    """Team messages by kind, and messages the robots dropped, by cause."""
+    kinds: Dict[str, int] = defaultdict(int)
+    for msg in run.team:
+        kinds[msg.kind] += 1
+    drops: Dict[str, int] = defaultdict(int)
+    for counters in run.counters.values():
+        for cause, n in counters.get("dropped", {}).items():
+            drops[cause] += n
+    return kinds, drops
 
 
 def render(run: BagRun, title: str) -> str:
@@ -170,13 +213,7 @@ def render(run: BagRun, title: str) -> str:
     decisions = [e for e in run.events if e.kind == "DECISION"]
     votes = {barrier_of(e) for e in decisions if kind_of(barrier_of(e)) == NEXT}
     spreads = agreement_spreads(run.events)
-    kinds: Dict[str, int] = defaultdict(int)
-    for msg in run.team:
-        kinds[msg.kind] += 1
-    drops: Dict[str, int] = defaultdict(int)
-    for counters in run.counters.values():
-        for cause, n in counters.get("dropped", {}).items():
-            drops[cause] += n
+    kinds, drops = _message_counts(run)
     start = min(e.stamp for e in run.events)
     esc = html.escape
     rows = [f"<tr><td>{e.stamp - start:.3f}</td><td>{esc(e.robot)}</td>"

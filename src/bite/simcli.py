@@ -87,6 +87,26 @@ def replay(args: argparse.Namespace) -> int:
     return 0 if not problems else 1
 
 
+def _problems(args: argparse.Namespace, sim: Simulation, faults: List[Fault],
+              sample: bool, robots: List[str], survivors: List[str]) -> List[str]:
+    """What is wrong with the run, by what it was: the healing faults' checks, the
+    plan finished across a lossy link, another package's mission (halting ok is the
+    check), the sample with kills (two attack rounds each), or the sample's story."""
+    if faults:
+        return healed_problems(sim, faults)
+    if args.tcp_loss:
+        # merges on the way change the sample's story: finishing the plan is the check
+        return [f"{r}: {robot.halted.reason if robot.halted else 'did not halt'}"
+                for r, robot in sim.robots.items()
+                if robot.halted is None or robot.halted.cause != causes.PLAN_FINISHED]
+    if not sample:
+        return []
+    if args.kill:
+        return [f"{r}: {attack_rounds(sim.trace, r)} attack rounds, expected 2"
+                for r in survivors if attack_rounds(sim.trace, r) != 2]
+    return check_sample(sim.trace, robots)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     if args.mission_seed is not None:
@@ -134,20 +154,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             for line in sim.lines(robot):
                 print(line)
     survivors = sim.survivors()
-    if faults:
-        problems = healed_problems(sim, faults)
-    elif args.tcp_loss:
-        # merges on the way change the sample's story: finishing the plan is the check
-        problems = [f"{r}: {robot.halted.reason if robot.halted else 'did not halt'}"
-                    for r, robot in sim.robots.items()
-                    if robot.halted is None or robot.halted.cause != causes.PLAN_FINISHED]
-    elif not sample:
-        problems = []                 # another package's mission: halting ok is the check
-    elif args.kill:
-        problems = [f"{r}: {attack_rounds(sim.trace, r)} attack rounds, expected 2"
-                    for r in survivors if attack_rounds(sim.trace, r) != 2]
-    else:
-        problems = check_sample(sim.trace, robots)
+    problems = _problems(args, sim, faults, sample, robots, survivors)
     if not finished or not sim.halted_ok():
         problems.insert(0, "not every robot halted")
     for problem in problems:

@@ -15,7 +15,7 @@ import subprocess
 import sys
 import threading
 import time
-from typing import Dict, List, Optional, Set
+from typing import Dict, List, Optional, Set, Tuple
 
 import rospy
 from bite.msg import Event, Status
@@ -151,6 +151,47 @@ class Mission:
             print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
 
 
+def start_recorder(bag: str, robots: List[str], places: Dict[str, Tuple[str, str]]
+                   ) -> Optional[subprocess.Popen]:
+    """`rosbag record` of the team topic and every robot's events, status, counters."""
+    if not bag:
+        return None
+    topics = ["/bite/team"] + [f"{p}bite/{t}" for r in robots for p in places[r]
+                               for t in ("events", "status", "counters")]
+    os.makedirs(os.path.dirname(os.path.abspath(bag)), exist_ok=True)
+    return subprocess.Popen(["rosbag", "record", "-q", "-O", bag] + topics,
+                            stdout=subprocess.DEVNULL)
+
+
+def stop_recorder(recorder: subprocess.Popen, bag: str) -> None:
+    """Stop it with SIGINT, and wait until the bag is closed. `rosbag record` is a
+    wrapper: its recorder renames X.bag.active to X.bag a moment after the wrapper
+    returns. The verdict comes only after the bag is closed."""
+    recorder.send_signal(signal.SIGINT)
+    recorder.wait(timeout=30)
+    deadline = time.time() + 30
+    while (os.path.exists(bag + ".active") or not os.path.exists(bag)) and \
+            time.time() < deadline:
+        time.sleep(0.05)
+
+
+def judged(mission: Mission, sample: bool) -> Tuple[bool, bool, List[str]]:
+    """(every robot still there halted ok, the team healed, the story's problems).
+    A team that healed (a robot declared failed and heard again, parts merged) tells
+    another story than the sample's, by design: then every barrier must have agreed,
+    and every robot finished the plan."""
+    robots = mission.robots
+    ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots
+                                       if r not in mission.failed | mission.gone)
+    ok = ok and len(mission.gone) < len(robots)
+    healed = any(e.kind in ("READMIT", "MERGE") for e in mission.events)
+    if healed:
+        return ok, healed, check_agreement(mission.events)
+    problems = check_sample(mission.events, robots) if sample and ok and \
+        not mission.failed and not mission.gone else []
+    return ok, healed, problems
+
+
 def gave_up_lines(events: List[Event]) -> List[str]:
     """Each behaviour that crashed once too often, by robot, with its exception: what a
     user debugging a mission looks for first (bite.crashnote)."""
@@ -181,41 +222,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     places = {r: (f"/{r}/", f"{ORIGINAL_ROOT}/{r}/") for r in robots}
     subs = [rospy.Subscriber(f"{p}bite/events", Event, mission.on_event, queue_size=1000)
             for r in robots for p in places[r]]
-    recorder = None
-    if args.record:
-        topics = ["/bite/team"] + [f"{p}bite/{t}" for r in robots for p in places[r]
-                                   for t in ("events", "status", "counters")]
-        os.makedirs(os.path.dirname(os.path.abspath(args.record)), exist_ok=True)
-        recorder = subprocess.Popen(["rosbag", "record", "-q", "-O", args.record] + topics,
-                                    stdout=subprocess.DEVNULL)
+    recorder = start_recorder(args.record, robots, places)
     status_subs = {r: [rospy.Subscriber(f"{p}bite/status", Status, lambda _m: None,
                                         queue_size=1) for p in places[r]] for r in robots}
     while not rospy.is_shutdown() and not mission.done.wait(0.2):
         mission.watch_nodes(status_subs)
     mission.wait_quiet()   # the last events and counters of the robots
     if recorder is not None:
-        recorder.send_signal(signal.SIGINT)
-        recorder.wait(timeout=30)
-        # `rosbag record` is a wrapper: its recorder renames X.bag.active to X.bag a
-        # moment after the wrapper returns. The verdict comes only after the bag is closed.
-        deadline = time.time() + 30
-        while (os.path.exists(args.record + ".active") or not os.path.exists(args.record)) \
-                and time.time() < deadline:
-            time.sleep(0.05)
+        stop_recorder(recorder, args.record)
     del subs
     with mission.lock:
-        ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots
-                                           if r not in mission.failed | mission.gone)
-        ok = ok and len(mission.gone) < len(robots)
-        # a team that healed (a robot declared failed and heard again, parts merged)
-        # tells another story than the sample's, by design: then every barrier must
-        # have agreed, and every robot finished the plan
-        healed = any(e.kind in ("READMIT", "MERGE") for e in mission.events)
-        if healed:
-            problems = check_agreement(mission.events)
-        else:
-            problems = check_sample(mission.events, robots) if args.sample and ok and \
-                not mission.failed and not mission.gone else []
+        ok, healed, problems = judged(mission, args.sample)
         gave_up = gave_up_lines(mission.events)
     verdict = "OK" if ok and not problems else "FAILED"
     print(f"mission {verdict}: {len(robots)} robots, {len(mission.failed)} failed, "

@@ -130,6 +130,29 @@ def _team(text: object) -> Tuple[str, ...]:
     return tuple(sorted({t.strip() for t in items if t.strip()}))
 
 
+def _team_key(param: Parameters, node: str) -> Optional[bytes]:
+    """The team key from ~team_key_file (a file only its owner may read) or ~team_key."""
+    key_text = str(param("team_key", ""))
+    key_file = str(param("team_key_file", ""))
+    try:
+        if key_file:
+            return load_key_file(os.path.expanduser(key_file))
+    except KeyFileError as error:
+        raise SettingsError(f"{node}: {error}") from None
+    return key_text.encode("utf-8") if key_text else None
+
+
+def _fuse(param: Parameters, node: str) -> Tuple[str, Tuple[str, ...]]:
+    """The FUSE policy's name and ranking, checked."""
+    fuse = str(param("fuse", "latest"))
+    ranking = tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",") if r)
+    try:
+        make_policy(fuse, ranking)
+    except ValueError as error:
+        raise SettingsError(f"{node}: parameter fuse: {error}") from None
+    return fuse, ranking
+
+
 def read_settings(argv: Sequence[str], node: str, need_team: bool,
                   param: Optional[Parameters] = None) -> RobotSettings:
     """The settings from the arguments and `param` (the node's Parameters unless given)."""
@@ -156,22 +179,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
     except rospkg.ResourceNotFound:
         raise SettingsError(f"{node}: package '{package}' not found; source the workspace "
                             "that contains it (source devel/setup.bash)") from None
-    key: Optional[bytes] = None
-    key_text = str(param("team_key", ""))
-    key_file = str(param("team_key_file", ""))
-    try:
-        if key_file:
-            key = load_key_file(os.path.expanduser(key_file))
-        elif key_text:
-            key = key_text.encode("utf-8")
-    except KeyFileError as error:
-        raise SettingsError(f"{node}: {error}") from None
-    fuse = str(param("fuse", "latest"))
-    ranking = tuple(r for r in str(param("ranking", "")).replace(" ", ",").split(",") if r)
-    try:
-        make_policy(fuse, ranking)
-    except ValueError as error:
-        raise SettingsError(f"{node}: parameter fuse: {error}") from None
+    key = _team_key(param, node)
+    fuse, ranking = _fuse(param, node)
     timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
               ("retry_period", "failure_timeout", "startup_grace")}
     timing["heartbeat_period"] = float(param("heartbeat_period",
