@@ -194,7 +194,7 @@ def render(results: dict) -> str:
                       "pre-started launcher is one more such process. A launch file "
                       "that starts KnowledgeBase.py (the original's, or robot.launch with "
                       "knowledge:=false) adds one more such process per robot. What each "
-                      "process no longer imports is in docs/architecture.md (Memory)."]
+                      "process no longer imports is in bench/PROFILE.md (Memory)."]
     ref = results["original_reference_s"]
     lines += ["", "## The original's design, for reference", "",
               f"Fixed waits of the original per vote transition (its sleeps, from the project book): "

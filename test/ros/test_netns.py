@@ -176,7 +176,7 @@ def mission(hosts, tmp_path, name, during=None):
     return verdict, read_bag(str(bag)), text()
 
 
-APART = "finished the plan while this robot was apart"   # bite.engine._finish_with
+APART = "finished the plan while this robot was apart"   # bite.engine.transitions (finish_with)
 
 
 def halts_in_logs(home):
