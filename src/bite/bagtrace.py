@@ -27,6 +27,7 @@ class BagEvent:
     cause: str = ""       # (bags recorded before events had these read them as empty)
     barrier: str = ""
     peer: str = ""
+    error: str = ""       # a crashed behaviour's exception (bite.crashnote)
 
 
 @dataclass(frozen=True)
@@ -83,7 +84,8 @@ def read_bag(path: str) -> BagRun:
                                            msg.entry, msg.detail,
                                            getattr(msg, "cause", ""),
                                            getattr(msg, "barrier", ""),
-                                           getattr(msg, "peer", "")))
+                                           getattr(msg, "peer", ""),
+                                           getattr(msg, "error", "")))
             elif kind == "TeamMessage":
                 run.team.append(BagTeamMessage(
                     _stamp(msg.stamp), msg.sender, msg.kind, msg.barrier,

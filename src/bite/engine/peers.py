@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from typing import Container, Dict, Iterator, List, Sequence, Set, Tuple
 
+from bite.engine.config import HALTED
 from bite.liveness import Liveness
-from bite.messages import ENGINE_KINDS, HEARTBEAT, KNOWLEDGE_KINDS, TeamMsg
+from bite.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
 from bite.stackinfo import StackItem, parse_stack
 
 
@@ -66,7 +67,7 @@ class Peers:
         """A teammate's heartbeat: its stack, where it is, whether it halted."""
         self._stacks[msg.sender] = tuple(msg.stack)
         self.liveness.at_barrier(msg.sender, msg.barrier, now)
-        if msg.kind == HEARTBEAT and msg.phase == "HALTED":
+        if msg.phase == HALTED:
             # still waited for at barriers: it answers late READYs with COMMIT
             self.halted.add(msg.sender)
         if not msg.team or self.robot in msg.team:
