@@ -140,3 +140,12 @@ class Counters:
 
     def count(self, table: dict, key: str, n: int = 1) -> None:
         table[key] = table.get(key, 0) + n
+
+    def plus(self, other: "Counters") -> "Counters":
+        """Both counts added up (what a node publishes: its engine's and its channel's)."""
+        total = Counters(dict(self.sent), dict(self.received), dict(self.dropped))
+        for mine, theirs in ((total.sent, other.sent), (total.received, other.received),
+                             (total.dropped, other.dropped)):
+            for key, n in theirs.items():
+                mine[key] = mine.get(key, 0) + n
+        return total

@@ -28,7 +28,8 @@ from bite.actions import carry_out
 from bite.auth import Authenticator
 from bite.engine import Engine
 from bite.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, CallVote,
-                           EngineEvent, Halt, Inform, Send, StartEntry, StopEntry, TeamMsg)
+                           Counters, EngineEvent, Halt, Inform, Send, StartEntry, StopEntry,
+                           TeamMsg)
 from bite.plan import Plan
 from bite.stackfeed import StackFeed, StatusView, status_view
 from bite.ros.channel import TeamChannel
@@ -175,7 +176,7 @@ class BiteNode:
             settings, plan, self.outbox, self.queue.put)
         self._knowledge_thread: Optional[threading.Thread] = None
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   self._on_team, self.engine.counters, auth)
+                                   self._on_team, Counters(), auth)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         local, self._standard_services = None, []
@@ -265,8 +266,7 @@ class BiteNode:
             self._log.flush_before(time.monotonic() - LOG_HOLD)
             if now >= self._next_counters:
                 self._next_counters = now + COUNTERS_PERIOD
-                self.topics.counters.publish(counters_to_ros(self.settings.robot, "bite",
-                                                          self.engine.counters))
+                self._publish_counters()
             if self.halt is not None and self.spawner.pending() == 0 and \
                     (self.engine.peers_done() or now - self._halt_time > LINGER):
                 break
@@ -275,8 +275,7 @@ class BiteNode:
         if self._knowledge_thread is not None:
             # it answers teammates' late requests for a moment after the halt (kb_node)
             self._knowledge_thread.join(KB_LINGER + 1.0)
-        self.topics.counters.publish(counters_to_ros(self.settings.robot, "bite",
-                                                  self.engine.counters))
+        self._publish_counters()
         self.outbox.flush(2.0)
         if self.halt is None:
             return 1
@@ -369,6 +368,12 @@ class BiteNode:
         held, self._held_starts = self._held_starts, []
         for action in held:
             self._start(action)
+
+    def _publish_counters(self) -> None:
+        """The engine's counts (its thread's alone) and the channel's (counted by rospy's
+        receiving threads, under the channel's lock), added up."""
+        self.topics.counters.publish(counters_to_ros(
+            self.settings.robot, "bite", self.engine.counters.plus(self.channel.counted())))
 
     def _execute(self, actions: Sequence[object]) -> None:
         with self._log.step(deciding=self._deciding):

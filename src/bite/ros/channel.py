@@ -71,6 +71,13 @@ class TeamChannel:
             rospy.logerr("bite: a %s message from %s could not be handled: %r", msg.kind,
                          msg.sender, error)
 
+    def counted(self) -> Counters:
+        """A copy of what this channel counted, taken under its lock (rospy's receiving
+        threads count while the node's thread reads)."""
+        with self._lock:
+            return Counters(dict(self.counters.sent), dict(self.counters.received),
+                            dict(self.counters.dropped))
+
     def _refuse(self, cause: str, sender: str) -> None:
         with self._lock:
             self.counters.count(self.counters.dropped, cause)
