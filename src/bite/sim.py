@@ -205,6 +205,9 @@ class Simulation:
               end: float) -> None:
         self.links.lossy(sender, receiver, loss, start, end)
 
+    def stall(self, sender: str, receiver: str, start: float, end: float) -> None:
+        self.links.stall(sender, receiver, start, end)
+
     def pause(self, name: str, start: float, end: float) -> None:
         """Robot `name` is frozen between virtual times `start` and `end` (SIGSTOP, an
         overloaded machine): it does nothing, and what is sent to it waits, as in its

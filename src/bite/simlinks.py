@@ -34,7 +34,10 @@ class Links:
         self.rng = rng
         self._cuts: List[Tuple[str, str, float, float]] = []
         self._lossy: List[Tuple[str, str, float, float, float]] = []
+        self._stalls: List[Tuple[str, str, float, float]] = []
         self._stream_last: Dict[Tuple[str, str], float] = {}   # by (sender, receiver)
+        # the latest flight of each lossy link: (when it leaves, when it arrives)
+        self._flights: Dict[Tuple[str, str], Tuple[float, float]] = {}
 
     def cut(self, sender: str, receiver: str, start: float, end: float) -> None:
         """`receiver` hears nothing from `sender` between virtual times `start` and `end`
@@ -53,12 +56,23 @@ class Links:
         drop, which loses single messages."""
         self._lossy.append((sender, receiver, loss, start, end))
 
+    def stall(self, sender: str, receiver: str, start: float, end: float) -> None:
+        """What `sender` sends `receiver` between virtual times `start` and `end` waits
+        and arrives at `end`, in order, with nothing lost: a TCP connection stalled
+        behind one segment sent again and again, or a radio link that holds its queue
+        while it is down (head-of-line blocking, for seconds)."""
+        self._stalls.append((sender, receiver, start, end))
+
     def delays(self, sender: str, receiver: str, now: float) -> List[float]:
         """From `now`, when each copy of a message `sender` sends now reaches
         `receiver` (none: cut, or dropped)."""
         if any(s == sender and r == receiver and start <= now < end
                for s, r, start, end in self._cuts):
             return []
+        held = max((end for s, r, start, end in self._stalls
+                    if s == sender and r == receiver and start <= now < end), default=0.0)
+        if held:
+            return [held - now + self._stream_delay(sender, receiver, 0.0, held)]
         loss = max((lost for s, r, lost, start, end in self._lossy
                     if s == sender and r == receiver and start <= now < end), default=0.0)
         if loss or (sender, receiver) in self._stream_last:
@@ -71,16 +85,34 @@ class Links:
                 for _ in range(copies)]
 
     def _stream_delay(self, sender: str, receiver: str, loss: float, now: float) -> float:
-        """When a message sent now over a lossy TCP link arrives, from now: the
-        network's delay, plus a retransmission timeout (Linux's least, 0.2 s, doubled
-        at each loss) for each time it is lost in a row, and no sooner than the one
-        sent before it on the link."""
-        stall, timeout = 0.0, RTO_MIN
-        while self.rng.random() < loss:
-            stall += timeout
-            timeout = min(2 * timeout, RTO_MAX)
-        when = now + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
+        """When a message sent now over a lossy TCP link arrives, from now.
+
+        A connection sends in flights: a message written while the link is clear goes
+        out at once; one written while an earlier flight is still on its way (stalled
+        behind a retransmission) waits in the send buffer and goes out with everything
+        written meanwhile in the next flight, once that one has arrived (after a
+        retransmission timeout TCP sends one segment, then opens its window again as
+        acknowledgements come). Each flight takes the network's delay, plus a
+        retransmission timeout (Linux's least, 0.2 s, doubled at each loss) for each
+        time it is lost in a row; nothing overtakes what was written before it. (A draw
+        per message instead, each with its own retransmissions from 0.2 s, made the
+        stalls of a busy connection longer, the more it sent: messages written during
+        a stall are not segments of their own on the wire.)"""
         link = (sender, receiver)
-        when = max(when, self._stream_last.get(link, 0.0) + 1e-6)
+        last = self._stream_last.get(link, 0.0)
+        start, arrives = self._flights.get(link, (0.0, 0.0))
+        if now < start:
+            when = arrives             # the flight that waits for the stall to end
+        else:
+            sent = now if now >= last else last
+            stall, timeout = 0.0, RTO_MIN
+            while self.rng.random() < loss:
+                stall += timeout
+                timeout = min(2 * timeout, RTO_MAX)
+            when = sent + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
+            self._flights[link] = (sent, when)
+        when = max(when, last + 1e-6)
         self._stream_last[link] = when
+        if self._flights[link][1] < when:
+            self._flights[link] = (self._flights[link][0], when)
         return when - now
