@@ -11,7 +11,7 @@ string[] team           # READY: the barrier's members; COMMIT: members whose RE
                         # failed (empty: it counts the whole team)
 string[] nodes          # READY: candidates the sender found; COMMIT: the candidates the
                         # decision was taken on
-string phase            # HEARTBEAT: the sender's phase (EXPANDING, MONITORING, HALTED, ...)
+string phase            # HEARTBEAT: the sender's phase (EXPANDING, MONITORING, HALTED, ...; HALTED_NOT_OK: halted with an error)
 bool catchup            # FACT: versions a restarted knowledge base is caught up with, not
                         # news for the behaviours
 Fact[] facts            # READY: sender's condition facts; FACT: the versions sent

@@ -18,7 +18,8 @@ BEHAVIOUR_KILLED = "behaviour_killed"        # ignored its stop for the grace; k
 # FAILURE: a teammate declared failed
 ROBOT_SILENT = "robot_silent"                # not heard for the failure timeout
 ROBOT_DIVERGED = "robot_diverged"            # heard, but at another barrier for too long
-DECLARED_FAILED: FrozenSet[str] = frozenset({ROBOT_SILENT, ROBOT_DIVERGED})
+ROBOT_STOPPED = "robot_stopped"              # it halted with an error: it does no more
+DECLARED_FAILED: FrozenSet[str] = frozenset({ROBOT_SILENT, ROBOT_DIVERGED, ROBOT_STOPPED})
 # FAILURE, then HALT: an allocation or vote method gave no usable answer
 METHOD_FAILED = "method_failed"
 # DECISION without a new entry

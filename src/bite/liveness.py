@@ -15,6 +15,18 @@ makes no progress. Once a link has shown its stalls, they no longer look like de
 link that is good again gets the quick detection back as its stalls are forgotten. What a
 failure means for the stack is the engine's part (bite.engine); this part
 keeps the times and answers questions about them, and needs no plan.
+
+A teammate this robot does not hear may still be heard by the others: each TCP
+connection stalls on its own, so on a bad link one of the team's connections across it
+is often stalled while its sender's other connections deliver. A teammate's heartbeat
+says whom it hears (`heard`, within their timeouts); a member named there is vouched
+for, for two heartbeat periods (the voucher says so at each of them), and is declared
+failed only once this robot has not heard it for its timeout and nobody vouches for it
+any more, or once this robot itself has not heard it for VOUCH_MOST set timeouts (a
+one-way cut that never ends must not stop this robot for good). Only what a robot hears
+itself goes into its own heartbeat, so vouches never pass from robot to robot and cannot
+keep a dead robot alive: it is declared about two heartbeat periods after its last
+listener's timeout ran out.
 """
 from __future__ import annotations
 
@@ -24,16 +36,21 @@ DIVERGED = 2.0   # failure timeouts a heard member may stay away from a barrier
 GROWTH_MOST = 8.0  # a member's failure timeout grows to at most this many times the set one
 MEMORY = 30.0      # set failure timeouts for which a broken silence counts
 STALLS_KEPT = 15   # a member's broken silences kept besides the newest (memory per member)
+VOUCH_MOST = 60.0  # set failure timeouts a member vouched for may go unheard by this robot
 
 
 class Liveness:
-    def __init__(self, robot: str, team: Iterable[str], failure_timeout: float) -> None:
+    def __init__(self, robot: str, team: Iterable[str], failure_timeout: float,
+                 heartbeat_period: float = 0.2) -> None:
         self.robot = robot
         self.team = tuple(sorted(set(team)))
         self.timeout = failure_timeout
+        # a vouch holds for two heartbeat periods: the voucher says it so often
+        self.vouch_holds = 2 * heartbeat_period
         # silences longer than the set timeout that ended, by member: (ended, how long)
         self._stalls: Dict[str, List[Tuple[float, float]]] = {}
         self._last_heard: Dict[str, float] = {}
+        self._vouched: Dict[str, float] = {}   # by member: when a teammate last said it hears it
         # the barrier each teammate's heartbeats name: (barrier, first heard, last heard)
         self._places: Dict[str, Tuple[str, float, float]] = {}
 
@@ -47,6 +64,12 @@ class Liveness:
         if gap > self.timeout:
             self._stalls[member] = self._recent(member, now)[-STALLS_KEPT:] + [(now, gap)]
         self._last_heard[member] = now
+
+    def vouched(self, by: str, heard: Tuple[str, ...], now: float) -> None:
+        """`by`, heard now, says it hears `heard` (empty: everyone)."""
+        for member in heard or self.team:
+            if member != self.robot and member != by:
+                self._vouched[member] = now
 
     def restarted(self, member: str) -> None:
         """`member` started again: its last silence was a death, not its link's."""
@@ -81,6 +104,8 @@ class Liveness:
         """This robot did not run for `gap` seconds: every clock moves on by it."""
         for member in self._last_heard:
             self._last_heard[member] += gap
+        for member in self._vouched:
+            self._vouched[member] += gap
         self._places = {m: (b, since + gap, heard + gap)
                         for m, (b, since, heard) in self._places.items()}
         self._stalls = {m: [(end + gap, long) for end, long in stalls]
@@ -93,6 +118,20 @@ class Liveness:
     def silent_at(self, member: str, now: float) -> float:
         """When `member` will count as silent if nothing more is heard from it."""
         return self._last_heard.get(member, now) + self.timeout_of(member, now)
+
+    def lost(self, member: str, now: float) -> bool:
+        """Silent to this robot, and nobody vouched for it within its timeout (or this
+        robot has not heard it for VOUCH_MOST set timeouts): to be declared failed."""
+        return now > self.lost_at(member, now)
+
+    def lost_at(self, member: str, now: float) -> float:
+        """When `member` will count as lost if nothing more is heard of it."""
+        heard = self._last_heard.get(member, now)
+        own = heard + self.timeout_of(member, now)
+        vouched = self._vouched.get(member)
+        if vouched is None:
+            return own
+        return max(own, min(vouched + self.vouch_holds, heard + VOUCH_MOST * self.timeout))
 
     def hears(self, now: float) -> Tuple[str, ...]:
         """The teammates heard within their failure timeouts, this robot first; empty

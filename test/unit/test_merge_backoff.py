@@ -27,12 +27,16 @@ def test_the_wait_doubles_while_it_keeps_happening_and_is_none_after_a_quiet_spe
 
 
 @pytest.mark.parametrize("seed", range(4))
-@pytest.mark.parametrize("sender,receiver", [("robot4", "robot2"), ("robot2", "robot4")])
-def test_a_long_one_way_silence_makes_a_few_merges_not_hundreds(seed, sender, receiver):
+@pytest.mark.parametrize("sender", ["robot4", "robot2"])
+def test_a_long_one_way_silence_makes_a_few_merges_not_hundreds(seed, sender):
     # (before: 216 to 500 MERGE events in these 30 s, every robot merging four times a
-    # second; the behaviours of the sample at time scale 3 end at once after each merge)
+    # second; the behaviours of the sample at time scale 3 end at once after each merge).
+    # Nobody hears `sender`, which hears them all: a robot only one teammate cannot hear
+    # is vouched for by the others and not declared (bite.liveness)
     sim = Simulation(PLAN, ROBOTS, seed=seed, time_scale=3)
-    sim.cut(sender, receiver, 10.0, 40.0)
+    for receiver in ROBOTS:
+        if receiver != sender:
+            sim.cut(sender, receiver, 10.0, 40.0)
     assert sim.run(until=3000) and sim.halted_ok()
     merges = [t for t in sim.lines(kind="MERGE") if 10.0 <= t.time <= 45.0]
     assert len(merges) <= 60, len(merges)
@@ -61,7 +65,8 @@ def test_a_robot_that_holds_the_finished_half_failed_finishes_too():
     now = 0.0
     while now < 3 * config.failure_timeout:
         now += 0.2
-        engine.on_message(beat("robot3", now), now)
+        # (robot3 does not hear them either: nobody vouches for them, bite.liveness)
+        engine.on_message(beat("robot3", now, heard=("robot3", "robot4")), now)
         engine.on_tick(now)
     assert engine.failed == {"robot1", "robot2"}
     out = []

@@ -99,11 +99,15 @@ def one_way_cut(seed, sender, receiver, start):
 
 
 def test_a_one_way_cut_is_declared_then_healed_into_one_team():
-    # robot1 stops hearing robot2 for 6 s: it takes robot2 for failed and decides
-    # without it; once it hears robot2 again (and robot2 hears it), it readmits it and
-    # the three finish the plan as one team
-    sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
-    assert finished and sim.halted_ok()
+    # robot1 and robot3 stop hearing robot2 for 6 s (robot2 hears them): nobody vouches
+    # for it, so robot1 takes robot2 for failed and decides without it; once it hears
+    # robot2 again (and robot2 hears it), it readmits it and the three finish the plan
+    # as one team
+    timeout = EngineConfig().failure_timeout
+    sim = Simulation(PLAN, robots(3), seed=0)
+    for receiver in ("robot1", "robot3"):
+        sim.cut("robot2", receiver, 20.0, 20.0 + 3 * timeout)
+    assert sim.run(until=3000) and sim.halted_ok()
     first = sim.lines("robot1", "FAILURE")[0]
     assert (first.cause, first.team) == (causes.ROBOT_SILENT, ("robot2",))
     readmits = [t for t in sim.lines("robot1", "READMIT") if t.team == ("robot2",)]
@@ -112,6 +116,16 @@ def test_a_one_way_cut_is_declared_then_healed_into_one_team():
         {"robot1": set(), "robot2": set(), "robot3": set()}
     cut = Fault("one-way", ("robot2",), 20.0, 26.0)
     assert healed_problems(sim, [cut]) == []
+
+
+def test_a_robot_one_teammate_cannot_hear_but_another_can_is_not_declared():
+    # robot1 alone stops hearing robot2 for 6 s; robot3 hears robot2 and says so in its
+    # heartbeats (it vouches for it): robot2 is not declared failed, robot1 learns the
+    # team's decisions from robot3's COMMITs meanwhile, and the team never splits
+    sim, finished = one_way_cut(0, "robot2", "robot1", 20.0)
+    assert finished and sim.halted_ok()
+    assert sim.lines(kind="FAILURE") == [] and sim.lines(kind="MERGE") == []
+    assert check_sample(sim.trace, robots(3)) == []
 
 
 @pytest.mark.parametrize("sender,receiver", [("robot2", "robot1"), ("robot1", "robot2"),

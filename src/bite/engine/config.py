@@ -15,6 +15,10 @@ MONITORING = "MONITORING"
 HALTED = "HALTED"
 IDLE = "IDLE"
 JOINING = "JOINING"   # restarted: waiting for the team to take it back (Engine.start)
+# Only in heartbeats: the sender halted not ok (an error: a behaviour that gave up, a
+# method without an answer). Its teammates go on without it, as without a robot that
+# stopped, and do not count it among those that finished the plan (bite.engine.peers).
+HALTED_NOT_OK = "HALTED_NOT_OK"
 
 
 # What a robot does when one of its behaviours crashed once more than max_restarts allows:

@@ -97,7 +97,8 @@ class Engine:
         self.facts = KnowledgeStore(policy)
         self.out = Outbox(plan, incarnation)
         self.plan_stack = PlanStack(plan, self.out)
-        self.peers = Peers(robot, self.team, config.failure_timeout)
+        self.peers = Peers(robot, self.team, config.failure_timeout,
+                           config.heartbeat_period)
         self.rendezvous = Rendezvous(robot, config, self.peers)
         self.answers = AnswerBook(robot, config.remember_barriers)
         self.healer = Healer(robot, config, self.plan_stack, self.peers, self.rendezvous,

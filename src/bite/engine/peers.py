@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Container, Dict, Iterator, List, Sequence, Set, Tuple
 
-from bite.engine.config import HALTED
+from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.liveness import Liveness
 from bite.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
 from bite.stackinfo import StackItem, parse_stack
@@ -22,13 +22,15 @@ from bite.stackinfo import StackItem, parse_stack
 class Peers:
     """The teammates of `robot`, one record each (kept as the sets and maps below)."""
 
-    def __init__(self, robot: str, team: Tuple[str, ...], failure_timeout: float) -> None:
+    def __init__(self, robot: str, team: Tuple[str, ...], failure_timeout: float,
+                 heartbeat_period: float = 0.2) -> None:
         self.robot = robot
         self.team = team
-        self.liveness = Liveness(robot, team, failure_timeout)
+        self.liveness = Liveness(robot, team, failure_timeout, heartbeat_period)
         self.failed: Set[str] = set()
         self.departed: Set[str] = set()       # halted, then went quiet: not a failure
         self.halted: Set[str] = set()
+        self.stopped: Set[str] = set()        # halted with an error: gone, not finished
         self.declared_me: Set[str] = set()    # their heartbeats leave this robot out
         self.unsettled: Set[str] = set()      # readmitted: compare stacks at its heartbeat
         self.restarted: Set[str] = set()      # heard with a new incarnation
@@ -67,9 +69,12 @@ class Peers:
         """A teammate's heartbeat: its stack, where it is, whether it halted."""
         self._stacks[msg.sender] = tuple(msg.stack)
         self.liveness.at_barrier(msg.sender, msg.barrier, now)
+        self.liveness.vouched(msg.sender, tuple(msg.heard), now)
         if msg.phase == HALTED:
             # still waited for at barriers: it answers late READYs with COMMIT
             self.halted.add(msg.sender)
+        elif msg.phase == HALTED_NOT_OK:
+            self.stopped.add(msg.sender)
         if not msg.team or self.robot in msg.team:
             self.declared_me.discard(msg.sender)
         else:
@@ -108,7 +113,7 @@ class Peers:
             if member == self.robot or member in self.failed or member in self.departed:
                 continue
             timeout = self.liveness.timeout_of(member, now)
-            if self.liveness.silent(member, now):
+            if self.liveness.lost(member, now):
                 yield member, timeout
 
     def diverged(self, waiting: Sequence[str], barrier: str, entered: float,
@@ -133,16 +138,21 @@ class Peers:
 
     def next_silence(self, now: float, default: float) -> float:
         """When the first teammate still counted will have been silent too long."""
-        silent_at = self.liveness.silent_at
-        return min((silent_at(m, now) for m in self.team if m != self.robot and
+        lost_at = self.liveness.lost_at
+        return min((lost_at(m, now) for m in self.team if m != self.robot and
                     m not in self.failed and m not in self.departed), default=default)
 
     def half_halted(self) -> bool:
-        """Half the team or more (this robot, running, is in the team) has halted."""
+        """Half the team or more (this robot, running, is in the team) has finished the
+        plan. A teammate that halted with an error did not finish it: it counts as a
+        robot that stopped (declared failed), not toward this half, so that one robot's
+        crash never makes the rest end the plan early."""
         return 2 * len(self.halted) >= len(self.team)
 
     def all_halted(self) -> bool:
-        return all(m == self.robot or m in self.halted for m in self.team)
+        """Every teammate halted, ok or not: nobody is left to answer."""
+        return all(m == self.robot or m in self.halted or m in self.stopped
+                   for m in self.team)
 
     def counted(self, members: Tuple[str, ...]) -> Tuple[str, ...]:
         """`members` without those declared failed."""

@@ -15,7 +15,7 @@ from bite import causes
 from bite.answerbook import AnswerBook
 from bite.barrierbook import Outcome
 from bite.engine.barrier import Barrier
-from bite.engine.config import HALTED
+from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
@@ -49,6 +49,8 @@ class TeamInput:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
         restarted = self.peers.heard(msg, steps.now)
+        if restarted:
+            self.peers.stopped.discard(sender)     # started again: it takes part again
         if steps.phase == HALTED:
             # finished: it only answers late READYs, also of a robot it had as failed
             if msg.kind in ENGINE_KINDS:
@@ -104,7 +106,8 @@ class TeamInput:
             self.steps.finish_with(msg.sender)
             if self.steps.phase == HALTED:
                 return False
-        if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard):
+        if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard) or \
+                msg.phase == HALTED_NOT_OK:
             self.out.dropped("from_failed")
             return False
         self.steps.readmit(msg.sender, msg.incarnation)
@@ -113,6 +116,10 @@ class TeamInput:
     def _on_heartbeat(self, msg: TeamMsg) -> None:
         peers, sender = self.peers, msg.sender
         peers.heartbeat(msg, self.steps.now)
+        if sender in peers.stopped:
+            self.steps.declare_failed(sender, f"robot '{sender}' halted with an error: "
+                                      "the team goes on without it", causes.ROBOT_STOPPED)
+            return
         if msg.answers:
             for mine, peer, theirs in self.answers.heard(sender, msg.answers):
                 self.steps.disagreement(mine, peer, theirs)
