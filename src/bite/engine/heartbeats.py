@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Tuple
 
 from bite.answerbook import AnswerBook
-from bite.engine.config import EngineConfig
+from bite.engine.config import HALTED, HALTED_NOT_OK, EngineConfig
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
@@ -29,6 +29,7 @@ class Heartbeats:
         self.stack, self.peers = stack, peers
         self.rendezvous, self.answers = rendezvous, answers
         self.next = 0.0       # when the next one is due
+        self.halted_ok = True  # once halted, how: a halt with an error says HALTED_NOT_OK
 
     def announce(self, now: float) -> None:
         """The stack changed: tell the team soon, not at once. Teammates decide at
@@ -48,6 +49,8 @@ class Heartbeats:
         declarer again: a one-way link must not make a robot count a teammate that
         cannot hear it."""
         self.next = now + self.config.heartbeat_period
+        if phase == HALTED and not self.halted_ok:
+            phase = HALTED_NOT_OK
         failed = self.peers.failed
         view = tuple(m for m in self.team if m not in failed) if failed else ()
         barrier = self.rendezvous.open

@@ -21,8 +21,8 @@ from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_
                                merge_prefix, merge_subject, parse_merge, repair_subject)
 from bite.engine.disagreement import described
 from bite.engine.barrier import Barrier, count, ending_at_once, kind_of_barrier
-from bite.engine.config import (EXPANDING, HALTED, HALTED_NOT_OK, IDLE, JOINING, MONITORING,
-                                VOTING, EngineConfig)
+from bite.engine.config import (EXPANDING, HALTED, IDLE, JOINING, MONITORING, VOTING,
+                                EngineConfig)
 from bite.engine.healer import Healer, Intent, Merge, Repair, RootMerge
 from bite.engine.heartbeats import Heartbeats
 from bite.engine.outbox import Outbox
@@ -44,7 +44,6 @@ class Transitions:
         self.facts, self.out, self.stack, self.peers = facts, out, stack, peers
         self.rendezvous, self.healer, self.answers = rendezvous, healer, answers
         self.phase = IDLE
-        self.halted_ok = True     # how it halted, once HALTED: its heartbeats say so
         self.now = 0.0
         self.beats = Heartbeats(robot, team, config, out, stack, peers, rendezvous, answers)
         self._requests = 0
@@ -225,7 +224,7 @@ class Transitions:
         self.stack.stop_all("halt")
         self.rendezvous.open = None
         self.phase = HALTED
-        self.halted_ok = halt.ok
+        self.beats.halted_ok = halt.ok
         self.out.event("HALT", None, halt.reason, halt.cause, team=self.team)
         self.heartbeat()
         self.out.put(halt)
@@ -259,8 +258,7 @@ class Transitions:
         self.beats.announce(self.now)
 
     def heartbeat(self) -> None:
-        wire = HALTED_NOT_OK if self.phase == HALTED and not self.halted_ok else self.phase
-        self.beats.send(self.now, wire)
+        self.beats.send(self.now, self.phase)
 
     def soon(self) -> None:
         self.beats.at_once(self.now)
