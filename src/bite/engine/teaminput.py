@@ -199,7 +199,11 @@ class TeamInput:
             # with, nor wait for
             peers.departed.add(msg.sender)
             barrier.left_out_by.discard(msg.sender)
-            self.steps.try_complete(barrier)
+            # its answer is in: if half the team finished so, this robot finishes with
+            # them (deciding here without them would run the rest of the plan again)
+            self.steps.finish_with(msg.sender, gone=True)
+            if self.steps.phase != HALTED:
+                self.steps.try_complete(barrier)
         else:
             self.steps.carry_out(self.healer.left_out(msg, now))
 
