@@ -9,6 +9,7 @@ from typing import List, Tuple
 from common import HERE
 from scenarios import EXCHANGE_VARIANTS
 from probes import FEW_KEY
+from lossy_table import lossy_section, netns_section
 
 
 RESULTS_JSON = os.path.join(HERE, "results.json")
@@ -145,7 +146,8 @@ def render(results: dict) -> str:
                                                    "last_ready_to_last_decision")) +
                          f" | {busy} % | {waited} %"
                          " |")
-    lines += cpu_section(results) + few_section(results)
+    lines += cpu_section(results) + few_section(results) + lossy_section(results) + \
+        netns_section(results)
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "

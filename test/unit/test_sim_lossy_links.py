@@ -1,10 +1,12 @@
-"""Two hosts of two robots each, the link between them lossy, in the simulation: what
+"""Two hosts (two robots each; three for the 40 % test), the link between them lossy,
+in the simulation: what
 test/ros/test_netns.py does with `nft` on ROS, here with rospy's TCP connections modelled
 (bite.sim's `lossy`: nothing is lost, a lost packet stalls its connection for a
 retransmission timeout that doubles at each loss in a row). At 20 % loss a stall of
 seconds is common, and a failure detector with a fixed timeout takes stall after stall
 for a death; the team re-allocates and merges over and over. With timeouts that follow
-the link (bite.liveness) the team finishes the plan."""
+the link, and a teammate others still hear not taken for dead (bite.liveness), the team
+finishes the plan as one team at 20 and 30 %, and within a bound at 40 %."""
 import pytest
 
 from bite import causes
@@ -26,17 +28,45 @@ def run(seed, loss, until=1000.0):
     return sim
 
 
+def how_it_ended(sim):
+    """None when every robot finished the plan with one last decision, all of them in it;
+    else what each robot did last."""
+    last = {}
+    for line in sim.trace:
+        if line.kind == "DECISION":
+            last[line.robot] = (line.barrier, line.team)
+    halts = {n: (r.halted.cause if r.halted else r.engine.phase)
+             for n, r in sim.robots.items()}
+    decisions = set(last.values())
+    if set(halts.values()) == {causes.PLAN_FINISHED} and len(decisions) == 1 and \
+            set(next(iter(decisions))[1]) == set(sim.robots):
+        return None
+    return halts, last
+
+
 @pytest.mark.parametrize("seeds", seed_parts(100, 20))
 @pytest.mark.parametrize("loss", [0.2, 0.3])
-def test_every_robot_finishes_the_plan_across_a_lossy_link(loss, seeds):
-    bad = []
-    for seed in seeds:
-        sim = run(seed, loss)
-        halts = {n: (r.halted.cause if r.halted else r.engine.phase)
-                 for n, r in sim.robots.items()}
-        if set(halts.values()) != {causes.PLAN_FINISHED}:
-            bad.append((seed, halts))   # bite_sim --robots 4 --delay 1 --tcp-loss L --seed S
+def test_every_robot_finishes_the_plan_as_one_team_across_a_lossy_link(loss, seeds):
+    # (bite_sim --robots 4 --delay 1 --tcp-loss L --seed S replays a seed)
+    bad = [(seed, ended) for seed in seeds
+           if (ended := how_it_ended(run(seed, loss))) is not None]
     assert bad == []
+
+
+# virtual s: the bound README states; the slowest of bench/lossy.py's 300 runs at 40 %
+# (4, 6 and 8 robots) took 662 s, 12.9 times its clean run
+LIMIT_40 = 900.0
+
+
+@pytest.mark.parametrize("seed", range(3, 9))
+def test_at_40_percent_loss_six_robots_end_the_plan_within_a_bound(seed):
+    """Before vouching (bite.liveness), seeds 3-5 of this ran the full 3600 s, deciding
+    thousands of times and never getting through the plan; they take 72-78 s now."""
+    robots = [f"robot{i}" for i in range(1, 7)]
+    sim = Simulation(PLAN, robots, seed=seed)
+    Fault("lossy", tuple(robots[:3]), 0.0, 3600.0, 0.4).apply(sim)
+    assert sim.run(until=LIMIT_40), f"not halted within {LIMIT_40} s"
+    assert sim.halted_ok(), {n: r.halted for n, r in sim.robots.items()}
 
 
 def test_a_second_stall_of_the_same_link_is_not_taken_for_a_death():

@@ -1,0 +1,89 @@
+"""The table of bench/lossy.py in bench/RESULTS.md: what a bad link between two hosts
+costs the team, one row per team size and link, written from results.json's "lossy" rows
+so that the report always shows the figures last measured and their dates."""
+from __future__ import annotations
+
+from typing import List, Optional
+
+
+def _share(value: float) -> str:
+    return f"{round(100 * value)} %"
+
+
+def _times(value: Optional[float]) -> str:
+    return "n/a" if value is None else f"{value:.2f}x"
+
+
+def _figure(value: Optional[float]) -> str:
+    return "n/a" if value is None else f"{value:.4g}"
+
+
+def _link(row: dict) -> str:
+    if row["loss"]:
+        return f"{round(100 * row['loss'])} % loss"
+    if row["silence"]:
+        return f"silent one way {row['silence']:g} s"
+    return "clean"
+
+
+def lossy_section(results: dict) -> List[str]:
+    """The rows of bench/lossy.py, clean first, then by loss, then by silence."""
+    rows = results.get("lossy") or []
+    if not rows:
+        return []
+    ordered = sorted(rows, key=lambda r: (r["robots"], bool(r["silence"]), r["loss"],
+                                          r["silence"]))
+    lines = ["", "## A bad link between two hosts (bench/lossy.py)", "",
+             "The sample mission in the simulation, the team split over two hosts (the "
+             "first half and the rest); the link between them lossy under TCP (nothing "
+             "lost, stalls behind retransmissions, in order), or clean but silent from host "
+             "a to host b for a while from a moment drawn per seed in the first minute. "
+             "'one team': every robot finished the plan at one barrier; 'apart': every "
+             "robot finished it, some because half the team had finished it while they were "
+             "apart (as designed), the rest with one last decision; 'two parts': robots "
+             "ended the plan by different decisions of their own; 'halted': a robot halted "
+             "with an error; 'churn': not halted within 3600 virtual seconds. Time to "
+             "finish over the same seed's clean run (p50, p95, and the slowest run); "
+             "merges, declarations and READYs per decision are medians per run.",
+             "", "| robots | link | runs | one team | apart | two parts | halted | churn | "
+             "time / clean p50 | p95 | slowest | finish p50 (s) | slowest (s) | merges | "
+             "declarations | READYs / decision | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in ordered:
+        lines.append(
+            f"| {r['robots']} | {_link(r)} | {r['runs']} | {_share(r['one team'])} | "
+            f"{_share(r['apart'])} | {_share(r.get('two parts', 0.0))} | "
+            f"{_share(r['halted'])} | {_share(r['churn'])} | "
+            f"{_times(r['time_over_clean_p50'])} | {_times(r['time_over_clean_p95'])} | "
+            f"{_times(r.get('time_over_clean_max'))} | {r['time_p50']:.1f} | "
+            f"{_figure(r.get('time_max'))} | {r['merges_p50']:g} | {r['declarations_p50']:g} | "
+            f"{r['readys_per_decision_p50']:.2f} | {r['date']} |")
+    return lines
+
+
+def netns_section(results: dict) -> List[str]:
+    """The rows of bench/netns_lossy.py: the 4-robot sample on ROS across two network
+    namespaces, by packet loss."""
+    rows = sorted(results.get("netns_lossy") or [], key=lambda r: r["loss"])
+    if not rows:
+        return []
+    clean = next((r["time_p50"] for r in rows if r["loss"] == 0 and r["time_p50"]), None)
+    lines = ["", "## A bad link on ROS: two network namespaces (bench/netns_lossy.py)", "",
+             "test/ros/test_netns.py's set-up: the master and robots 1-2 on host a, robots "
+             "3-4 on host b, the 4-robot sample at time scale 3, `--runs` runs per row; "
+             "the loss drops that share of the packets crossing the link on the way into "
+             "each host (nftables). Outcomes as test_netns judges them ('churn': no end "
+             "within 240 s). Time from the first to the last recorded event; merges, "
+             "declarations and READYs per decision from the recorded bag (the recorder's "
+             "own connections lose some of them too), medians per run.", "",
+             "| loss | runs | one team | apart | halted | churn | time p50 (s) | over clean |"
+             " merges | declarations | READYs / decision | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ratio = _times(r["time_p50"] / clean) if clean and r["time_p50"] else "n/a"
+        lines.append(
+            f"| {r['loss']} % | {r['runs']} | {_share(r['one team'])} | {_share(r['apart'])} "
+            f"| {_share(r['halted'])} | {_share(r['churn'])} | {_figure(r['time_p50'])} | "
+            f"{ratio} | {_figure(r['merges_p50'])} | {_figure(r['declarations_p50'])} | "
+            f"{_figure(r['readys_per_decision_p50'])} | {r['date']} |")
+    return lines
