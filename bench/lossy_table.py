@@ -41,7 +41,10 @@ def lossy_section(results: dict) -> List[str]:
              "'one team': every robot finished the plan at one barrier; 'apart': every "
              "robot finished it, some because half the team had finished it while they were "
              "apart (as designed), the rest with one last decision; 'two parts': robots "
-             "ended the plan by different decisions of their own; 'halted': a robot halted "
+             "ended the plan by different decisions of their own (at 40 % loss, in the runs "
+             "looked at, the same last vote with one robot left out of its team; under a "
+             "30 s silence, halves that each ended the plan while one heard nothing of the "
+             "other: docs/failures.md, 'On a lossy link'); 'halted': a robot halted "
              "with an error; 'churn': not halted within 3600 virtual seconds. Time to "
              "finish over the same seed's clean run (p50, p95, and the slowest run); "
              "merges, declarations and READYs per decision are medians per run.",
@@ -72,11 +75,11 @@ def netns_section(results: dict) -> List[str]:
              "test/ros/test_netns.py's set-up: the master and robots 1-2 on host a, robots "
              "3-4 on host b, the 4-robot sample at time scale 3, `--runs` runs per row; "
              "the loss drops that share of the packets crossing the link on the way into "
-             "each host (nftables). Outcomes as test_netns judges them ('churn': no end "
-             "within 240 s). Time from the first to the last recorded event; merges, "
+             "each host (nftables). Outcomes as test_netns judges them; 'no end': the "
+             "mission did not end within test_netns's 240 s (slow or stuck: not told apart). Time from the first to the last recorded event; merges, "
              "declarations and READYs per decision from the recorded bag (the recorder's "
              "own connections lose some of them too), medians per run.", "",
-             "| loss | runs | one team | apart | halted | churn | time p50 (s) | over clean |"
+             "| loss | runs | one team | apart | halted | no end | time p50 (s) | over clean |"
              " merges | declarations | READYs / decision | measured |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
