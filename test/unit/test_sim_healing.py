@@ -27,13 +27,6 @@ def run(seed, n, faults):
     return sim
 
 
-# Known to fail since vouching (bite.liveness, 2026-12-22), kept visible here rather than
-# in the sweep: 8 robots, seed 47 (robot4, robot5 and robot8 cut off both ways 22.6-27.7 s,
-# then robot1 restarted 31.5-39.7 s). At the heal, robot8 readmits robot1 and 4 ms later
-# decides the root merge vote next:root.1 without it, as robot6 does, while the others
-# count it; their entries then differ, and a later root vote is decided with different
-# teams. Open in issue #38's note; the xfail below turns into a failure once it is fixed.
-KNOWN = {(8, 47)}
 
 
 @pytest.mark.parametrize("seeds", seed_parts(SEEDS, QUICK))
@@ -41,8 +34,6 @@ KNOWN = {(8, 47)}
 def test_partitions_and_pauses_heal_into_one_team_200_seeds(n, seeds):
     bad = []
     for seed in seeds:
-        if (n, seed) in KNOWN:
-            continue
         faults = draw(seed, robots(n))
         problems = healed_problems(run(seed, n, faults), faults)
         if problems:     # replay: bite_sim --robots n --seed s --faults-seed s --drop ..
@@ -50,12 +41,18 @@ def test_partitions_and_pauses_heal_into_one_team_200_seeds(n, seeds):
     assert bad == []
 
 
-@pytest.mark.xfail(strict=True, reason="a root merge vote decided without a robot "
-                   "readmitted 4 ms before (see KNOWN)")
-@pytest.mark.parametrize("n, seed", sorted(KNOWN))
-def test_known_heal_failures_still_fail(n, seed):
-    faults = draw(seed, robots(n))
-    assert healed_problems(run(seed, n, faults), faults) == []
+def test_a_merge_waits_for_the_robot_that_still_holds_this_one_failed():
+    """8 robots, seed 47: robot4, robot5 and robot8 cut off both ways 22.6-27.7 s, then
+    robot1 restarted 31.5-39.7 s. At the heal robot1's READY at the root merge still
+    leaves robot8 out (it readmits robot8 a few ms later). robot8 decided there without
+    robot1 while robot1 and the others counted both: their entries differed, and a later
+    root vote was decided with different teams. A merge now waits, for one failure
+    timeout, for a READY that names this robot from a member it holds live."""
+    faults = draw(47, robots(8))
+    sim = run(47, 8, faults)
+    assert healed_problems(sim, faults) == []
+    [first] = {t.team for t in sim.lines(kind="DECISION") if t.barrier == "next:root.1"}
+    assert first == tuple(robots(8)), "every robot decided the root merge with all eight"
 
 
 def test_a_paused_robot_is_readmitted_and_rejoins_where_the_team_repaired():

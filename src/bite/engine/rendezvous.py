@@ -107,11 +107,24 @@ class Rendezvous:
 
     def complete(self, barrier: Barrier, now: float) -> bool:
         """Whether `barrier` can be decided here now: every awaited member's READY
-        came, and no teammate decides it without this robot (its COMMIT tells how)."""
+        came, and no teammate decides it without this robot (its COMMIT tells how),
+        and at a merge no READY awaits the readmission of this robot."""
         if barrier.outcome is not None or barrier.left_out_by - self.peers.failed:
             return False
-        return all(m in barrier.readies or not self.awaited(m, barrier, now)
-                   for m in barrier.members)
+        return all((m in barrier.readies and not self.readmitting(m, barrier, now))
+                   or not self.awaited(m, barrier, now) for m in barrier.members)
+
+    def readmitting(self, member: str, barrier: Barrier, now: float) -> bool:
+        """At a merge, `member`'s READY leaves this robot out though this robot holds
+        it live: it still holds this robot failed, and readmits it as soon as it hears
+        it, with a READY that names it. Deciding before that READY comes would count
+        without `member` here while it counts with this robot there (the parts met
+        at the merge decide differently). Waited for one failure timeout, as a member
+        held failed is: if this robot is not heard there, the wait ends."""
+        peers = self.peers
+        return barrier.merge and self.robot not in barrier.counts.get(member, (self.robot,)) \
+            and member not in peers.failed and member not in peers.halted \
+            and now - barrier.entered < peers.liveness.timeout_of(member, now)
 
     def waiting_for(self, now: float) -> Tuple[str, ...]:
         """Members whose READY the open barrier still lacks."""
