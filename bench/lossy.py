@@ -44,7 +44,8 @@ from bite import causes  # noqa: E402
 from bite.faults import Fault  # noqa: E402
 from bite.plan import load_plan, package_plan_paths  # noqa: E402
 from bite.sim import Simulation  # noqa: E402
-from bite.simcli import PACKAGE_ROOT, BehaviorClasses  # noqa: E402
+from bite.ownfiles import package_dir, program  # noqa: E402
+from bite.simcli import BehaviorClasses  # noqa: E402
 
 LIMIT = 3600.0          # virtual seconds a run may take (bite_sim's)
 LOSSES = (0.1, 0.2, 0.3, 0.4)
@@ -55,9 +56,9 @@ OUTCOMES = ("one team", "apart", "two parts", "halted", "churn")
 
 def run_once(robots: int, seed: int, loss: float, silence: float) -> Dict[str, object]:
     """One simulated run: its outcome and figures."""
-    plan = load_plan(*package_plan_paths(PACKAGE_ROOT))
+    plan = load_plan(*package_plan_paths(package_dir()))
     names = [f"robot{i}" for i in range(1, robots + 1)]
-    behaviors = BehaviorClasses(os.path.join(PACKAGE_ROOT, "src", "BehaviorLauncher.py"))
+    behaviors = BehaviorClasses(program("BehaviorLauncher.py"))
     sim = Simulation(plan, names, seed=seed, behaviors=behaviors)
     host_a, host_b = names[:robots // 2], names[robots // 2:]
     if loss:

@@ -8,7 +8,7 @@ BUILD="$ROOT/.build"
 VENV="$BUILD/venv"
 WS="$BUILD/ws"
 APT_PACKAGES=(ros-core-dev python3-rospy python3-roslaunch python3-rostest python3-rosbag
-              rosbash catkin catkin-lint ros-message-generation ros-message-runtime
+              rosbash catkin catkin-tools catkin-lint ros-message-generation ros-message-runtime
               libstd-msgs-dev python3-std-msgs python3-pytest python3-pytest-xdist python3-hypothesis python3-venv
               python3-greenlet tmux graphviz iproute2 nftables)
 
@@ -69,19 +69,16 @@ done
 for link in "$PKG"/*; do
   [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
 done
-# The user-style packages the tests run (test/packages/*) are packages of the workspace
-# too, each linked whole: catkin does not look for packages inside another package.
-for pkg in "$ROOT"/test/packages/*/; do
-  [ -f "$pkg/package.xml" ] || continue
-  link="$WS/src/$(basename "$pkg")"
-  [ -L "$link" ] || ln -sfn "${pkg%/}" "$link"
-done
+# The user-style packages the tests run (test/packages/*) are found as a user's clone of
+# bite finds them: its devel space's env hook puts test/packages on ROS_PACKAGE_PATH.
+# Links to them that earlier versions of this script made go.
 for link in "$WS"/src/*; do
+  [ -L "$link" ] && case "$(readlink "$link")" in "$ROOT"/test/packages/*) rm -f "$link" ;; esac
   [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
 done
 STAMP="$WS/.built"
 newest="$(find "$ROOT/CMakeLists.txt" "$ROOT/package.xml" "$ROOT/setup.py" "$ROOT/msg" \
-  "$ROOT/srv" "$ROOT/src" "$ROOT/scripts" "$ROOT/test/packages" -newer "$STAMP" -print \
+  "$ROOT/srv" "$ROOT/src" "$ROOT/scripts" "$ROOT/env-hooks" -newer "$STAMP" -print \
   -quit 2>/dev/null || true)"
 if [ ! -f "$STAMP" ] || [ ! -f "$WS/devel/setup.bash" ] || [ -n "$newest" ]; then
   say "building the catkin workspace in $WS"

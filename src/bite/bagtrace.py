@@ -9,8 +9,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Dict, List, Sequence, Tuple
 
-from rosbags.rosbag1 import Reader
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+
+class NeedsRosbags(ImportError):
+    """Reading a bag needs the rosbags package, which only the bag tools import."""
+
+    def __init__(self) -> None:
+        super().__init__("reading a bag needs the Python package rosbags, which is not "
+                         "installed: pip install rosbags (or run make build, which "
+                         "installs it into bite's venv)")
 
 
 @dataclass(frozen=True)
@@ -65,7 +71,14 @@ def _stamp(value: object) -> float:
 
 
 def read_bag(path: str) -> BagRun:
-    """Everything bite recorded in the bag at `path`, in time order."""
+    """Everything bite recorded in the bag at `path`, in time order. rosbags is
+    imported here, not at the top: the live tools (bite_monitor without --bag) share
+    this module's entry_text and run where rosbags is not installed."""
+    try:
+        from rosbags.rosbag1 import Reader
+        from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    except ImportError as error:
+        raise NeedsRosbags() from error
     store = get_typestore(Stores.ROS1_NOETIC)
     run = BagRun()
     with Reader(path) as reader:

@@ -25,7 +25,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from bite.behaviorload import registered
 from bite.plan import ERROR, WARNING, Problem
-from bite.scaffold import SRC      # bite's src/, where the files to copy are
+from bite.ownfiles import NotInstalled, program   # where bite's files to copy are
 WRITTEN = ("BehaviorBase.py", "BehaviorLauncher.py")
 
 
@@ -99,7 +99,7 @@ def registry(package: str, behaviors: Sequence[Tuple[str, int]]
 
 def launcher_text(table: Dict[str, str]) -> str:
     """bite's BehaviorLauncher.py with this package's BEHAVIORS."""
-    with open(os.path.join(SRC, "BehaviorLauncher.py"), encoding="utf-8") as handle:
+    with open(program("BehaviorLauncher.py"), encoding="utf-8") as handle:
         text = handle.read()
     rows = "".join(f"    {name!r}: {target!r},\n".replace("'", '"')
                    for name, target in table.items())
@@ -223,7 +223,7 @@ def port(package: str, check: bool) -> int:
               "fix it, then run bite_port again", file=sys.stderr)
         return 2
     table, findings = registry(package, behaviors)
-    wanted = {"BehaviorBase.py": _text(os.path.join(SRC, "BehaviorBase.py")) or "",
+    wanted = {"BehaviorBase.py": _text(program("BehaviorBase.py")) or "",
               "BehaviorLauncher.py": launcher_text(table)}
     changes = []
     for name, text in wanted.items():
@@ -270,4 +270,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--check", action="store_true",
                         help="only report; exit 1 when the package needs porting")
     args = parser.parse_args(argv)
-    return port(os.path.abspath(args.package), args.check)
+    try:
+        return port(os.path.abspath(args.package), args.check)
+    except NotInstalled as error:
+        print(f"bite_port: {error}", file=sys.stderr)
+        return 2

@@ -10,11 +10,11 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import shutil
 import sys
 from typing import Dict, List, Optional
 
-SRC = os.path.realpath(os.path.join(os.path.dirname(__file__), ".."))
+from bite.ownfiles import NotInstalled, program
+
 
 PACKAGE_XML = """<?xml version="1.0"?>
 <package format="3">
@@ -145,9 +145,14 @@ def team_launch(name: str, robots: int) -> str:
             f"<launch>\n  <arg name=\"time_scale\" default=\"1\"/>\n{body}</launch>\n")
 
 
+def _read(path: str) -> str:
+    with open(path, encoding="utf-8") as handle:
+        return handle.read()
+
+
 def launcher_with(registry: Dict[str, str]) -> str:
     """bite's BehaviorLauncher.py with the registry replaced by the package's own."""
-    with open(os.path.join(SRC, "BehaviorLauncher.py"), encoding="utf-8") as handle:
+    with open(program("BehaviorLauncher.py"), encoding="utf-8") as handle:
         text = handle.read()
     table = "BEHAVIORS = {\n" + "".join(f'    "{k}": "{v}",\n' for k, v in registry.items()) + "}"
     return re.sub(r"BEHAVIORS = \{.*?\n\}", table, text, count=1, flags=re.S)
@@ -171,14 +176,13 @@ def create(name: str, where: str, robots: int) -> str:
                                                   "Scan": "scan:Scan"}),
         "launch/team.launch": team_launch(name, robots),
         "test/mission.test": TEST.format(name=name, robots=robots),
+        "src/BehaviorBase.py": _read(program("BehaviorBase.py")),
     }
     for path, text in files.items():
         full = os.path.join(root, path)
         os.makedirs(os.path.dirname(full), exist_ok=True)
         with open(full, "w", encoding="utf-8") as handle:
             handle.write(text)
-    shutil.copyfile(os.path.join(SRC, "BehaviorBase.py"), os.path.join(root, "src",
-                                                                       "BehaviorBase.py"))
     os.chmod(os.path.join(root, "src", "BehaviorLauncher.py"), 0o755)
     return root
 
@@ -191,7 +195,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = parser.parse_args(argv)
     try:
         root = create(args.name, args.dir, args.robots)
-    except (ValueError, FileExistsError) as error:
+    except (ValueError, FileExistsError, NotInstalled) as error:
         print(f"bite_create_pkg: {error}", file=sys.stderr)
         return 2
     print(f"created {root}: build it in your catkin workspace (catkin_make), then\n"

@@ -23,12 +23,11 @@ from bite import causes
 from bite.faults import Fault, draw, healed_problems
 from bite.missions import generate, generate_inconsistent
 from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
+from bite.ownfiles import NotInstalled, package_dir, program
 from bite.plan import PlanError, load_plan, package_plan_paths
 from bite.sim import NetConfig, Simulation
 from bite.simhost import BehaviorClasses
 from bite.story import attack_rounds, check_sample
-
-PACKAGE_ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,8 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="duplication probability per copy")
     parser.add_argument("--kill", action="append", default=[], metavar="ROBOT@SECONDS",
                         help="kill a robot at a virtual time (repeatable)")
-    parser.add_argument("--package-dir", default=PACKAGE_ROOT,
-                        help="package whose plan.xml/dependencies.xml to run")
+    parser.add_argument("--package-dir", default=None,
+                        help="package whose plan.xml/dependencies.xml to run (default: "
+                             "bite's sample)")
     parser.add_argument("--launcher", default=None, metavar="FILE",
                         help="the BehaviorLauncher.py whose BEHAVIORS run (default: the "
                              "package directory's src/BehaviorLauncher.py)")
@@ -115,21 +115,25 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
         return 2
     try:
-        plan = load_plan(*package_plan_paths(args.package_dir))
+        launcher = args.launcher or (os.path.join(args.package_dir, "src",
+                                                  "BehaviorLauncher.py")
+                                     if args.package_dir else program("BehaviorLauncher.py"))
+        sample = os.path.realpath(launcher) == os.path.realpath(program("BehaviorLauncher.py"))
+        plan = load_plan(*package_plan_paths(args.package_dir or package_dir()))
+    except NotInstalled as error:
+        print(f"bite_sim: {error}")
+        return 2
     except PlanError as error:
         print(error)
         return 1
     robots = [f"robot{i}" for i in range(1, args.robots + 1)]
     net = NetConfig(delay=args.delay / 1000.0, jitter=args.delay / 1000.0,
                     drop=args.drop, duplicate=args.duplicate)
-    launcher = args.launcher or os.path.join(args.package_dir, "src", "BehaviorLauncher.py")
     try:
         behaviors = BehaviorClasses(launcher)
     except (OSError, ValueError, SyntaxError) as error:
         print(f"bite_sim: {error}")
         return 2
-    sample = os.path.realpath(launcher) == os.path.join(PACKAGE_ROOT, "src",
-                                                        "BehaviorLauncher.py")
     sim = Simulation(plan, robots, seed=args.seed, net=net, behaviors=behaviors)
     for item in args.kill:
         name, _, when = item.partition("@")

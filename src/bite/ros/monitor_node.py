@@ -8,7 +8,7 @@ import threading
 import time
 from typing import List, Optional, Set
 
-from bite.bagtrace import entry_text, read_bag
+from bite.bagtrace import NeedsRosbags, entry_text, read_bag
 from bite.monitor import TeamView
 
 CLEAR = "\x1b[H\x1b[2J"
@@ -21,7 +21,14 @@ def draw(view: TeamView, now: float) -> None:
 
 
 def replay(path: str, speed: float, rate: float) -> int:
-    run = read_bag(path)
+    try:
+        run = read_bag(path)
+    except NeedsRosbags as error:
+        print(f"bite_monitor --bag: {error}", file=sys.stderr)
+        return 2
+    except Exception as error:  # noqa: BLE001 - any unreadable bag gets one message
+        print(f"bite_monitor: cannot read {path}: {error}", file=sys.stderr)
+        return 1
     view = TeamView(start=run.start)
     items = [(s[0], "status", s) for s in run.statuses]
     items += [(e.stamp, "event", e) for e in run.events]
