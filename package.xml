@@ -5,10 +5,11 @@
   <description>
     BITE, the Bar-Ilan Teamwork Engine, on ROS 1: one hierarchical plan run by a team of
     robots, with team synchronisation before allocation and voting, and knowledge routed to
-    the robots whose behaviours need it.
+    the robots whose behaviours need it. A port of BITE by G. A. Kaminka and I. Frenkel
+    (Bar-Ilan University; AAAI-05, ICRA-07).
   </description>
   <maintainer email="dev@example.com">BITE for ROS developers</maintainer>
-  <license>BSD</license>
+  <license file="LICENSE">BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <buildtool_depend condition="$ROS_PYTHON_VERSION == 3">python3-setuptools</buildtool_depend>
@@ -23,8 +24,13 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>roslib</exec_depend>
+  <exec_depend>rostest</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
-  <exec_depend>python3-greenlet</exec_depend>
+  <!-- bite_sim also needs the Python package greenlet, which has no rosdep key: it says
+       so when it is missing; tools/setup.sh (make build) installs python3-greenlet -->
 
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
