@@ -27,6 +27,10 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
+# The devel space puts test/packages (the packages bite's rostests run) on ROS_PACKAGE_PATH.
+catkin_add_env_hooks(50.bite_test_packages SHELLS sh
+  DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+
 # The tool names contain the project name (rosrun bite bite_check), which is not a
 # literal project name.
 #catkin_lint: ignore_once literal_project_name
@@ -66,5 +70,10 @@ install(DIRECTORY launch/
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  add_rostest(test/rostest/sample_3.test)
+  # every rostest file, so catkin_make run_tests runs them all (make test runs them too,
+  # with its own closing count); the ones of test/packages find them through the hook
+  file(GLOB BITE_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/rostest/*.test)
+  foreach(rostest_file ${BITE_ROSTESTS})
+    add_rostest(${rostest_file})
+  endforeach()
 endif()

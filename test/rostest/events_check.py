@@ -102,4 +102,5 @@ if __name__ == "__main__":
     parser.add_argument("--timeout", type=float, default=120)
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     rospy.init_node("events_check")
-    rostest.rosrun("bite", "events_check", EventsCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "events_check", EventsCheck, sys.argv)

@@ -78,4 +78,5 @@ class KnowledgeCheck(unittest.TestCase):
 
 if __name__ == "__main__":
     rospy.init_node("knowledge_check")
-    rostest.rosrun("bite", "knowledge_check", KnowledgeCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "knowledge_check", KnowledgeCheck, sys.argv)

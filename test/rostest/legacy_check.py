@@ -64,4 +64,5 @@ if __name__ == "__main__":
     parser.add_argument("--timeout", type=float, default=180)
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     rospy.init_node("legacy_check")
-    rostest.rosrun("bite", "legacy_check", LegacyCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "legacy_check", LegacyCheck, sys.argv)

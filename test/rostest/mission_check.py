@@ -251,4 +251,5 @@ if __name__ == "__main__":
     rospy.init_node("mission_check")
     KILLER = Killer() if ARGS.killed else None
     STANDBYS = Standbys([f"robot{i}" for i in range(1, ARGS.robots + 1)])
-    rostest.rosrun("bite", "mission_check", MissionCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "mission_check", MissionCheck, sys.argv)

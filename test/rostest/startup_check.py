@@ -61,4 +61,5 @@ class StartupCheck(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun("bite", "startup_check", StartupCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "startup_check", StartupCheck, sys.argv)

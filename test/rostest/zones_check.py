@@ -90,4 +90,5 @@ if __name__ == "__main__":
     parser.add_argument("--timeout", type=float, default=180)
     ARGS, _rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     rospy.init_node("zones_check")
-    rostest.rosrun("bite", "zones_check", ZonesCheck, sys.argv[:1])
+    # all of argv: rostest passes --gtest_output (catkin run_tests) or --text (make test)
+    rostest.rosrun("bite", "zones_check", ZonesCheck, sys.argv)
