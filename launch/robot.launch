@@ -11,6 +11,8 @@
   <arg name="knowledge" default="true"
        doc="BITE.py keeps the robot's knowledge base in its own process (the services and topics of KnowledgeBase.py, under the same names); false starts KnowledgeBase.py as a node of its own"/>
   <arg name="output" default="screen"/>
+  <arg name="machine" default=""
+       doc="the roslaunch machine (a machine tag of the top launch file) this robot's nodes run on; empty: this one. BITE.py starts the robot's behaviour processes where it runs"/>
   <arg name="respawn" default="false"
        doc="start BITE.py (and KnowledgeBase.py, with knowledge:=false) again when it dies: the robot rejoins the team where the team is, its knowledge base is caught up"/>
 
@@ -18,8 +20,8 @@
 
   <group ns="$(arg robot)">
     <node unless="$(arg knowledge)" name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
-          respawn="$(arg respawn)" args="$(arg package) $(arg robot) $(arg team)" output="log"/>
-    <node name="bite" pkg="bite" type="BITE.py" respawn="$(arg respawn)"
+          machine="$(arg machine)" respawn="$(arg respawn)" args="$(arg package) $(arg robot) $(arg team)" output="log"/>
+    <node name="bite" pkg="bite" type="BITE.py" machine="$(arg machine)" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)">
       <param name="serve_standard_methods" value="$(arg services)"/>
       <param name="serve_knowledge" value="$(arg knowledge)"/>

@@ -19,225 +19,225 @@
   <param name="/bite/wait_for_listeners" value="$(arg listeners)"/>
 
   <node name="mission" pkg="bite" type="bite_mission" output="screen" required="$(arg required)"
-        args="--robots $(arg robots) --sample --record '$(arg record_bag)' --result '$(arg result)'"/>
-  <include if="$(eval int(arg('robots')) >= 1)" file="$(find bite)/launch/robot.launch">
+        args="--robots $(arg robots) --most 32 --sample --record '$(arg record_bag)' --result '$(arg result)'"/>
+  <include if="$(eval int(arg('robots')) in range(1, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot1"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 2)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(2, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot2"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 3)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(3, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot3"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 4)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(4, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot4"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 5)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(5, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot5"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 6)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(6, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot6"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 7)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(7, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot7"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 8)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(8, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot8"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 9)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(9, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot9"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 10)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(10, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot10"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 11)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(11, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot11"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 12)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(12, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot12"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 13)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(13, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot13"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 14)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(14, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot14"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 15)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(15, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot15"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 16)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(16, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot16"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 17)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(17, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot17"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 18)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(18, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot18"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 19)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(19, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot19"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 20)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(20, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot20"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 21)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(21, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot21"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 22)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(22, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot22"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 23)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(23, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot23"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 24)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(24, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot24"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 25)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(25, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot25"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 26)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(26, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot26"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 27)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(27, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot27"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 28)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(28, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot28"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 29)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(29, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot29"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 30)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(30, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot30"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 31)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(31, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot31"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
   </include>
-  <include if="$(eval int(arg('robots')) >= 32)" file="$(find bite)/launch/robot.launch">
+  <include if="$(eval int(arg('robots')) in range(32, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot32"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>

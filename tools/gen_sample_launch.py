@@ -25,9 +25,10 @@ HEAD = '''<!-- The sample mission (docs/algorithm.md §4) with robots robot1..ro
   <param name="/bite/wait_for_listeners" value="$(arg listeners)"/>
 
   <node name="mission" pkg="bite" type="bite_mission" output="screen" required="$(arg required)"
-        args="--robots $(arg robots) --sample --record '$(arg record_bag)' --result '$(arg result)'"/>
-''' % (MAX_ROBOTS, MAX_ROBOTS)
-ROBOT = '''  <include if="$(eval int(arg('robots')) >= %d)" file="$(find bite)/launch/robot.launch">
+        args="--robots $(arg robots) --most %d --sample --record '$(arg record_bag)' --result '$(arg result)'"/>
+''' % (MAX_ROBOTS, MAX_ROBOTS, MAX_ROBOTS)
+# a team larger than the includes starts no robot: bite_mission refuses it (--most)
+ROBOT = '''  <include if="$(eval int(arg('robots')) in range(%d, %d))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot%d"/>
     <arg name="team" value="$(arg team)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
@@ -39,5 +40,5 @@ root = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..")
 with open(os.path.join(root, "launch", "sample.launch"), "w") as out:
     out.write(HEAD)
     for i in range(1, MAX_ROBOTS + 1):
-        out.write(ROBOT % (i, i))
+        out.write(ROBOT % (i, MAX_ROBOTS + 1, i))
     out.write("</launch>\n")

@@ -200,20 +200,39 @@ def gave_up_lines(events: List[Event]) -> List[str]:
             for e in events if e.kind == "FAILURE" and e.cause == causes.BEHAVIOUR_GAVE_UP]
 
 
+def from_launch_dir(path: str) -> str:
+    """`path` as the user meant it: roslaunch runs its nodes in ROS_HOME (~/.ros), so
+    `bag:=run.bag` would land there, and the README's next command, `bite_report
+    run.bag`, would not find it. A relative path is taken from the directory roslaunch
+    was started in: the shell's PWD, which roslaunch passes on to its nodes."""
+    if not path or os.path.isabs(path):
+        return path
+    return os.path.abspath(os.path.join(os.environ.get("PWD") or os.getcwd(), path))
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="bite_mission")
     parser.add_argument("--robots", type=int, default=0, help="robots robot1..robotN")
     parser.add_argument("--team", default="", help="or the team, comma-separated")
     parser.add_argument("--record", default="", help="record the run into this bag")
     parser.add_argument("--result", default="", help="write OK/FAILED and problems here")
+    parser.add_argument("--most", type=int, default=0,
+                        help="the most robots the launch file starts (sample.launch: 32)")
     parser.add_argument("--sample", action="store_true",
                         help="check the sample mission's story at the end")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     robots = [t for t in args.team.split(",") if t] or \
         [f"robot{i}" for i in range(1, args.robots + 1)]
+    args.record, args.result = from_launch_dir(args.record), from_launch_dir(args.result)
     if not robots:
         parser.error("give --robots N or --team a,b,c")
+    if args.most and len(robots) > args.most:
+        # the launch file has includes for that many robots: more would wait for ever
+        print(f"bite_mission: the launch file starts robot1..robot{args.most} at most, not "
+              f"{len(robots)}; give robots:={args.most} or fewer, or write a launch file "
+              "with more includes of bite's robot.launch", file=sys.stderr, flush=True)
+        return 2
     rospy.init_node("mission")
     keep_registered()
     mission = Mission(robots, args.quiet)
