@@ -12,6 +12,9 @@ from common import (MARKS_VARIABLE, PAUSE_VARIABLE, ROOT, Scenario, common_param
 
 
 # the exchange floors make bench measures, as (rounds, cheapest), in RESULTS.md's order
+# the benchmark behaviours (Writer, Watcher, Toggler) are bite_fixtures' (test/packages)
+FIXTURES = '\n    <arg name="package" value="bite_fixtures"/>'
+
 EXCHANGE_VARIANTS = ((False, False), (True, False), (False, True), (True, True))
 
 def exchange_flags(rounds: bool, cheapest: bool, kb_process: bool = False,
@@ -25,7 +28,7 @@ def run_few(n: int, updates: int, pause: float) -> dict:
     xml = f'''<launch>{common_params(n)}
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/few.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/bench/plans/few-dependencies.xml"/>
-{robot_includes(n)}
+{robot_includes(n, FIXTURES)}
 </launch>'''
     scenario = Scenario(xml, free_port(), {PAUSE_VARIABLE: str(pause),
                                            "BITE_BENCH_UPDATES": str(updates)})
@@ -113,7 +116,7 @@ def run_team(n: int, prestart: int, observed: int, transitions: int, pause: floa
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
-{robot_includes(n)}
+{robot_includes(n, FIXTURES)}
 </launch>'''
     # an environment variable, inherited by every process roslaunch and BITE start: a
     # parameter would cost each new behaviour a call to the master at the measured moment

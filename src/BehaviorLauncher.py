@@ -22,13 +22,6 @@ BEHAVIORS = {
     "WaitForInformation": "sample.wait_for_information:WaitForInformation",
     "Attack": "sample.attack:Attack",
     "AttackFromSide": "sample.attack_from_side:AttackFromSide",
-    # Used by the failure tests: a behaviour that crashes, one that ignores stop messages.
-    "Crash": "sample.faulty:Crash",
-    "Stubborn": "sample.faulty:Stubborn",
-    "Finish": "sample.faulty:Finish",
-    "Toggler": "sample.bench_behaviors:Toggler",
-    "Writer": "sample.bench_behaviors:Writer",
-    "Watcher": "sample.bench_behaviors:Watcher",
 }
 
 if __name__ == "__main__":

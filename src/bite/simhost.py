@@ -36,6 +36,7 @@ from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
 from bite.behaviorload import load, registered
 from bite.crashnote import CrashNote, summary
 from bite.knowledge import Fact
+from bite.ownfiles import program
 
 _LOG = logging.getLogger("bite.sim")
 SLEEPS_AFTER_STOP = 100   # a run() still sleeping after that many, stopped, is given up
@@ -80,14 +81,9 @@ class BehaviorClasses(Mapping[str, type]):
 
 
 def sample_behaviors() -> BehaviorClasses:
-    """The behaviours bite's own BehaviorLauncher.py registers (the sample mission's and
-    the test plans'), from the source tree."""
-    launcher = os.path.join(os.path.dirname(os.path.dirname(os.path.realpath(__file__))),
-                            "BehaviorLauncher.py")
-    if not os.path.isfile(launcher):
-        raise FileNotFoundError(f"{launcher} is missing: the simulation runs the sample's "
-                                "behaviours from bite's source tree (src/)")
-    return BehaviorClasses(launcher)
+    """The behaviours bite's own BehaviorLauncher.py registers (the sample mission's),
+    from the source tree or the install space (bite.ownfiles)."""
+    return BehaviorClasses(program("BehaviorLauncher.py"))
 
 
 class SimProcess:

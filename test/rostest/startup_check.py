@@ -22,7 +22,7 @@ def bite(*args):
 
 class StartupCheck(unittest.TestCase):
     def test_unregistered_behaviour(self):
-        done = bite("bite", "robot1", "robot1,robot2",
+        done = bite("bite_fixtures", "robot1", "robot1,robot2",
                     f"_plan_file:={PLANS}/unknown_behavior.xml", "__name:=bite_unknown")
         self.assertNotEqual(done.returncode, 0)
         self.assertNotIn("Traceback", done.stderr)
@@ -31,7 +31,8 @@ class StartupCheck(unittest.TestCase):
         self.assertIn("unknown_behavior.xml:", done.stderr)
 
     def test_plan_with_three_mistakes(self):
-        done = bite("bite", "robot1", "robot1", f"_plan_file:={PLANS}/three_mistakes.xml",
+        done = bite("bite_fixtures", "robot1", "robot1",
+                    f"_plan_file:={PLANS}/three_mistakes.xml",
                     "__name:=bite_bad_plan")
         self.assertEqual(done.returncode, 1)
         self.assertNotIn("Traceback", done.stderr)

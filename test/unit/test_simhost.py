@@ -194,8 +194,11 @@ def test_the_crash_plan_restarts_the_crashing_behaviour_then_gives_up_as_on_ros(
     """test/rostest/crash.test's plan, in the simulation with the same behaviours."""
     plan = load_plan(os.path.join(ROOT, "test", "plans", "crash.xml"),
                      os.path.join(ROOT, "dependencies.xml"))
+    fixtures = BehaviorClasses(os.path.join(ROOT, "test", "packages", "bite_fixtures", "src",
+                                            "BehaviorLauncher.py"))
     sim = Simulation(plan, ["robot1", "robot2"], seed=1, params={"/bite/finish_after": 15},
-                     engine_config=EngineConfig(on_gave_up="wait"))   # as crash.test
+                     engine_config=EngineConfig(on_gave_up="wait"),   # as crash.test
+                     behaviors=fixtures)
     assert sim.run(until=200) and sim.halted_ok()
     for robot in ("robot1", "robot2"):
         crashes = [(t.node, t.cause) for t in sim.lines(robot, "FAILURE")]

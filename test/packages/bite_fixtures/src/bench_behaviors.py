@@ -7,7 +7,7 @@ each), not to a ROS topic whose set-up would load the master at the measured mom
 import os
 import time
 
-from BehaviorBase import BehaviorBase
+from bite.behaviorbase import BehaviorBase
 
 
 def mark(text: str) -> None:

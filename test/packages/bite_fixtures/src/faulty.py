@@ -1,7 +1,7 @@
 """Behaviours for the failure tests: one crashes, one ignores the stop message."""
 import time
 
-from BehaviorBase import BehaviorBase
+from bite.behaviorbase import BehaviorBase
 
 
 class Crash(BehaviorBase):
