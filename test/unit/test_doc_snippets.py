@@ -53,3 +53,15 @@ def test_the_readmes_dependencies_xml_reads_with_its_plan(tmp_path):
     initialize = [n for n in plan.nodes.values() if n.behavior == "Initialize"]
     assert initialize and all("ReachedDestination" in plan.dependency_keys(n.name)
                               for n in initialize)
+
+
+def test_every_python_snippet_compiles():
+    """The Python the docs show (a behaviour, a service node) is Python 3 as written."""
+    blocks = []
+    for path in DOCS:
+        with open(path, encoding="utf-8") as handle:
+            blocks += [(path, b) for b in re.findall(r"```python\n(.*?)```", handle.read(),
+                                                    re.S)]
+    assert blocks
+    for path, block in blocks:
+        compile(block, path, "exec")
