@@ -10,8 +10,9 @@ WS="$BUILD/ws"
 APT_PACKAGES=(ros-core-dev python3-rospy python3-roslaunch python3-rostest python3-rosbag
               rosbash catkin catkin-tools catkin-lint ros-message-generation ros-message-runtime
               libstd-msgs-dev python3-std-msgs python3-pytest python3-pytest-xdist python3-hypothesis python3-venv
-              python3-greenlet tmux graphviz iproute2 nftables openssh-server)
-# (openssh-server: test_netns_ssh runs its own sshd inside a network namespace)
+              python3-greenlet tmux graphviz iproute2 nftables openssh-server python3-geometry-msgs)
+# (openssh-server: test_netns_ssh runs its own sshd inside a network namespace;
+#  python3-geometry-msgs: the README's first mission drives cmd_vel, test_first_mission)
 
 say() { echo "bite setup: $*"; }
 
