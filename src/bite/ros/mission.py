@@ -123,6 +123,10 @@ class Mission:
                         now - self.unreachable.setdefault(robot, now) < UNREACHABLE:
                     continue
                 self.gone.add(robot)
+                if robot not in self.seen:
+                    self._say(robot, "gone", f"its BITE node did not come up within "
+                                             f"{STARTUP:.0f} s")
+                    continue
                 self._say(robot, "gone", "its BITE node ended without halting"
                           if answer is False else
                           f"its BITE node could not be asked for {UNREACHABLE:.0f} s")
@@ -185,11 +189,16 @@ def judged(mission: Mission, sample: bool) -> Tuple[bool, bool, List[str]]:
                                        if r not in mission.failed | mission.gone)
     ok = ok and len(mission.gone) < len(robots)
     healed = any(e.kind in ("READMIT", "MERGE") for e in mission.events)
+    # a robot that never came up is not a robot that died: the mission did not run as
+    # launched (on a lossy link, its roslaunch could not reach the master)
+    never = [f"{r}: its BITE node never came up (nothing connected within {STARTUP:.0f} s)"
+             for r in robots if r in mission.gone and r not in mission.seen and
+             not any(e.robot == r for e in mission.events)]
     if healed:
-        return ok, healed, check_agreement(mission.events)
+        return ok, healed, never + check_agreement(mission.events)
     problems = check_sample(mission.events, robots) if sample and ok and \
         not mission.failed and not mission.gone else []
-    return ok, healed, problems
+    return ok, healed, never + problems
 
 
 def gave_up_lines(events: List[Event]) -> List[str]:
