@@ -26,6 +26,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 from bite.behaviorload import registered
 from bite.plan import ERROR, WARNING, Problem
 from bite.ownfiles import NotInstalled, program   # where bite's files to copy are
+from bite.scaffold import launcher_with   # bite's launcher with a package's BEHAVIORS
 WRITTEN = ("BehaviorBase.py", "BehaviorLauncher.py")
 
 
@@ -95,16 +96,6 @@ def registry(package: str, behaviors: Sequence[Tuple[str, int]]
                                     "src/BehaviorLauncher.py by hand (\"name\": "
                                     "\"module:Class\")", must=True))
     return table, findings
-
-
-def launcher_text(table: Dict[str, str]) -> str:
-    """bite's BehaviorLauncher.py with this package's BEHAVIORS."""
-    with open(program("BehaviorLauncher.py"), encoding="utf-8") as handle:
-        text = handle.read()
-    rows = "".join(f"    {name!r}: {target!r},\n".replace("'", '"')
-                   for name, target in table.items())
-    return re.sub(r"BEHAVIORS = \{.*?\n\}\n", "BEHAVIORS = {\n" + rows + "}\n", text,
-                  flags=re.DOTALL)
 
 
 def _python2(path: str, text: str) -> Optional[Problem]:
@@ -224,7 +215,7 @@ def port(package: str, check: bool) -> int:
         return 2
     table, findings = registry(package, behaviors)
     wanted = {"BehaviorBase.py": _text(program("BehaviorBase.py")) or "",
-              "BehaviorLauncher.py": launcher_text(table)}
+              "BehaviorLauncher.py": launcher_with(table)}
     changes = []
     for name, text in wanted.items():
         path = os.path.join(package, "src", name)

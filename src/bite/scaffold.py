@@ -152,8 +152,7 @@ def _read(path: str) -> str:
 
 def launcher_with(registry: Dict[str, str]) -> str:
     """bite's BehaviorLauncher.py with the registry replaced by the package's own."""
-    with open(program("BehaviorLauncher.py"), encoding="utf-8") as handle:
-        text = handle.read()
+    text = _read(program("BehaviorLauncher.py"))
     table = "BEHAVIORS = {\n" + "".join(f'    "{k}": "{v}",\n' for k, v in registry.items()) + "}"
     return re.sub(r"BEHAVIORS = \{.*?\n\}", table, text, count=1, flags=re.S)
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 from bite import causes
 from bite.faults import Fault, draw, healed_problems
@@ -107,6 +107,15 @@ def _problems(args: argparse.Namespace, sim: Simulation, faults: List[Fault],
     return check_sample(sim.trace, robots)
 
 
+def _launcher(args: argparse.Namespace) -> Tuple[str, bool]:
+    """The BehaviorLauncher.py whose BEHAVIORS run, and whether it is bite's own (the
+    sample's: its story is checked at the end)."""
+    own = program("BehaviorLauncher.py")
+    launcher = args.launcher or (os.path.join(args.package_dir, "src", "BehaviorLauncher.py")
+                                 if args.package_dir else own)
+    return launcher, os.path.realpath(launcher) == os.path.realpath(own)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     if args.mission_seed is not None:
@@ -115,10 +124,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
         return 2
     try:
-        launcher = args.launcher or (os.path.join(args.package_dir, "src",
-                                                  "BehaviorLauncher.py")
-                                     if args.package_dir else program("BehaviorLauncher.py"))
-        sample = os.path.realpath(launcher) == os.path.realpath(program("BehaviorLauncher.py"))
+        launcher, sample = _launcher(args)
         plan = load_plan(*package_plan_paths(args.package_dir or package_dir()))
     except NotInstalled as error:
         print(f"bite_sim: {error}")

@@ -102,8 +102,7 @@ class Rendezvous:
             return False
         if member not in peers.failed:
             return True
-        return barrier.waits_for_failed(member) and \
-            now - barrier.entered < peers.liveness.timeout_of(member, now)
+        return barrier.waits_for_failed(member) and self._within_timeout(member, barrier, now)
 
     def complete(self, barrier: Barrier, now: float) -> bool:
         """Whether `barrier` can be decided here now: every awaited member's READY
@@ -124,7 +123,12 @@ class Rendezvous:
         peers = self.peers
         return barrier.merge and self.robot not in barrier.counts.get(member, (self.robot,)) \
             and member not in peers.failed and member not in peers.halted \
-            and now - barrier.entered < peers.liveness.timeout_of(member, now)
+            and self._within_timeout(member, barrier, now)
+
+    def _within_timeout(self, member: str, barrier: Barrier, now: float) -> bool:
+        """Less than `member`'s failure timeout since this robot came to `barrier`: how
+        long a merge waits for a member held failed, or for one to readmit this robot."""
+        return now - barrier.entered < self.peers.liveness.timeout_of(member, now)
 
     def waiting_for(self, now: float) -> Tuple[str, ...]:
         """Members whose READY the open barrier still lacks."""
