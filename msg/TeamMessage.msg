@@ -28,3 +28,5 @@ uint64 incarnation      # which start of the sender's node this is (grows at eve
 uint64[] incarnations   # ACK: per recipient, the start of its knowledge base that the
                         # sequence counts in (0: none heard)
 uint8[] tag             # HMAC-SHA256 over the rest, when a team key is set
+string via              # READY/COMMIT: the teammate that sent this copy on for a robot that
+                        # does not hear the sender (bite.engine.relay); empty: the sender's own

@@ -46,7 +46,8 @@ def canonical(msg: TeamMsg) -> bytes:
             list(msg.nodes), msg.phase, msg.catchup,
             [[f.key, f.value, f.origin, f.clock] for f in msg.facts],
             list(msg.recipients), list(msg.seqs), list(msg.stack), list(msg.answers),
-            list(msg.heard), msg.incarnation, list(msg.incarnations), round(msg.stamp, 6)]
+            list(msg.heard), msg.incarnation, list(msg.incarnations), round(msg.stamp, 6),
+            msg.via]
     return json.dumps(body, separators=(",", ":"), ensure_ascii=True).encode("ascii")
 
 
@@ -61,14 +62,17 @@ class Authenticator:
     def __init__(self, key: bytes) -> None:
         self._key = key
         self._counter = int(time.time() * 1e6)
-        self._last: Dict[Tuple[str, str], int] = {}
+        self._last: Dict[Tuple[str, ...], int] = {}
 
     def next_counter(self) -> int:
         self._counter += 1
         return self._counter
 
     def sign(self, msg: TeamMsg) -> TeamMsg:
-        stamped = replace(msg, counter=self.next_counter(), tag=b"")
+        """A copy sent on (bite.engine.relay) keeps its sender's counter: receivers
+        order the sender's READYs by it, and check it per relaying teammate."""
+        counter = msg.counter if msg.via else self.next_counter()
+        stamped = replace(msg, counter=counter, tag=b"")
         tag = hmac.new(self._key, canonical(stamped), hashlib.sha256).digest()
         return replace(stamped, tag=tag)
 
@@ -77,7 +81,10 @@ class Authenticator:
         want = hmac.new(self._key, canonical(replace(msg, tag=b"")), hashlib.sha256).digest()
         if not hmac.compare_digest(want, bytes(msg.tag)):
             return "bad_tag"
-        slot = (msg.sender, family(msg.kind))
+        # a copy sent on (bite.engine.relay) is signed by the teammate that sent it on,
+        # which sends the sender's messages on in the order it heard them
+        slot = (msg.via, msg.sender, family(msg.kind)) if msg.via else \
+            (msg.sender, family(msg.kind))
         if msg.counter <= self._last.get(slot, 0):
             return "replay"
         self._last[slot] = msg.counter

@@ -45,6 +45,7 @@ class TeamMsg:
     incarnations: Tuple[int, ...] = ()
     stamp: float = 0.0
     tag: bytes = b""
+    via: str = ""        # a copy sent on by this teammate (bite.engine.relay)
 
 
 @dataclass(frozen=True)

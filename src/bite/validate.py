@@ -61,6 +61,9 @@ def refusal(msg: TeamMsg, team: Collection[str]) -> Optional[str]:
         return "bad_fields"
     if msg.kind == HEARTBEAT and msg.facts:
         return "bad_fields"
+    if msg.via and (msg.kind not in (READY, COMMIT) or msg.via not in team or
+                    msg.via == msg.sender):
+        return "bad_fields"
     if msg.heard and (msg.kind != HEARTBEAT or msg.heard[0] != msg.sender):
         return "bad_fields"
     if msg.answers and (msg.kind != HEARTBEAT or parse_answers(msg.answers) is None):

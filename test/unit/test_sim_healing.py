@@ -47,12 +47,19 @@ def test_a_merge_waits_for_the_robot_that_still_holds_this_one_failed():
     leaves robot8 out (it readmits robot8 a few ms later). robot8 decided there without
     robot1 while robot1 and the others counted both: their entries differed, and a later
     root vote was decided with different teams. A merge now waits, for one failure
-    timeout, for a READY that names this robot from a member it holds live."""
+    timeout, for a READY that names this robot from a member it holds live, and one
+    readmitted while it waits at a merge takes part in it (bite.engine.relay's copies
+    completed it before that member's READY came)."""
     faults = draw(47, robots(8))
     sim = run(47, 8, faults)
     assert healed_problems(sim, faults) == []
-    [first] = {t.team for t in sim.lines(kind="DECISION") if t.barrier == "next:root.1"}
-    assert first == tuple(robots(8)), "every robot decided the root merge with all eight"
+    teams = {}
+    for line in sim.lines(kind="DECISION"):
+        if line.barrier.startswith("next:root."):
+            teams.setdefault(line.barrier, set()).add(line.team)
+    assert teams, "the parts merged at the root"
+    assert all(found == {tuple(robots(8))} for found in teams.values()), \
+        f"every robot decided each root merge with all eight: {teams}"
 
 
 def test_a_paused_robot_is_readmitted_and_rejoins_where_the_team_repaired():

@@ -71,6 +71,7 @@ from bite.engine.healer import Healer
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
+from bite.engine.relay import Relay
 from bite.engine.rendezvous import Rendezvous
 from bite.engine.teaminput import TeamInput
 from bite.engine.transitions import Transitions
@@ -108,7 +109,8 @@ class Engine:
                                  self.answers)
         self.inbox = TeamInput(robot, self.team, self.facts, self.out, self.plan_stack,
                                self.peers, self.rendezvous, self.healer, self.answers,
-                               self.steps)
+                               self.steps, Relay(robot, self.peers, config.remember_barriers,
+                                                 config.failure_timeout))
         self._join_by = 0.0
 
     # ----------------------------------------------------------------- inputs

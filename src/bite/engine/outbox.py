@@ -14,6 +14,8 @@ from typing import List, Optional, Tuple
 from bite.messages import Counters, EngineEvent, Entry, Send, TeamMsg
 from bite.plan import Plan
 
+RELAYED = "RELAYED"   # the counter of teammates' messages sent on (bite.engine.relay)
+
 
 class Outbox:
     """The actions of one robot's engine, in order, and its message counters."""
@@ -42,6 +44,12 @@ class Outbox:
         self.counters.count(self.counters.sent, msg.kind)
         self._actions.append(Send(replace(msg, counter=self._counter,
                                           incarnation=self.incarnation, stamp=now)))
+
+    def send_on(self, msg: TeamMsg) -> None:
+        """A teammate's `msg` sent on as it is (bite.engine.relay), with its sender's
+        incarnation and stamp; counted apart from this robot's own (RELAYED)."""
+        self.counters.count(self.counters.sent, RELAYED)
+        self._actions.append(Send(msg))
 
     def received(self, kind: str) -> None:
         table = self.counters.received          # (once per message: no further call)

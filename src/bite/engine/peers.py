@@ -39,6 +39,7 @@ class Peers:
         self._readmitted_at: Dict[str, float] = {}
         self._incarnations: Dict[str, int] = {}
         self._stacks: Dict[str, Tuple[str, ...]] = {}
+        self._hears: Dict[str, Tuple[str, ...]] = {}   # by member: whom it hears (empty: all)
         self._parsed: Dict[str, Tuple[Tuple[str, ...], List[StackItem]]] = {}
 
     def heard(self, msg: TeamMsg, now: float) -> bool:
@@ -51,7 +52,11 @@ class Peers:
         died (or, at the start of 32 robots, declared failed one whose BITE.py was still
         starting, heard first through its knowledge base)."""
         kind, sender = msg.kind, msg.sender
-        if kind in ENGINE_KINDS:
+        if kind in ENGINE_KINDS and msg.via:
+            # a copy sent on (bite.engine.relay): the sender speaks, but this robot
+            # does not hear it itself, and its heartbeat must go on saying so
+            self.liveness.vouched(msg.via, (sender,), now)
+        elif kind in ENGINE_KINDS:
             self.liveness.heard(sender, now)
         known = self._incarnations.get(sender, 0)
         # (0: a sender that does not say. Knowledge messages carry their knowledge
@@ -68,6 +73,7 @@ class Peers:
     def heartbeat(self, msg: TeamMsg, now: float) -> None:
         """A teammate's heartbeat: its stack, where it is, whether it halted."""
         self._stacks[msg.sender] = tuple(msg.stack)
+        self._hears[msg.sender] = tuple(msg.heard)
         self.liveness.at_barrier(msg.sender, msg.barrier, now)
         self.liveness.vouched(msg.sender, tuple(msg.heard), now)
         if msg.phase == HALTED:
@@ -79,6 +85,15 @@ class Peers:
             self.declared_me.discard(msg.sender)
         else:
             self.declared_me.add(msg.sender)
+
+    def missed(self, sender: str) -> bool:
+        """Whether a teammate's last heartbeat says it does not hear `sender` but hears
+        this robot (which can send `sender`'s messages on to it: bite.engine.relay)."""
+        for member, hears in self._hears.items():
+            if hears and member != sender and self.robot in hears and sender not in hears \
+                    and member not in self.halted:
+                return True
+        return False
 
     def stack_of(self, member: str) -> List[StackItem]:
         """`member`'s running entries as its last heartbeat told them ([] if none)."""

@@ -19,6 +19,7 @@ from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
+from bite.engine.relay import Relay
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous
 from bite.engine.transitions import Transitions
@@ -32,10 +33,12 @@ class TeamInput:
 
     def __init__(self, robot: str, team: Tuple[str, ...], facts: KnowledgeStore,
                  out: Outbox, stack: PlanStack, peers: Peers, rendezvous: Rendezvous,
-                 healer: Healer, answers: AnswerBook, steps: Transitions) -> None:
+                 healer: Healer, answers: AnswerBook, steps: Transitions,
+                 relay: Relay) -> None:
         self.robot, self.team, self.facts, self.out = robot, team, facts, out
         self.stack, self.peers, self.rendezvous = stack, peers, rendezvous
         self.healer, self.answers, self.steps = healer, answers, steps
+        self.relay = relay
 
     def message(self, msg: TeamMsg) -> None:
         """A message from the team channel (any kind; the engine keeps its own)."""
@@ -48,6 +51,9 @@ class TeamInput:
         if msg.kind == FACT:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
+        copy = self.relay.copy_of(msg, steps.now)
+        if copy is not None:
+            self.out.send_on(copy)
         restarted = self.peers.heard(msg, steps.now)
         if restarted:
             self.peers.stopped.discard(sender)     # started again: it takes part again
@@ -73,7 +79,10 @@ class TeamInput:
             self._on_heartbeat(msg)
         elif kind == READY:
             self.out.received(kind)
-            self._on_ready(msg)
+            if self.relay.stale(msg):
+                self.out.dropped("stale_ready")
+            else:
+                self._on_ready(msg)
         elif kind == COMMIT:
             self.out.received(kind)
             self._on_commit(msg)
@@ -111,6 +120,12 @@ class TeamInput:
             self.out.dropped("from_failed")
             return False
         self.steps.readmit(msg.sender, msg.incarnation)
+        barrier = self.rendezvous.undecided()
+        if barrier is not None and barrier.merge and msg.sender not in barrier.members:
+            # a merge is where the team takes its members back: one readmitted while
+            # this robot waits there takes part (otherwise copies of the others' READYs,
+            # bite.engine.relay, complete it before the READY that names it comes)
+            self.steps.widen_merge(barrier.ident, (msg.sender,), 0)
         return True
 
     def _on_heartbeat(self, msg: TeamMsg) -> None:

@@ -31,7 +31,8 @@ def team_to_ros(msg: TeamMsg) -> TeamMessage:
                        recipients=list(msg.recipients), seqs=list(msg.seqs),
                        stack=list(msg.stack), answers=list(msg.answers),
                        heard=list(msg.heard), incarnation=msg.incarnation,
-                       incarnations=list(msg.incarnations), tag=bytes(msg.tag))
+                       incarnations=list(msg.incarnations), tag=bytes(msg.tag),
+                       via=msg.via)
 
 
 def team_from_ros(msg: TeamMessage) -> TeamMsg:
@@ -43,7 +44,7 @@ def team_from_ros(msg: TeamMessage) -> TeamMsg:
                    answers=tuple(msg.answers), heard=tuple(msg.heard),
                    incarnation=int(msg.incarnation),
                    incarnations=tuple(int(i) for i in msg.incarnations),
-                   stamp=msg.stamp.to_sec(), tag=bytes(msg.tag))
+                   stamp=msg.stamp.to_sec(), tag=bytes(msg.tag), via=msg.via)
 
 
 def event_to_ros(robot: str, event: EngineEvent) -> Event:
