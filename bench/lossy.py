@@ -86,7 +86,7 @@ def outcome(sim: Simulation) -> str:
         return "halted"
     if any(h.cause != causes.PLAN_FINISHED for h in halts):
         return "halted"
-    joined = {t.robot for t in sim.trace if t.kind == "MERGE" and not t.node}
+    joined = {t.robot for t in sim.trace if t.cause == causes.FINISHED_APART}
     last: Dict[str, Tuple[str, Tuple[str, ...]]] = {}
     for line in sim.trace:
         if line.kind == "DECISION":
