@@ -31,8 +31,8 @@ RELAYED = (READY, COMMIT)
 
 
 class Relay:
-    """Which messages this robot sends on, which it sent on already, and which READYs
-    are older than one it has (a copy overtaken by its sender's next READY)."""
+    """Which messages this robot sends on, which it sent on already, and which copies
+    of READYs are older than one it has (overtaken by their sender's next READY)."""
 
     def __init__(self, robot: str, peers: Peers, remember: int, fresh: float) -> None:
         self.robot = robot
@@ -43,10 +43,11 @@ class Relay:
         self._newest: "OrderedDict[Tuple[str, str], Tuple[int, int]]" = OrderedDict()
 
     def stale(self, msg: TeamMsg) -> bool:
-        """Whether `msg`, a READY, is older than one its sender sent for the same barrier
-        that this robot has read (by incarnation and counter). A sender's own messages
-        arrive in order, but a copy sent on and the direct one race: the older must not
-        undo what the newer said (whom the sender counts, at a merge that widened)."""
+        """Whether `msg`, a copy of a READY, is older than one its sender sent for the
+        same barrier that this robot has read (by incarnation and counter). A sender's
+        own messages arrive in order, but a copy sent on and the direct one race: the
+        older must not undo what the newer said (whom the sender counts, at a merge that
+        widened). Direct READYs are always read: their order is their connection's."""
         if msg.kind != READY:
             return False
         key, order = (msg.sender, msg.barrier), (msg.incarnation, msg.counter)
