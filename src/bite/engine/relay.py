@@ -24,10 +24,11 @@ from collections import OrderedDict
 from dataclasses import replace
 from typing import Optional, Tuple
 
+from bite.barrierbook import remember
 from bite.engine.peers import Peers
 from bite.messages import COMMIT, READY, TeamMsg
 
-RELAYED = (READY, COMMIT)
+KINDS_SENT_ON = (READY, COMMIT)
 
 
 class Relay:
@@ -54,22 +55,17 @@ class Relay:
         newest = self._newest.get(key)
         if newest is not None and order < newest and msg.via:
             return True
-        self._newest[key] = order
-        self._newest.move_to_end(key)
-        if len(self._newest) > self._remember:
-            self._newest.popitem(last=False)
+        remember(self._newest, key, order, self._remember)
         return False
 
     def copy_of(self, msg: TeamMsg, now: float) -> Optional[TeamMsg]:
         """The copy of `msg` to send on, or None (not needed, sent on already, or old:
         sent more than `fresh` seconds ago, by its stamp)."""
-        if msg.kind not in RELAYED or msg.via or msg.sender == self.robot or \
+        if msg.kind not in KINDS_SENT_ON or msg.via or msg.sender == self.robot or \
                 now - msg.stamp > self.fresh or not self.peers.missed(msg.sender):
             return None
         key = (msg.sender, msg.incarnation, msg.kind, msg.barrier, msg.team, msg.nodes)
         if key in self._sent:
             return None
-        self._sent[key] = None
-        if len(self._sent) > self._remember:
-            self._sent.popitem(last=False)
+        remember(self._sent, key, None, self._remember)
         return replace(msg, via=self.robot)
