@@ -14,6 +14,7 @@ from typing import Iterable, Tuple
 from bite import causes
 from bite.answerbook import AnswerBook
 from bite.barrierbook import Outcome
+from bite.barriernames import merge_prefix, parse_merge
 from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
@@ -121,11 +122,14 @@ class TeamInput:
             return False
         self.steps.readmit(msg.sender, msg.incarnation)
         barrier = self.rendezvous.undecided()
-        if barrier is not None and barrier.merge and msg.sender not in barrier.members:
+        merge = parse_merge(barrier.ident) if barrier is not None and barrier.merge \
+            else None
+        if merge is not None and msg.sender not in barrier.members:
             # a merge is where the team takes its members back: one readmitted while
             # this robot waits there takes part (otherwise copies of the others' READYs,
             # bite.engine.relay, complete it before the READY that names it comes)
-            self.steps.widen_merge(barrier.ident, (msg.sender,), 0)
+            self.steps.widen_merge(merge_prefix(merge.kind, merge.entry), (msg.sender,),
+                                   merge.generation)
         return True
 
     def _on_heartbeat(self, msg: TeamMsg) -> None:
