@@ -27,6 +27,7 @@ from bite.ownfiles import NotInstalled, package_dir, program
 from bite.plan import PlanError, load_plan, package_plan_paths
 from bite.sim import NetConfig, Simulation
 from bite.simhost import BehaviorClasses
+from bite.simlinks import LINUX_RTO_MAX
 from bite.story import attack_rounds, check_sample
 
 
@@ -58,6 +59,15 @@ def build_parser() -> argparse.ArgumentParser:
                         help="the first half of the robots and the rest are two hosts "
                              "whose link loses P of its packets, under TCP (stalls, "
                              "in order), as test_netns's lossy run")
+    parser.add_argument("--tcp-rto-max", type=float, default=NetConfig.rto_max,
+                        metavar="S", help="with --tcp-loss: the most a retransmission "
+                        "waits (1 s, as bite sets the team topic's sockets on Linux 6.15 "
+                        f"and later; {LINUX_RTO_MAX:g} on older kernels)")
+    parser.add_argument("--tcp-linear-retries", type=int,
+                        default=NetConfig.linear_retries, metavar="N",
+                        help="with --tcp-loss: retransmissions that wait the least "
+                        "timeout before it doubles (6, thin-stream linear timeouts; 0 "
+                        "is Linux's default, as rospy leaves it)")
     parser.add_argument("--faults-seed", type=int, default=None, metavar="N",
                         help="partitions and pauses drawn for seed N, as the healing "
                              "tests do (the team must finish as one team)")
@@ -134,7 +144,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 1
     robots = [f"robot{i}" for i in range(1, args.robots + 1)]
     net = NetConfig(delay=args.delay / 1000.0, jitter=args.delay / 1000.0,
-                    drop=args.drop, duplicate=args.duplicate)
+                    drop=args.drop, duplicate=args.duplicate,
+                    linear_retries=args.tcp_linear_retries, rto_max=args.tcp_rto_max)
     try:
         behaviors = BehaviorClasses(launcher)
     except (OSError, ValueError, SyntaxError) as error:

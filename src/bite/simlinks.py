@@ -13,7 +13,8 @@ import random
 from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
-RTO_MIN, RTO_MAX = 0.2, 120.0   # Linux's TCP retransmission timeout, least and most
+RTO_MIN = 0.2           # Linux's least TCP retransmission timeout
+LINUX_RTO_MAX = 120.0   # and the most it grows to, unless a socket asks for less
 
 
 @dataclass(frozen=True)
@@ -24,6 +25,13 @@ class NetConfig:
     jitter: float = 0.002
     drop: float = 0.0
     duplicate: float = 0.0
+    # A lossy link's TCP as bite.ros.sockets sets up the team topic's connections: the
+    # first `linear_retries` retransmissions of a flight wait RTO_MIN each (linear
+    # timeouts for a thin stream), later ones double the wait, up to `rto_max` (1 s:
+    # Linux 6.15 and later; an older kernel keeps LINUX_RTO_MAX). Linux's defaults, as
+    # rospy leaves them: linear_retries=0, rto_max=LINUX_RTO_MAX.
+    linear_retries: int = 6
+    rto_max: float = 1.0
 
 
 class Links:
@@ -51,7 +59,8 @@ class Links:
         between virtual times `start` and `end`, and is a TCP connection, as rospy's
         are: nothing is lost, but a lost packet is sent again after a retransmission
         timeout that doubles at each further loss, and what was sent after it waits
-        behind it (head-of-line blocking). At 20 % loss a stall of seconds is common,
+        behind it (head-of-line blocking); NetConfig says how the timeout grows. With
+        Linux's defaults, at 20 % loss a stall of seconds is common,
         while every message still arrives, in order: unlike `cut`, or the network's
         drop, which loses single messages."""
         self._lossy.append((sender, receiver, loss, start, end))
@@ -93,8 +102,9 @@ class Links:
         written meanwhile in the next flight, once that one has arrived (after a
         retransmission timeout TCP sends one segment, then opens its window again as
         acknowledgements come). Each flight takes the network's delay, plus a
-        retransmission timeout (Linux's least, 0.2 s, doubled at each loss) for each
-        time it is lost in a row; nothing overtakes what was written before it. (A draw
+        retransmission timeout for each time it is lost in a row (Linux's least, 0.2 s,
+        the same for the first NetConfig.linear_retries of them, then doubled at each
+        loss up to NetConfig.rto_max); nothing overtakes what was written before it. (A draw
         per message instead, each with its own retransmissions from 0.2 s, made the
         stalls of a busy connection longer, the more it sent: messages written during
         a stall are not segments of their own on the wire.)"""
@@ -105,10 +115,12 @@ class Links:
             when = arrives             # the flight that waits for the stall to end
         else:
             sent = now if now >= last else last
-            stall, timeout = 0.0, RTO_MIN
+            stall, timeout, tries = 0.0, RTO_MIN, 0
             while self.rng.random() < loss:
                 stall += timeout
-                timeout = min(2 * timeout, RTO_MAX)
+                tries += 1
+                if tries > self.net.linear_retries:
+                    timeout = min(2 * timeout, self.net.rto_max)
             when = sent + max(0.0, self.rng.gauss(self.net.delay, self.net.jitter)) + stall
             self._flights[link] = (sent, when)
         when = max(when, last + 1e-6)

@@ -1,12 +1,13 @@
 """Two hosts (two robots each; three for the 40 % test), the link between them lossy,
 in the simulation: what
-test/ros/test_netns.py does with `nft` on ROS, here with rospy's TCP connections modelled
-(bite.sim's `lossy`: nothing is lost, a lost packet stalls its connection for a
-retransmission timeout that doubles at each loss in a row). At 20 % loss a stall of
-seconds is common, and a failure detector with a fixed timeout takes stall after stall
-for a death; the team re-allocates and merges over and over. With timeouts that follow
-the link, and a teammate others still hear not taken for dead (bite.liveness), the team
-finishes the plan as one team at 20 and 30 %, and within a bound at 40 %."""
+test/ros/test_netns.py does with `nft` on ROS, here with the team topic's TCP connections
+modelled (bite.simlinks' `lossy`: nothing is lost, a lost packet stalls its connection for
+a retransmission timeout, the same for its first 6 tries and then doubling, up to 1 s as
+bite.ros.sockets sets them on Linux 6.15 and later). A stall of seconds is common, and
+a failure detector with a fixed timeout takes stall after stall for a death; the team
+re-allocates and merges over and over. With timeouts that follow the link, a teammate others still hear not taken for dead (bite.liveness), and its READYs
+sent on by those who hear it (bite.engine.relay), the team finishes the plan as one team
+at 20 and 30 %, and within a bound at 40 %."""
 import pytest
 
 from bite import causes
@@ -44,33 +45,23 @@ def how_it_ended(sim):
     return halts, last
 
 
-# the one seed of the 200 that does not (2026-12-22, since teammates' READYs and COMMITs
-# are sent on: bite.engine.relay): at 30 %, robot1 and robot2 declare robot3 failed 3 s
-# before the last vote, every connection from host b silent for 2 s at once, and take
-# that vote without it while robots 3 and 4 count all four: one last vote, one robot
-# left out of one part's team (the outcome noted at 40 % in docs/failures.md)
-LEFT_OUT_AT_THE_END = {(0.3, 88)}
-
-
 @pytest.mark.parametrize("seeds", seed_parts(100, 20))
 @pytest.mark.parametrize("loss", [0.2, 0.3])
 def test_every_robot_finishes_the_plan_as_one_team_across_a_lossy_link(loss, seeds):
-    # (bite_sim --robots 4 --delay 1 --tcp-loss L --seed S replays a seed)
-    bad = [(seed, ended) for seed in seeds if (loss, seed) not in LEFT_OUT_AT_THE_END
-           and (ended := how_it_ended(run(seed, loss))) is not None]
+    # (bite_sim --robots 4 --delay 1 --tcp-loss L --seed S replays a seed. With Linux's
+    # defaults, as rospy leaves them, --tcp-linear-retries 0 --tcp-rto-max 120, seed 88
+    # at 30 % ends with robot3 left out of host a's last vote: declared failed for a 2 s
+    # silence of every connection from host b, 3 s before it. A kernel older than 6.15
+    # gives linear timeouts alone, which this model makes look better than they were on
+    # the wire: bench/netns_stalls.py, 30 %)
+    bad = [(seed, ended) for seed in seeds
+           if (ended := how_it_ended(run(seed, loss))) is not None]
     assert bad == []
 
 
-@pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="a robot declared failed for a 2 s silence just "
-                   "before the last vote is left out of it (LEFT_OUT_AT_THE_END)")
-@pytest.mark.parametrize("loss, seed", sorted(LEFT_OUT_AT_THE_END))
-def test_the_robot_left_out_of_the_last_vote(loss, seed):
-    assert how_it_ended(run(seed, loss)) is None
-
-
 # virtual s: the bound README states; the slowest of bench/lossy.py's 300 runs at 40 %
-# (4, 6 and 8 robots) took 662 s, 12.9 times its clean run
+# (4, 6 and 8 robots) took 662 s, 12.9 times its clean run, with Linux's retransmission
+# timeouts; 89 s (1.12 times) with those bite.ros.sockets sets
 LIMIT_40 = 900.0
 
 

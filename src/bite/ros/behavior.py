@@ -39,6 +39,7 @@ from bite.behaviorload import load
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
 from bite.ros.reregister import follow_main_node
+from bite.ros.sockets import tune_this_process
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
@@ -354,6 +355,7 @@ def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
             load(registry, behavior_name, _FOLDER[0])
         except Exception:  # noqa: BLE001 - reported by _construct, for its entry
             pass
+    tune_this_process()     # (bite.ros.sockets)
     rospy.init_node("behavior", disable_signals=True)
     follow_main_node(robot)
     process = _Process(standby=True)
@@ -438,6 +440,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
         return 2
     threading.Thread(target=_watch_parent, daemon=True).start()
     _load(registry, args.behavior, args.robot)
+    tune_this_process()     # (bite.ros.sockets)
     rospy.init_node("behavior", disable_signals=True)
     follow_main_node(args.robot)
     process = _Process()

@@ -8,6 +8,7 @@ import rospy
 
 from bite.plan import PlanError, load_plan
 from bite.ros.rosout import cache_rosout_setting
+from bite.ros.sockets import tune_this_process
 from bite.ros.settings import RobotSettings, SettingsError, plan_paths, read_settings
 
 
@@ -21,6 +22,7 @@ def _fail(message: str, code: int) -> int:
 
 def run_robot_node(argv: List[str], script: str, default_name: str, need_team: bool,
                    build: Callable[[RobotSettings, object], object]) -> int:
+    tune_this_process()     # the team's connections and the master's (bite.ros.sockets)
     rospy.init_node(default_name)
     cache_rosout_setting()
     try:

@@ -24,6 +24,7 @@ from bite import causes
 from bite.ros.names import ORIGINAL_ROOT
 from bite.ros.master_watch import publishers_answer
 from bite.ros.reregister import keep_registered
+from bite.ros.sockets import tune_this_process
 from bite.story import check_agreement, check_sample
 
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
@@ -242,6 +243,7 @@ def main(argv: Optional[List[str]] = None) -> int:
               f"{len(robots)}; give robots:={args.most} or fewer, or write a launch file "
               "with more includes of bite's robot.launch", file=sys.stderr, flush=True)
         return 2
+    tune_this_process()     # (bite.ros.sockets)
     rospy.init_node("mission")
     keep_registered()
     mission = Mission(robots, args.quiet)

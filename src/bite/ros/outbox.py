@@ -20,15 +20,15 @@ from __future__ import annotations
 
 import functools
 import queue
-import socket
-import struct
 import threading
 import time
 import warnings
-import weakref
 from typing import Any, Callable
 
 import rospy
+
+from bite.ros import sockets
+from bite.ros.sockets import ConnectionTuner
 
 SEND_TIMEOUT = 1.0   # seconds a write to one subscriber may block before it is dropped
 
@@ -42,10 +42,8 @@ class Outbox:
     """The node's sending thread; `publisher()` makes the publishers that use it."""
 
     def __init__(self, send_timeout: float = SEND_TIMEOUT) -> None:
-        self._timeval = struct.pack("ll", int(send_timeout),
-                                    int((send_timeout % 1.0) * 1e6))
+        self._tuner = ConnectionTuner(sockets.send_timeout(send_timeout))
         self._queue: "queue.Queue[Callable[[], None]]" = queue.Queue()
-        self._guarded: "weakref.WeakSet[object]" = weakref.WeakSet()
         self._thread = threading.Thread(target=self._run, name="bite-outbox", daemon=True)
         self._thread.start()
 
@@ -88,7 +86,7 @@ class Outbox:
                 self._queue.task_done()
 
     def _send(self, publisher: rospy.Publisher, msg: Any) -> None:
-        self._guard(publisher)
+        self._tuner.tune(publisher)   # (rospy leaves its sockets blocking for good)
         try:
             publisher.publish(msg)
         except rospy.ROSException:
@@ -96,21 +94,6 @@ class Outbox:
         except Exception as error:  # noqa: BLE001 - one bad message must not end sending
             rospy.logerr("bite: could not publish on %s: %r", publisher.resolved_name,
                          error)
-
-    def _guard(self, publisher: rospy.Publisher) -> None:
-        """Give each new connection of `publisher` the send timeout (rospy leaves its
-        sockets blocking without one)."""
-        for connection in list(getattr(publisher.impl, "connections", ())):
-            if connection in self._guarded:
-                continue
-            sock = getattr(connection, "socket", None)
-            if sock is None:
-                continue
-            try:
-                sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, self._timeval)
-            except (OSError, AttributeError):
-                pass    # not a TCP socket we can tune; it keeps rospy's behaviour
-            self._guarded.add(connection)
 
 
 class Publication:
