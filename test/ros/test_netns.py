@@ -156,11 +156,13 @@ def mission(hosts, tmp_path, name, during=None):
         "the master did not start on host a"
     for host in ("b", "a"):
         # roslaunch gives up on the master at its first unanswered question (its check
-        # at start, or setting the parameters), which across a lossy link happens: wait
-        # for the master, and launch again when it gave up, as an operator would
+        # at start, or setting the parameters: 5 s for a new TCP connection whose SYN
+        # is sent again after 1 and 3 s), which across a lossy link happens: wait for
+        # the master, and launch again until it starts, as an operator would (at 30 %
+        # loss each way five tries were not always enough)
         path = launch_file(home / f"{host}.launch", host, bag, result)
-        hosts.run(host, ["sh", "-c", f"for try in 1 2 3 4 5; do roslaunch --wait {path} "
-                         "&& break; echo 'roslaunch gave up: launching again'; done"],
+        hosts.run(host, ["sh", "-c", f"until roslaunch --wait {path}; do "
+                         "echo 'roslaunch gave up: launching again'; sleep 1; done"],
                   home, logs[host])
 
     def text(host="a"):
