@@ -2,7 +2,8 @@
 
 The sample mission on 4, 6 and 8 simulated robots split over two hosts (the first half and
 the rest, as `bite_sim --tcp-loss` and test_netns do), the link between them lossy under
-TCP (bite.simlinks: nothing lost, stalls behind retransmissions, in order) at 10-40 %
+TCP (bite.simlinks: nothing lost, stalls behind retransmissions, in order, retransmitting
+as bite.ros.sockets sets the team topic's connections on Linux 6.15 and later) at 10-40 %
 packet loss, or clean but silent one way (host a's messages do not reach host b) for 5, 15
 or 30 s from a moment drawn per seed in the first minute, when the team is at one of its
 first barriers or between them. Each run is classified:
@@ -180,12 +181,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(row)
     if not args.no_save and not args.src:
         sys.path.insert(0, HERE)
-        from results import load_results, replace_rows, save_results
-        results = load_results()
-        kept = results.setdefault("lossy", [])
-        for row in rows:
-            replace_rows(kept, row, ("robots", "loss", "silence"))
-        save_results(results)
+        from results import save_rows
+        save_rows("lossy", rows, ("robots", "loss", "silence"))
     return 0
 
 

@@ -36,7 +36,11 @@ def lossy_section(results: dict) -> List[str]:
     lines = ["", "## A bad link between two hosts (bench/lossy.py)", "",
              "The sample mission in the simulation, the team split over two hosts (the "
              "first half and the rest); the link between them lossy under TCP (nothing "
-             "lost, stalls behind retransmissions, in order), or clean but silent from host "
+             "lost, stalls behind retransmissions, in order; a lost segment is sent again "
+             "0.2 s later for its first seven losses in a row, then after a wait that "
+             "doubles, at most 1 s, as "
+             "bite.ros.sockets sets the team topic's connections on Linux 6.15 and later), "
+             "or clean but silent from host "
              "a to host b for a while from a moment drawn per seed in the first minute. "
              "'one team': every robot finished the plan at one barrier; 'apart': every "
              "robot finished it, some because half the team had finished it while they were "
@@ -89,4 +93,30 @@ def netns_section(results: dict) -> List[str]:
             f"| {_share(r['halted'])} | {_share(r['churn'])} | {_figure(r['time_p50'])} | "
             f"{ratio} | {_figure(r['merges_p50'])} | {_figure(r['declarations_p50'])} | "
             f"{_figure(r['readys_per_decision_p50'])} | {r['date']} |")
+    return lines
+
+
+def stalls_section(results: dict) -> List[str]:
+    """The rows of bench/netns_stalls.py: how late one connection's messages arrive
+    across the lossy link, by the sockets' set-up."""
+    rows = sorted(results.get("netns_stalls") or [], key=lambda r: r["loss"])
+    if not rows:
+        return []
+    lines = ["", "## A team connection across a lossy link (bench/netns_stalls.py)", "",
+             "test_netns's two hosts; one TCP connection per set-up carries 100-byte "
+             "messages from host a to host b at 5 a second (a robot's team traffic), all "
+             "set-ups at once over the same link; lateness from sending to arriving, of "
+             "those that arrived by 20 s after the last was sent (one connection of "
+             "`--seconds` per row: a sample, not a distribution's tail). Linux's defaults "
+             "are what rospy leaves a connection with; bite.ros.sockets gives every TCP "
+             "socket of bite's processes linear timeouts (every kernel: 'linear timeouts' "
+             "is what a kernel older than 6.15 gets) and a retransmission timeout of at "
+             "most 1 s (Linux 6.15 and later).", "",
+             "| loss each way | set-up | seconds | arrived | p50 (s) | p90 (s) | p99 (s) | "
+             "worst (s) | measured |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['loss']} % | {r['setup']} | {r['seconds']:g} | "
+                     f"{_share(r.get('arrived', 0.0))} | {_figure(r.get('p50'))} | "
+                     f"{_figure(r.get('p90'))} | {_figure(r.get('p99'))} | "
+                     f"{_figure(r.get('max'))} | {r['date']} |")
     return lines

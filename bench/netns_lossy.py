@@ -95,13 +95,16 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--loss", type=int, action="append", help="percent (repeatable)")
     parser.add_argument("--no-save", action="store_true")
+    parser.add_argument("--keep", metavar="DIR", help="leave each run's logs and bag in "
+                        "DIR (default: a temporary folder, removed at the end)")
     args = parser.parse_args(argv)
     why = netns.why_not()
     if why or not shutil.which("nft"):
         print(f"netns_lossy: cannot run here: {why or 'no nft (nftables)'}", file=sys.stderr)
         return 2
     rows = []
-    scratch = Path(tempfile.mkdtemp(prefix="bite_netns_"))
+    scratch = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bite_netns_"))
+    scratch.mkdir(parents=True, exist_ok=True)
     for percent in args.loss or LOSSES:
         runs = [one_run(percent, scratch, i) for i in range(args.runs)]
         for r in runs:
@@ -116,13 +119,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(row, flush=True)
     if not args.no_save:
         sys.path.insert(0, HERE)
-        from results import load_results, replace_rows, save_results
-        results = load_results()
-        kept = results.setdefault("netns_lossy", [])
-        for row in rows:
-            replace_rows(kept, row, ("loss",))
-        save_results(results)
-    shutil.rmtree(scratch, ignore_errors=True)
+        from results import save_rows
+        save_rows("netns_lossy", rows, ("loss",))
+    if not args.keep:
+        shutil.rmtree(scratch, ignore_errors=True)
     return 0
 
 

@@ -9,7 +9,7 @@ from typing import List, Tuple
 from common import HERE
 from scenarios import EXCHANGE_VARIANTS
 from probes import FEW_KEY
-from lossy_table import lossy_section, netns_section
+from lossy_table import lossy_section, netns_section, stalls_section
 
 
 RESULTS_JSON = os.path.join(HERE, "results.json")
@@ -35,6 +35,15 @@ def replace_rows(rows: List[dict], new: dict, keys: Tuple[str, ...]) -> None:
             rows[index] = new
             return
     rows.append(new)
+
+def save_rows(section: str, rows: List[dict], keys: Tuple[str, ...]) -> None:
+    """Put `rows` into results.json's `section`, each in place of the row that matches it
+    on `keys` (the others measured before stay), and write both files again."""
+    results = load_results()
+    kept = results.setdefault(section, [])
+    for row in rows:
+        replace_rows(kept, row, keys)
+    save_results(results)
 
 def scale_runs(row: dict) -> Tuple[int, int]:
     """(runs completed, runs) of a scale row; rows from before --runs were one run."""
@@ -147,7 +156,7 @@ def render(results: dict) -> str:
                          f" | {busy} % | {waited} %"
                          " |")
     lines += cpu_section(results) + few_section(results) + lossy_section(results) + \
-        netns_section(results)
+        netns_section(results) + stalls_section(results)
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "
