@@ -86,14 +86,20 @@ class Hosts:
 
     def lossy(self, percent):
         """Drop `percent` % of the packets coming into each host over the link (not
-        those between a host's own nodes)."""
+        those between a host's own nodes); 100: every one (the devices stay up)."""
         for host, ns in self.ns.items():
+            share = "" if percent >= 100 else f"numgen random mod 100 < {percent} "
             for rule in ("add table inet bite",
                          "add chain inet bite in { type filter hook input priority 0; }",
-                         f"add rule inet bite in iifname {self.dev[host]} "
-                         f"numgen random mod 100 < {percent} drop"):
+                         f"add rule inet bite in iifname {self.dev[host]} {share}drop"):
                 subprocess.run(["ip", "netns", "exec", ns, "nft", *rule.split()],
                                check=True, timeout=30)
+
+    def clear_loss(self):
+        """Undo `lossy`: the link carries every packet again."""
+        for ns in self.ns.values():
+            subprocess.run(["ip", "netns", "exec", ns, "nft", "delete", "table", "inet",
+                            "bite"], check=True, timeout=30)
 
     def stop_all(self):
         for proc in self.procs:
@@ -255,9 +261,7 @@ def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
             # TCP may stall past the failure timeout: a false declaration heals, and the
             # story may then differ from the undisturbed one, but never the end
             finished_as_one_team(out, tmp_path / "lossy")
-            for ns in hosts.ns.values():
-                subprocess.run(["ip", "netns", "exec", ns, "nft", "delete", "table", "inet",
-                                "bite"], check=True, timeout=30)
+            hosts.clear_loss()
 
         def cut(text):
             assert wait_until(lambda: text().count("decided") >= 8, 120), text()

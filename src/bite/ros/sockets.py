@@ -13,7 +13,8 @@ Two sets of options:
   (registering a node, a topic, a service: each its own connection), which with the
   kernel's defaults held a robot's start for minutes. How long a connection is given
   before it is given up stays the kernel's: 15 minutes unacknowledged (at one try a
-  second, the kernel's 15 retries would end it after a 15 s outage) and about 2 minutes
+  second, the kernel's 15 retries would end it after a 15 s outage: so they did, and
+  still do when this host's own network device is down, measured) and about 2 minutes
   of SYNs.
 - `send_timeout(seconds)`, for the node's own topics (bite.ros.outbox), set by a
   `ConnectionTuner` on each new connection of a publisher before it is written to: a write
