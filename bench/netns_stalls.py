@@ -40,6 +40,7 @@ sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 from bite.ros import sockets  # noqa: E402
+import test_netns as netns  # noqa: E402
 
 SIZE, RATE, GRACE = 100, 5.0, 20.0
 SETUPS = {"Linux's defaults": [],
@@ -110,7 +111,6 @@ def send(setup: str, host: str, port: int, seconds: float) -> None:
 
 
 def measure(percent: int, seconds: float) -> List[Dict[str, object]]:
-    import test_netns as netns
     scratch = Path(tempfile.mkdtemp(prefix="bite_stalls_"))
     receivers = []
     with netns.two_hosts() as hosts:
@@ -152,7 +152,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--seconds", type=float, default=120.0)
     parser.add_argument("--no-save", action="store_true")
     args = parser.parse_args(argv)
-    import test_netns as netns
     why = netns.why_not()
     if why or not shutil.which("nft"):
         print(f"netns_stalls: cannot run here: {why or 'no nft (nftables)'}", file=sys.stderr)

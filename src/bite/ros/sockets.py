@@ -75,6 +75,8 @@ def set_options(sock: socket.socket, options: List[Option], refused: Set[int]) -
 
 
 _REFUSED: Set[int] = set()   # by this kernel, in this process
+_TEAM_LINK = team_link()     # built once: every socket of the process gets the same
+_PLAIN = socket.socket       # the class before tune_this_process replaced it
 
 
 class _TunedSocket(socket.socket):
@@ -86,7 +88,7 @@ class _TunedSocket(socket.socket):
         super().__init__(family, type, proto, fileno)
         if self.family in (socket.AF_INET, socket.AF_INET6) and \
                 self.type == socket.SOCK_STREAM:
-            set_options(self, team_link(), _REFUSED)
+            set_options(self, _TEAM_LINK, _REFUSED)
 
 
 def tune_this_process() -> None:
@@ -109,7 +111,7 @@ class ConnectionTuner:
             if connection in self._tuned:
                 continue
             sock = getattr(connection, "socket", None)
-            if isinstance(sock, socket.socket):
+            if isinstance(sock, _PLAIN):   # made before or after tuning
                 set_options(sock, self.options, self.refused)
             if sock is not None:
                 self._tuned.add(connection)
