@@ -1,5 +1,6 @@
 """What the script-driven ROS tests share: waiting for an event with a deadline, a
-roscore of a test's own on a free port, and ending every process a test started.
+roscore of a test's own on a free port, helper nodes run from a script of the test's,
+and ending every process a test started.
 
 roscore's rosmaster and rosout, and the nodes roslaunch starts, each run in a process
 group of their own, so killing the group a test started leaves them running; they are
@@ -10,8 +11,10 @@ import pathlib
 import signal
 import socket
 import subprocess
+import sys
 import time
-from typing import Callable, Dict
+import xmlrpc.client
+from typing import Callable, Dict, List
 
 import rosgraph
 
@@ -71,3 +74,54 @@ def kill_master(core: subprocess.Popen, port: int, home: pathlib.Path) -> None:
             os.kill(pid, signal.SIGKILL)
         except ProcessLookupError:
             pass                                       # it ended meanwhile
+
+
+class HelperNodes:
+    """A roscore of a test's own on `port`, and nodes run from `script` (its first
+    argument names the node's role), each writing what it says to `<role>.out` in
+    `home`. A context manager: leaving it ends them all and the master."""
+
+    def __init__(self, script: str, home: pathlib.Path, port: int, caller: str,
+                 **env: str) -> None:
+        self.script, self.home, self.port, self.caller = script, home, port, caller
+        self.uri = f"http://127.0.0.1:{port}"
+        self.env = dict(os.environ, ROS_MASTER_URI=self.uri, ROS_HOME=str(home), **env)
+        self.core = start_roscore(port, self.env, caller)
+        self.procs: Dict[str, subprocess.Popen] = {}
+
+    def start(self, role: str, *args: str) -> subprocess.Popen:
+        """Node `role` (with `args`), its stdin a pipe for the test to write to."""
+        self.procs[role] = subprocess.Popen(
+            [sys.executable, self.script, role, *args], env=self.env,
+            stdout=open(self.home / f"{role}.out", "w"), stderr=subprocess.STDOUT,
+            stdin=subprocess.PIPE, text=True, start_new_session=True)
+        return self.procs[role]
+
+    def tell(self, role: str, line: str) -> None:
+        self.procs[role].stdin.write(line + "\n")
+        self.procs[role].stdin.flush()
+
+    def said(self, role: str) -> str:
+        path = self.home / f"{role}.out"
+        return path.read_text() if path.exists() else ""
+
+    def restart_master(self) -> None:
+        kill_master(self.core, self.port, self.home)
+        self.core = start_roscore(self.port, self.env, self.caller)
+
+    def state(self) -> List[list]:
+        """The master's [publishers, subscribers, services], as getSystemState says."""
+        _code, _message, state = xmlrpc.client.ServerProxy(self.uri).getSystemState(
+            self.caller)
+        return state
+
+    def close(self) -> None:
+        for process in self.procs.values():
+            kill_group(process)
+        kill_master(self.core, self.port, self.home)
+
+    def __enter__(self) -> "HelperNodes":
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.close()

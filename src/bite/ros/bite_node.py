@@ -47,6 +47,7 @@ from bite.ros.robottopics import RobotTopics
 from bite.ros.settings import RobotSettings
 from bite.ros.spawner import Spawner
 from bite.ros.steplog import StepLog
+from bite.ros.team_links import TeamLinks
 
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
@@ -177,6 +178,8 @@ class BiteNode:
         self._knowledge_thread: Optional[threading.Thread] = None
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, Counters(), auth)
+        assert self.channel.subscriber is not None
+        self.links = TeamLinks(self.channel.subscriber, self._links_mended)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         local, self._standard_services = None, []
@@ -245,6 +248,9 @@ class BiteNode:
             now = time.time()
             if now >= next_poll:
                 next_poll = now + POLL
+                if self.halt is None:
+                    self.links.look(now, bool(self._last_status and
+                                              self._last_status.failed))
                 self.spawner.refill(quiet=not self.engine.deciding())
                 for ident, code, crash in self.spawner.poll():
                     self._execute(self.engine.on_behavior_exit(ident, code, now, crash))
@@ -368,6 +374,13 @@ class BiteNode:
         held, self._held_starts = self._held_starts, []
         for action in held:
             self._start(action)
+
+    def _links_mended(self, missing: List[str]) -> None:
+        """The master listed team publishers this node had no connection to (a thread
+        of bite.ros.team_links): say so, once each time."""
+        rospy.logwarn(f"[{self.settings.robot}] bite: connecting to {len(missing)} team "
+                      f"topic publisher(s) the master lists and this robot had no "
+                      f"connection to: {', '.join(missing)}")
 
     def _publish_counters(self) -> None:
         """The engine's counts (its thread's alone) and the channel's (counted by rospy's

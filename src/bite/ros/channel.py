@@ -35,6 +35,11 @@ class TeamChannel:
         self._sub = None if on_message is None else rospy.Subscriber(
             topic, TeamMessage, self._receive, queue_size=1000, tcp_nodelay=True)
 
+    @property
+    def subscriber(self) -> Optional[rospy.Subscriber]:
+        """The team topic's subscriber (None when this node only sends)."""
+        return self._sub
+
     def connected(self) -> int:
         return self._pub.get_num_connections()
 
