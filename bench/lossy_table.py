@@ -82,15 +82,22 @@ def netns_section(results: dict) -> List[str]:
              "each host (nftables). Outcomes as test_netns judges them; 'no end': the "
              "mission did not end within test_netns's 240 s (slow or stuck: not told apart). Time from the first to the last recorded event; merges, "
              "declarations and READYs per decision from the recorded bag (the recorder's "
-             "own connections lose some of them too), medians per run.", "",
-             "| loss | runs | one team | apart | halted | no end | time p50 (s) | over clean |"
-             " merges | declarations | READYs / decision | measured |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "own connections lose some of them too), medians per run; 'decided two ways': "
+             "the share of runs with a barrier whose members took different decisions "
+             "(one whose READY a stall kept from the others decided with them, they "
+             "without it; it merged back later; bite_mission says FAILED for such a run, "
+             "and the team still ends as one).", "",
+             "| loss | runs | one team | apart | halted | no end | decided two ways | "
+             "time p50 (s) | over clean | merges | declarations | READYs / decision | "
+             "measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ratio = _times(r["time_p50"] / clean) if clean and r["time_p50"] else "n/a"
         lines.append(
             f"| {r['loss']} % | {r['runs']} | {_share(r['one team'])} | {_share(r['apart'])} "
-            f"| {_share(r['halted'])} | {_share(r['churn'])} | {_figure(r['time_p50'])} | "
+            f"| {_share(r['halted'])} | {_share(r['churn'])} | "
+            f"{_share(r['two_ways_runs']) if 'two_ways_runs' in r else 'not counted'} | "
+            f"{_figure(r['time_p50'])} | "
             f"{ratio} | {_figure(r['merges_p50'])} | {_figure(r['declarations_p50'])} | "
             f"{_figure(r['readys_per_decision_p50'])} | {r['date']} |")
     return lines

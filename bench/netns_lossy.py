@@ -16,7 +16,10 @@ Figures per run, from the bag bite_mission recorded (a lossy link also drops som
 recorder's own messages, so the counts are at least what happened): time from the first
 to the last recorded event, merges (distinct merge barriers), declarations (FAILURE
 events that declare a teammate failed) and READYs per decision (team-channel READYs over
-DECISION events). `python3 bench/netns_lossy.py --runs 5` writes the rows into
+DECISION events), and the barriers decided two ways (`bite.story.check_agreement`: members
+of one barrier took different decisions, as when a stall kept one member's READY from
+the others while theirs reached it: it decides with them, they without it, and it merges
+back later; bite_mission says FAILED for such a run). `python3 bench/netns_lossy.py --runs 5` writes the rows into
 bench/results.json ("netns_lossy") and bench/RESULTS.md.
 """
 from __future__ import annotations
@@ -36,6 +39,7 @@ sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 import test_netns as netns  # noqa: E402
+from bite.story import check_agreement  # noqa: E402
 
 LOSSES = (0, 20, 30, 40)
 
@@ -61,7 +65,8 @@ def figures(run) -> Dict[str, float]:
             "merges": len({e.barrier for e in events if e.kind == "MERGE" and e.node}),
             "declarations": sum(1 for e in events if e.kind == "FAILURE" and
                                 "declared failed" in e.detail),
-            "readys_per_decision": readys / decisions if decisions else 0.0}
+            "readys_per_decision": readys / decisions if decisions else 0.0,
+            "two_ways": len({p.split()[1] for p in check_agreement(events)})}
 
 
 def one_run(percent: int, scratch: Path, index: int) -> Dict[str, object]:
@@ -81,7 +86,7 @@ def one_run(percent: int, scratch: Path, index: int) -> Dict[str, object]:
                               "wall": time.monotonic() - began}
     row.update(figures(run) if run is not None else
                {"time": None, "merges": None, "declarations": None,
-                "readys_per_decision": None})
+                "readys_per_decision": None, "two_ways": None})
     return row
 
 
@@ -114,6 +119,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                   for k in ("one team", "apart", "halted", "churn")},
                **{f"{k}_p50": median([r[k] for r in runs])
                   for k in ("time", "merges", "declarations", "readys_per_decision")},
+               "two_ways_runs": sum(1 for r in runs if r["two_ways"]) / len(runs),
                "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
         rows.append(row)
         print(row, flush=True)

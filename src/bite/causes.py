@@ -14,7 +14,7 @@ BEHAVIOUR_RETURNED = "behaviour_returned"    # run() returned; the entry stays
 BEHAVIOUR_CRASHED = "behaviour_crashed"      # non-zero exit; started again
 BEHAVIOUR_GAVE_UP = "behaviour_gave_up"      # crashed once too often; not started again
                                              # (and the HALT's, with on_gave_up "halt")
-BEHAVIOUR_KILLED = "behaviour_killed"        # ignored its stop for the grace; killed
+BEHAVIOUR_KILLED = "behaviour_killed"        # alive a grace after its stop; killed
 # FAILURE: a teammate declared failed
 ROBOT_SILENT = "robot_silent"                # not heard for the failure timeout
 ROBOT_DIVERGED = "robot_diverged"            # heard, but at another barrier for too long

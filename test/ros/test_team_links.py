@@ -93,3 +93,67 @@ def test_a_connection_rospy_gave_up_is_made_again(nodes):
     nodes.start("listener", "--give-up", "--mend")
     assert wait_until(lambda: "heard" in nodes.said("listener"), 20), nodes.said("listener")
     assert "mended 1" in nodes.said("listener")
+
+
+class _Connection:
+    def __init__(self, endpoint_id, done=False):
+        self.endpoint_id, self.done = endpoint_id, done
+
+
+class _Impl:
+    """rospy's subscriber impl, as far as connect_missing looks at it."""
+
+    def __init__(self, *connections):
+        self.connections = list(connections)
+
+    def has_connection(self, endpoint_id):
+        return any(c.endpoint_id == endpoint_id for c in self.connections)
+
+    def remove_connection(self, connection):
+        self.connections.remove(connection)
+
+
+@pytest.fixture
+def master_lists(monkeypatch):
+    """connect_missing's master answers publishers A and B; what it handed over."""
+    from bite.ros import team_links
+
+    class Master:
+        def registerSubscriber(self, *args):
+            return 1, "", ["http://a:1/", "http://b:1/"]
+
+    handed = []
+
+    class Node:
+        def __init__(self, uri):
+            pass
+
+        def publisherUpdate(self, caller, topic, publishers):
+            handed.append(publishers)
+    impl = _Impl(_Connection("http://a:1/"), _Connection("http://b:1/", done=True))
+    monkeypatch.setattr(team_links, "master_proxy", Master)
+    monkeypatch.setattr(team_links.xmlrpc.client, "ServerProxy", Node)
+    monkeypatch.setattr(team_links, "get_topic_manager",
+                        lambda: type("TM", (), {"get_subscriber_impl": lambda s, t: impl})())
+    monkeypatch.setattr(team_links.rospy, "get_name", lambda: "/robot1/bite")
+    monkeypatch.setattr(team_links.rospy, "get_node_uri", lambda: "http://me:1/")
+    return team_links, impl, handed
+
+
+def test_a_publisher_rospy_connects_to_meanwhile_is_not_handed_over_again(master_lists):
+    team_links, impl, handed = master_lists
+    # B's connection was given up (removed); while the settle passes, rospy connects it
+    missing = team_links.connect_missing(
+        "/bite/team", "bite/TeamMessage",
+        wait=lambda seconds: impl.connections.append(_Connection("http://b:1/")))
+    assert missing == [] and handed == []
+
+
+def test_a_publisher_still_missing_after_the_settle_is_handed_over(master_lists):
+    team_links, impl, handed = master_lists
+    missing = team_links.connect_missing("/bite/team", "bite/TeamMessage",
+                                         wait=lambda seconds: None)
+    assert missing == ["http://b:1/"]
+    assert handed == [["http://a:1/", "http://b:1/"]]
+    assert [c.endpoint_id for c in impl.connections] == ["http://a:1/"], \
+        "the given-up connection is gone, so rospy makes a new one"

@@ -255,12 +255,11 @@ class BiteNode:
                 for ident, code, crash in self.spawner.poll():
                     self._execute(self.engine.on_behavior_exit(ident, code, now, crash))
                 while self.spawner.killed:
-                    entry = self.spawner.killed.pop(0)
+                    entry, why = self.spawner.killed.pop(0)
                     self._publish_event(EngineEvent(
                         "FAILURE", entry.node, self.behaviors.get(entry.node, ""), entry.team,
-                        entry.params, entry.ident,
-                        f"behaviour ignored the stop message for {self.settings.grace:g} s; "
-                        "its process was killed", causes.BEHAVIOUR_KILLED))
+                        entry.params, entry.ident, f"behaviour {why}; its process was killed",
+                        causes.BEHAVIOUR_KILLED))
             if self._master_lost_at is not None and self.halt is None and \
                     now - self._master_lost_at > self.settings.master_timeout:
                 self._held_starts.clear()

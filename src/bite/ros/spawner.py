@@ -100,7 +100,8 @@ class Spawner:
         self._counter = 0
         self._lock = threading.Lock()
         self._running: Dict[str, _Running] = {}
-        self.killed: List[Entry] = []     # stopped entries killed after the grace period
+        # stopped entries killed after the grace period, with what to say of each
+        self.killed: List[Tuple[Entry, str]] = []
         self._terminated: Deque[str] = deque(maxlen=64)
         # where a crashing behaviour process leaves its exception (bite.crashnote)
         self.crash_dir = tempfile.mkdtemp(
@@ -253,11 +254,11 @@ class Spawner:
                 if not alive:
                     self._forget(ident)
                 elif now >= running.stop_deadline:
-                    rospy.logwarn("bite: behaviour %s ignored the stop message for %.1f s; "
-                                  "killing it", running.entry.node, self.grace)
+                    why = self._why_still_alive(running)
+                    rospy.logwarn("bite: behaviour %s %s; killing it", running.entry.node, why)
                     self._kill(running)
                     self._forget(ident)
-                    self.killed.append(running.entry)
+                    self.killed.append((running.entry, why))
             elif not alive:
                 code = running.process.exit_code
                 pid = getattr(running.process, "pid", None)
@@ -265,6 +266,20 @@ class Spawner:
                 ended.append((ident, -1 if code is None else int(code), note))
                 self._forget(ident)
         return ended
+
+    def _why_still_alive(self, running: _Running) -> str:
+        """Why a stopped process outlived its grace: it ignored the stop message, or it
+        could not have heard it, as it had not yet subscribed to its stop topic (a
+        process still starting: across a lossy link its registration with the master
+        can take longer than the grace). A pre-started launcher subscribes to its control
+        topic before it is used, so it always could."""
+        if running.control is None:
+            name = robot_namespace(self.robot) + node_name(running.entry)
+            connections = getattr(self._terminate_pub.publisher.impl, "connections", ())
+            if not any(getattr(c, "endpoint_id", None) == name for c in list(connections)):
+                return (f"was still starting (not yet listening for its stop message) "
+                        f"{self.grace:g} s after its stop")
+        return f"ignored the stop message for {self.grace:g} s"
 
     def _forget(self, ident: str) -> None:
         """The entry's process is gone: so is its control topic, if it had one."""

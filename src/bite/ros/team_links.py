@@ -17,14 +17,16 @@ Either way the teammate is never heard again: held failed, and the team finishes
 halves (bench/netns_lossy.py at 30 % loss each way, one run in five). So while the
 engine holds a teammate failed, or since a connection on the team topic closed, the
 main node asks the master for the topic's publishers (its own registerSubscriber, which
-answers with them) and hands the list to its own publisherUpdate, where rospy connects to
-each it has no connection to. The questions wait as bite.asklater says (the first after
-FIRST_ASK seconds of the want, doubling up to MOST_ASK): with one robot of 32 gone for
-good, the 31 others ask the master about once a second between them.
+answers with them) and, for those it still lacks SETTLE seconds later, hands the list
+to its own publisherUpdate, where rospy connects to each it has no connection to. The
+questions wait as bite.asklater says (the first after FIRST_ASK seconds of the want,
+doubling up to MOST_ASK): with one robot of 32 gone for good, the 31 others ask the
+master about once a second between them.
 """
 from __future__ import annotations
 
 import threading
+import time
 import xmlrpc.client
 from typing import Any, Callable, List
 
@@ -36,6 +38,12 @@ from bite.ros.master_watch import master_proxy
 
 FIRST_ASK = 2.0
 MOST_ASK = 30.0
+# A publisher the master lists and this node lacks may be one rospy is connecting to
+# already (its question to the publisher's node is not yet answered, across a lossy link
+# that takes seconds): looked at again after this long before it is handed over, or
+# rospy makes a second connection and drops one (seen at 40 % loss: both robots of host
+# a "mended" a publisher 1.4 s after the master's call, while rospy was connecting).
+SETTLE = 2.0
 
 
 def live_connections(impl: Any) -> int:
@@ -44,20 +52,27 @@ def live_connections(impl: Any) -> int:
                if not getattr(connection, "done", False))
 
 
-def connect_missing(topic: str, data_type: str) -> List[str]:
+def connect_missing(topic: str, data_type: str, settle: float = SETTLE,
+                    wait: Callable[[float], None] = time.sleep) -> List[str]:
     """Ask the master for `topic`'s publishers and have this node connect to those it
-    has no live connection to (a given-up one is removed first: rospy would take it for
-    a connection); the URIs it had none to."""
+    has no live connection to, `settle` seconds later still (a given-up one is removed
+    first: rospy would take it for a connection); the URIs it had none to."""
     caller, uri = rospy.get_name(), rospy.get_node_uri()
     code, _message, publishers = master_proxy().registerSubscriber(caller, topic,
                                                                    data_type, uri)
     impl = get_topic_manager().get_subscriber_impl(topic)
     if code != 1 or impl is None:
         return []
-    for connection in list(impl.connections):
-        if getattr(connection, "done", False):
-            impl.remove_connection(connection)
-    missing = [publisher for publisher in publishers if not impl.has_connection(publisher)]
+
+    def lacking() -> List[str]:
+        for connection in list(impl.connections):
+            if getattr(connection, "done", False):
+                impl.remove_connection(connection)
+        return [publisher for publisher in publishers if not impl.has_connection(publisher)]
+    missing = lacking()
+    if missing:
+        wait(settle)
+        missing = lacking()
     if missing:
         # the node's own slave API: rospy makes each connection in a thread of its own
         xmlrpc.client.ServerProxy(uri).publisherUpdate(caller, topic, publishers)
