@@ -2,7 +2,7 @@
 robot says which it was: one still starting, which could not have heard the stop yet
 (across a lossy link a process's registration with the master can outlast the grace;
 calling that "ignored the stop message" sent users looking for a bug in their
-behaviour), or one that ignored it (the stubborn rostest: events_check.py)."""
+behaviour), or one that was listening for it (the stubborn rostest: events_check.py)."""
 import pathlib
 
 from rosprocs import HelperNodes, wait_until

@@ -82,8 +82,9 @@ class EventsCheck(unittest.TestCase):
                 killed = [e for e in mine if e.kind == "FAILURE" and
                           e.cause == causes.BEHAVIOUR_KILLED]
                 self.assertEqual([e.node for e in killed], ["stubborn"], failures)
-                # it was running, listening: it ignored the stop, it was not still starting
-                self.assertIn("ignored the stop message", killed[0].detail)
+                # it was running, listening: not one still starting
+                self.assertIn("did not end within 1 s of its stop message (it was "
+                              "listening)", killed[0].detail)
                 stop = [e for e in mine if e.kind == "STOP" and e.node == "stubborn"][0]
                 waited = killed[0].stamp.to_sec() - stop.stamp.to_sec()
                 self.assertGreaterEqual(waited, ARGS.grace - 0.05,

@@ -268,18 +268,20 @@ class Spawner:
         return ended
 
     def _why_still_alive(self, running: _Running) -> str:
-        """Why a stopped process outlived its grace: it ignored the stop message, or it
-        could not have heard it, as it had not yet subscribed to its stop topic (a
-        process still starting: across a lossy link its registration with the master
-        can take longer than the grace). A pre-started launcher subscribes to its control
-        topic before it is used, so it always could."""
+        """Why a stopped process outlived its grace: it was listening for the stop
+        message, or it could not have heard it, as it had not yet subscribed to its stop
+        topic (a process still starting: across a lossy link its registration with the
+        master can take longer than the grace). A pre-started launcher subscribes to its
+        control topic before it is used, so it always could."""
         if running.control is None:
             name = robot_namespace(self.robot) + node_name(running.entry)
             connections = getattr(self._terminate_pub.publisher.impl, "connections", ())
             if not any(getattr(c, "endpoint_id", None) == name for c in list(connections)):
                 return (f"was still starting (not yet listening for its stop message) "
                         f"{self.grace:g} s after its stop")
-        return f"ignored the stop message for {self.grace:g} s"
+        # it listened: it ignored the stop, or its end took longer (a process's shutdown
+        # unregisters its topics with the master, across the link where that is slow)
+        return f"did not end within {self.grace:g} s of its stop message (it was listening)"
 
     def _forget(self, ident: str) -> None:
         """The entry's process is gone: so is its control topic, if it had one."""
