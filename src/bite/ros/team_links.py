@@ -28,7 +28,7 @@ from __future__ import annotations
 import threading
 import time
 import xmlrpc.client
-from typing import Any, Callable, List
+from typing import Any, Callable, List, Optional
 
 import rospy
 from rospy.impl.registration import get_topic_manager
@@ -85,14 +85,13 @@ class TeamLinks:
 
     def __init__(self, subscriber: rospy.Subscriber,
                  on_mended: Callable[[List[str]], None] = lambda missing: None,
-                 schedule: "AskLater | None" = None) -> None:
+                 schedule: Optional[AskLater] = None) -> None:
         self._sub = subscriber
         self._on_mended = on_mended
         self._schedule = schedule or AskLater(FIRST_ASK, MOST_ASK)
         self._seen = 0              # connections at the last look
         self._closed = False        # one closed since the last question
-        self._asking = threading.Lock()
-        self.asked = 0              # questions to the master (bench, tests)
+        self._asking = threading.Lock()   # held while a question waits for the master
 
     def look(self, now: float, holds_failed: bool) -> None:
         """Cheap (no call): count the connections; start a question when one is due."""
@@ -104,7 +103,6 @@ class TeamLinks:
         if not self._asking.acquire(blocking=False):
             return                  # the question before still waits for the master
         self._closed = False
-        self.asked += 1
         threading.Thread(target=self._ask, name="team-links", daemon=True).start()
 
     def _ask(self) -> None:
