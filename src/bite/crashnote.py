@@ -11,14 +11,19 @@ the same way for its in-process behaviours.
 """
 from __future__ import annotations
 
+import glob
 import json
 import os
+import re
+import shutil
+import tempfile
 import traceback
 from dataclasses import dataclass
 from typing import Optional
 
 ENV = "BITE_CRASH_DIR"   # the folder a behaviour process writes its note into
 LONGEST = 200            # characters of the exception kept (the whole is in the log)
+PREFIX = "bite-crash-"   # the folders' names: PREFIX<robot>-<pid of its BITE.py>-<random>
 
 
 @dataclass(frozen=True)
@@ -51,6 +56,31 @@ def own_log() -> str:
     except OSError:
         return ""
     return path if path.startswith("/") and os.path.isfile(path) else ""
+
+
+def new_folder(robot: str, where: Optional[str] = None) -> str:
+    """A new folder for `robot`'s notes, named after this process, in `where` (the
+    system's temporary folder). A BITE.py removes its folder when it ends; one that was
+    killed cannot, so the folders of processes that are gone are removed first (without
+    this, every killed robot left one behind: 209 in /tmp after a day of tests)."""
+    where = where or tempfile.gettempdir()
+    for old in glob.glob(os.path.join(where, f"{PREFIX}*")):
+        found = re.search(r"-(\d+)-[^-]*$", os.path.basename(old))
+        if found and not _alive(int(found.group(1))):
+            shutil.rmtree(old, ignore_errors=True)
+    safe = re.sub(r"[^A-Za-z0-9_]", "_", robot)
+    return tempfile.mkdtemp(prefix=f"{PREFIX}{safe}-{os.getpid()}-", dir=where)
+
+
+def _alive(pid: int) -> bool:
+    """Whether process `pid` exists (one of another user's counts as alive)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def path_for(folder: str, pid: int) -> str:

@@ -122,3 +122,20 @@ def test_a_missing_class_names_the_behaviours_entry(folder):
         sys.path.remove(str(folder))
         sys.modules.pop("absolute", None)
         sys.modules.pop("BehaviorBase", None)
+
+
+def test_a_robots_new_note_folder_removes_those_of_processes_that_are_gone(tmp_path):
+    """A BITE.py killed with SIGKILL cannot remove its folder; the next one does."""
+    ended = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                           capture_output=True, text=True, check=True)
+    gone = tmp_path / f"{crashnote.PREFIX}robot1-{ended.stdout.strip()}-abc123"
+    gone.mkdir()
+    (gone / "note").write_text("{}")
+    alive = tmp_path / f"{crashnote.PREFIX}robot2-{os.getpid()}-def456"
+    alive.mkdir()
+    older = tmp_path / f"{crashnote.PREFIX}robot3-0h1w3b5r"   # named before pids were
+    older.mkdir()
+    made = crashnote.new_folder("robot/1", str(tmp_path))
+    assert not gone.exists()
+    assert alive.exists() and older.exists()
+    assert os.path.basename(made).startswith(f"{crashnote.PREFIX}robot_1-{os.getpid()}-")

@@ -23,7 +23,6 @@ import re
 import shlex
 import shutil
 import signal
-import tempfile
 import threading
 import time
 from collections import deque
@@ -104,8 +103,7 @@ class Spawner:
         self.killed: List[Tuple[Entry, str]] = []
         self._terminated: Deque[str] = deque(maxlen=64)
         # where a crashing behaviour process leaves its exception (bite.crashnote)
-        self.crash_dir = tempfile.mkdtemp(
-            prefix=f"bite-crash-{re.sub(r'[^A-Za-z0-9_]', '_', robot)}-")
+        self.crash_dir = crashnote.new_folder(robot)
         self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
         slow_process_monitor.slow_down()
