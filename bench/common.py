@@ -15,7 +15,7 @@ import time
 from typing import Dict, List, Optional, Tuple
 
 import cpu
-from bite.procs import processes_naming
+from bite.tools.procs import processes_naming
 
 
 HERE = os.path.dirname(os.path.realpath(__file__))

@@ -20,7 +20,7 @@ import threading
 import urllib.parse
 from typing import Callable, Dict, List, Optional, Set, Tuple
 
-from bite.procs import command_line
+from bite.tools.procs import command_line
 
 V1 = "/sys/fs/cgroup/cpuacct"
 V2_CANDIDATES = ("/sys/fs/cgroup/unified", "/sys/fs/cgroup")

@@ -17,8 +17,8 @@ import sys
 from typing import Counter, Tuple
 
 from bite.engine import EngineConfig
-from bite.plan import Plan, load_plan
-from bite.sim import Simulation
+from bite.plan.model import Plan, load_plan
+from bite.sim.simulation import Simulation
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), ".."))
 ROBOTS = ["robot1", "robot2", "robot3"]

@@ -30,8 +30,8 @@ INPUTS = ("start", "on_message", "on_fact", "on_allocate_answer", "on_vote_answe
 def record(robot: str, robots: int, seed: int) -> Tuple[tuple, list]:
     """The engine's construction arguments and every input it took, in order."""
     from bite.engine import Engine
-    from bite.plan import load_plan, package_plan_paths
-    from bite.sim import Simulation
+    from bite.plan.model import load_plan, package_plan_paths
+    from bite.sim.simulation import Simulation
     calls: List[Tuple[str, tuple, dict]] = []
     made: List[tuple] = []
     originals = {name: getattr(Engine, name) for name in INPUTS}
@@ -65,7 +65,7 @@ def record(robot: str, robots: int, seed: int) -> Tuple[tuple, list]:
 def replay(made: tuple, calls: list) -> Tuple[float, int]:
     """CPU seconds of feeding `calls` to a new engine, and the decisions it took."""
     from bite.engine import Engine
-    from bite.messages import EngineEvent
+    from bite.team.messages import EngineEvent
     args, kwargs = made
     engine = Engine(*args, **kwargs)
     decisions = 0

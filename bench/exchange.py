@@ -26,8 +26,8 @@ the robot's topics. This is the floor of the whole architecture: the figure any
 implementation of it with rospy on the machine pays, before it does any work of its own.
 
 The robot's own topics are written without a queue, straight from the sending thread,
-as bite.ros.outbox writes them; the team topic keeps rospy's queued publisher, as
-bite.ros.channel does (a thread per subscriber, so that no stalled teammate holds up the
+as bite.ros.link.outbox writes them; the team topic keeps rospy's queued publisher, as
+bite.ros.link.channel does (a thread per subscriber, so that no stalled teammate holds up the
 rest).
 
 With `cheapest`, the figure is the lowest any implementation of the architecture could
@@ -53,9 +53,9 @@ from typing import Callable, Dict, List, Optional
 
 TOPIC = "/bench/exchange/team"
 EVENTS = "/bench/exchange/events"
-TEAM_QUEUE = 1000            # bite.ros.channel's queue_size for the team topic
+TEAM_QUEUE = 1000            # bite.ros.link.channel's queue_size for the team topic
 
-# rospy warns about each publisher made without a queue (see bite.ros.outbox)
+# rospy warns about each publisher made without a queue (see bite.ros.link.outbox)
 warnings.filterwarnings("ignore", message="The publisher should be created with an "
                         "explicit keyword argument 'queue_size'", category=SyntaxWarning)
 
@@ -129,7 +129,7 @@ class _Rounds:
         self._now = rospy.Time.now
         self._event, self._status, self._string = Event, Status, String
         self.robot = robot
-        # written without a queue, as bite.ros.outbox writes a robot's own topics
+        # written without a queue, as bite.ros.link.outbox writes a robot's own topics
         self.kb = self.stack = None
         if kb_process:
             self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,
@@ -163,7 +163,7 @@ class _Rounds:
 def per_message_work(work: str, robot: str, n: int) -> Optional[Callable[[object], None]]:
     """What `work` (bench.py exchange --work) has `robot`'s peer do with each team message
     in the thread that receives it, before it queues it: `convert`, what BITE.py's
-    receiving thread does (bite.ros.channel: its own message, which rospy hands back,
+    receiving thread does (bite.ros.link.channel: its own message, which rospy hands back,
     left at once; any other made the core's message and checked, so that a malformed or
     foreign one would be counted and dropped); `spin:US`, US microseconds
     of this thread's own CPU in a loop, a cost known alone whatever the load; empty,
@@ -172,7 +172,7 @@ def per_message_work(work: str, robot: str, n: int) -> Optional[Callable[[object
         return None
     if work == "convert":
         from bite.ros.convert import team_from_ros
-        from bite.validate import refusal
+        from bite.team.validate import refusal
         team = frozenset(_robots(n)) | {"driver"}
 
         def convert(msg: object) -> None:

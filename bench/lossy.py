@@ -2,8 +2,8 @@
 
 The sample mission on 4, 6 and 8 simulated robots split over two hosts (the first half and
 the rest, as `bite_sim --tcp-loss` and test_netns do), the link between them lossy under
-TCP (bite.simlinks: nothing lost, stalls behind retransmissions, in order, retransmitting
-as bite.ros.sockets sets the team topic's connections on Linux 6.15 and later) at 10-40 %
+TCP (bite.sim.links: nothing lost, stalls behind retransmissions, in order, retransmitting
+as bite.ros.link.sockets sets the team topic's connections on Linux 6.15 and later) at 10-40 %
 packet loss, or clean but silent one way (host a's messages do not reach host b) for 5, 15
 or 30 s from a moment drawn per seed in the first minute, when the team is at one of its
 first barriers or between them. Each run is classified:
@@ -41,12 +41,12 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 _SRC = next((sys.argv[i + 1] for i, a in enumerate(sys.argv[:-1]) if a == "--src"), None)
 sys.path.insert(0, os.path.join(_SRC or os.path.dirname(HERE), "src"))
 
-from bite import causes  # noqa: E402
-from bite.faults import Fault  # noqa: E402
-from bite.plan import load_plan, package_plan_paths  # noqa: E402
-from bite.sim import Simulation  # noqa: E402
-from bite.ownfiles import package_dir, program  # noqa: E402
-from bite.simcli import BehaviorClasses  # noqa: E402
+from bite.team import causes  # noqa: E402
+from bite.sim.faults import Fault  # noqa: E402
+from bite.plan.model import load_plan, package_plan_paths  # noqa: E402
+from bite.sim.simulation import Simulation  # noqa: E402
+from bite.tools.ownfiles import package_dir, program  # noqa: E402
+from bite.tools.sim import BehaviorClasses  # noqa: E402
 
 LIMIT = 3600.0          # virtual seconds a run may take (bite_sim's)
 LOSSES = (0.1, 0.2, 0.3, 0.4)

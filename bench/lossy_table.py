@@ -39,7 +39,7 @@ def lossy_section(results: dict) -> List[str]:
              "lost, stalls behind retransmissions, in order; a lost segment is sent again "
              "0.2 s later for its first seven losses in a row, then after a wait that "
              "doubles, at most 1 s, as "
-             "bite.ros.sockets sets the team topic's connections on Linux 6.15 and later), "
+             "bite.ros.link.sockets sets the team topic's connections on Linux 6.15 and later), "
              "or clean but silent from host "
              "a to host b for a while from a moment drawn per seed in the first minute. "
              "'one team': every robot finished the plan at one barrier; 'apart': every "
@@ -115,7 +115,7 @@ def stalls_section(results: dict) -> List[str]:
              "set-ups at once over the same link; lateness from sending to arriving, of "
              "those that arrived by 20 s after the last was sent (one connection of "
              "`--seconds` per row: a sample, not a distribution's tail). Linux's defaults "
-             "are what rospy leaves a connection with; bite.ros.sockets gives every TCP "
+             "are what rospy leaves a connection with; bite.ros.link.sockets gives every TCP "
              "socket of bite's processes linear timeouts (every kernel: 'linear timeouts' "
              "is what a kernel older than 6.15 gets) and a retransmission timeout of at "
              "most 1 s (Linux 6.15 and later).", "",

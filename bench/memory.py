@@ -22,7 +22,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Dict, Iterator, List, Optional, Sequence
 
-from bite.procs import command_line
+from bite.tools.procs import command_line
 
 ROBOT = re.compile(r"^robot\d+$")
 

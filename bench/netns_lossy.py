@@ -16,7 +16,7 @@ Figures per run, from the bag bite_mission recorded (a lossy link also drops som
 recorder's own messages, so the counts are at least what happened): time from the first
 to the last recorded event, merges (distinct merge barriers), declarations (FAILURE
 events that declare a teammate failed) and READYs per decision (team-channel READYs over
-DECISION events), and the barriers decided two ways (`bite.story.check_agreement`: members
+DECISION events), and the barriers decided two ways (`bite.runs.story.check_agreement`: members
 of one barrier took different decisions, as when a stall kept one member's READY from
 the others while theirs reached it: it decides with them, they without it, and it merges
 back later; bite_mission says FAILED for such a run). `python3 bench/netns_lossy.py --runs 5` writes the rows into
@@ -39,7 +39,7 @@ sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 import test_netns as netns  # noqa: E402
-from bite.story import check_agreement  # noqa: E402
+from bite.runs.story import check_agreement  # noqa: E402
 
 LOSSES = (0, 20, 30, 40)
 

@@ -9,9 +9,9 @@ set-ups share the link at once, so they see the same loss:
 
 - "Linux's defaults": what rospy leaves a connection with (a retransmission timeout
   that doubles at each loss in a row, up to 120 s);
-- "linear timeouts": what bite.ros.sockets gets from a kernel older than 6.15 (the first
+- "linear timeouts": what bite.ros.link.sockets gets from a kernel older than 6.15 (the first
   6 retransmissions of a thin stream wait the least timeout, 0.2 s, each);
-- "as bite sets them": bite.ros.sockets.team_link(), linear timeouts and retransmission
+- "as bite sets them": bite.ros.link.sockets.team_link(), linear timeouts and retransmission
   timeouts capped at 1 s (Linux 6.15 and later).
 
 Figures per set-up: the share that arrived by 20 s after the last was sent, and the
@@ -39,7 +39,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
-from bite.ros import sockets  # noqa: E402
+from bite.ros.link import sockets  # noqa: E402
 import test_netns as netns  # noqa: E402
 
 SIZE, RATE, GRACE = 100, 5.0, 20.0

@@ -247,7 +247,7 @@ def probe_few(n: int, updates: int) -> dict:
     (its latched bite/status), not from the knowledge base's own routing."""
     import rospy
     from bite.msg import Status, TeamMessage
-    from bite.plan import load_plan
+    from bite.plan.model import load_plan
     from bite.srv import Update
     lowest_priority()
     rospy.init_node("bench_few")

@@ -32,7 +32,7 @@ from typing import Dict, List, Optional, Tuple
 from cpu import window
 from scenarios import exchange_flags
 
-from bite.procs import command_line
+from bite.tools.procs import command_line
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 Sample = Tuple[float, Dict[str, float]]

@@ -10,7 +10,7 @@ string[] team
 string params
 string entry            # the stack entry's identity
 string detail           # prose for people: what happened and why
-string cause            # for programs: a word of bite.causes (robot_silent, no_follower..)
+string cause            # for programs: a word of bite.team.causes (robot_silent, no_follower..)
 string barrier          # the barrier the event concerns, if any
 string peer             # the teammate on the other side of a DISAGREEMENT, if any
 string error            # a crashed behaviour's exception ("Type: message"), if it left one

@@ -21,7 +21,7 @@ uint64[] seqs           # FACT, DIGEST: per recipient, its channel sequence (DIG
                         # recipient, the last of its sequences received in order
 string[] stack          # HEARTBEAT: the sender's running nodes, bottom first
 string[] answers        # HEARTBEAT: the sender's answers at its recent decisions, one
-                        # 'barrier@entry@node@member+member' each (bite.answers)
+                        # 'barrier@entry@node@member+member' each (bite.team.answers)
 string[] heard          # HEARTBEAT: the teammates the sender heard within the failure
                         # timeout, itself first (empty: it hears the whole team)
 uint64 incarnation      # which start of the sender's node this is (grows at every start)

@@ -2,7 +2,7 @@
 """The standard allocation services of one robot: Allocate.py <robot>."""
 import sys
 
-from bite.ros.services_node import serve_allocations
+from bite.ros.nodes.services_node import serve_allocations
 
 if __name__ == "__main__":
     sys.exit(serve_allocations(sys.argv))

@@ -6,7 +6,7 @@ from bite.ros.main import run_robot_node
 
 
 def build(settings, plan):
-    from bite.ros.bite_node import BiteNode, check_registry
+    from bite.ros.nodes.bite_node import BiteNode, check_registry
     from bite.ros.settings import plan_paths
     check_registry(plan, settings.package, plan_paths(settings)[0])
     return BiteNode(settings, plan)

@@ -6,7 +6,7 @@ from bite.ros.main import run_robot_node
 
 
 def build(settings, plan):
-    from bite.ros.kb_node import KnowledgeBaseNode
+    from bite.ros.nodes.kb_node import KnowledgeBaseNode
     return KnowledgeBaseNode(settings, plan)
 
 

@@ -3,7 +3,7 @@
 StandardMethods.py <robot>. The same services as Allocate.py and Vote.py together."""
 import sys
 
-from bite.ros.services_node import serve_standard_methods
+from bite.ros.nodes.services_node import serve_standard_methods
 
 if __name__ == "__main__":
     sys.exit(serve_standard_methods(sys.argv))

@@ -3,7 +3,7 @@
 A behaviour talks to the world only through its framework methods, and those go to the
 *host* that runs it: on ROS the behaviour process BITE.py started (bite.behavior: the
 knowledge base's services, rospy's clock and log), in the simulation one simulated
-process on the virtual clock (bite.simhost). So the very classes a package registers in
+process on the virtual clock (bite.sim.host). So the very classes a package registers in
 its BehaviorLauncher.py run in both, and this module never imports rospy.
 
 Lifecycle of one behaviour (BITE starts one per stack entry <node, team, params>):
@@ -50,7 +50,7 @@ import logging
 import threading
 from typing import Callable, List, Optional, Protocol, Sequence, Union
 
-from bite.knowledge import TEAM_KEY, TEAM_ORIGIN
+from bite.knowledge.facts import TEAM_KEY, TEAM_ORIGIN
 
 _LOG = logging.getLogger("bite.behavior")
 

@@ -4,7 +4,7 @@ Each resets what a later condition test depends on before the update that leads 
 test: MoveToDestination clears EnemyDestroyed before reporting; the AttackFromSide that
 destroys the enemy clears Attack and AllRobotsReachedDestination before EnemyDestroyed, and
 toggles OddNumberOfEnemiesDestroyed only if nobody toggled it this round. Random timings
-come from `/bite/seed`, so a seeded run repeats. The simulation (bite.sim) runs these same
+come from `/bite/seed`, so a seeded run repeats. The simulation (bite.sim.simulation) runs these same
 classes on its virtual clock, with its seed as `/bite/seed`.
 """
 import random

@@ -1,4 +1,4 @@
-"""The two ends of `bite.ros.reregister`'s count of masters, as processes of their own
+"""The two ends of `bite.ros.link.reregister`'s count of masters, as processes of their own
 for test_reregister: `main` is a robot's main node as far as its `bite/masters` count
 goes (it publishes 1, and each number it reads on stdin), `follower` is one of the
 robot's other processes (it follows that count, and prints what it registered again)."""
@@ -8,7 +8,7 @@ import bite.ros  # noqa: F401  (bite's lean imports, as every BITE process)
 import rospy
 from std_msgs.msg import UInt32
 
-from bite.ros.reregister import FIRST_MASTER, MASTERS_TOPIC, follow_main_node
+from bite.ros.link.reregister import FIRST_MASTER, MASTERS_TOPIC, follow_main_node
 
 
 def main() -> None:

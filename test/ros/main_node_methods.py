@@ -1,11 +1,11 @@
 """A node that serves the standard methods as BITE.py does with robot.launch's
-`services:=true` (bite.ros.services_node.serve_in_main_node), without a mission around
+`services:=true` (bite.ros.nodes.services_node.serve_in_main_node), without a mission around
 it: test_standard_methods calls its services as any user's tool would."""
 import sys
 
 import rospy
 
-from bite.ros.services_node import serve_in_main_node
+from bite.ros.nodes.services_node import serve_in_main_node
 
 if __name__ == "__main__":
     rospy.init_node(f"bite_{sys.argv[1]}_main_node")

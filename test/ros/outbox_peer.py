@@ -23,7 +23,7 @@ def subscriber() -> int:
 
 
 def publisher(count: int, size: int) -> int:
-    from bite.ros.outbox import Outbox
+    from bite.ros.link.outbox import Outbox
     rospy.init_node("outbox_pub")
     outbox = Outbox(send_timeout=0.5)
     pub = outbox.publisher(TOPIC, String)

@@ -18,7 +18,7 @@ from typing import Callable, Dict, List
 
 import rosgraph
 
-from bite.procs import processes_naming
+from bite.tools.procs import processes_naming
 
 
 def wait_until(what: Callable[[], bool], seconds: float, step: float = 0.1) -> bool:

@@ -8,9 +8,9 @@ import time
 import bite.ros  # noqa: F401  (bite's lean imports, as every BITE process)
 import rospy
 
-from bite.messages import Entry
-from bite.ros.outbox import Outbox
-from bite.ros.spawner import Spawner
+from bite.team.messages import Entry
+from bite.ros.link.outbox import Outbox
+from bite.ros.process.spawner import Spawner
 
 
 def main() -> None:

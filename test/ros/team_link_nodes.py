@@ -7,7 +7,7 @@ prints "heard" for the first message after each silence and every tenth count, a
 node across a lossy link can: it learns only of the publishers there when it
 subscribed. `--give-up`: its first try to connect to a publisher fails and the question
 whether the publisher still publishes gets no answer, as across a lossy link, so rospy
-gives the connection up (and keeps it listed). With `--mend` it runs bite.ros.team_links.TeamLinks, wanting while nothing was heard for a
+gives the connection up (and keeps it listed). With `--mend` it runs bite.ros.link.team_links.TeamLinks, wanting while nothing was heard for a
 second (as a main node wants while its engine holds a teammate failed).
 """
 import sys
@@ -20,8 +20,8 @@ from rospy.exceptions import TransportInitError
 from rospy.impl import masterslave, tcpros_base, tcpros_pubsub
 from std_msgs.msg import UInt32
 
-from bite.asklater import AskLater
-from bite.ros.team_links import TeamLinks
+from bite.team.asklater import AskLater
+from bite.ros.link.team_links import TeamLinks
 
 TOPIC = "/team_links_test"
 SILENCE = 1.0

@@ -9,7 +9,7 @@ import time
 import pytest
 
 from bite.ros.convert import team_from_ros
-from bite.validate import refusal
+from bite.team.validate import refusal
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "bench"))
 import exchange  # noqa: E402

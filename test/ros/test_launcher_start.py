@@ -8,9 +8,9 @@ import socket
 import roslaunch
 import pytest
 
-from bite.ros import master_watch, spawner
+from bite.ros.link import master_watch
 
-
+from bite.ros.process import spawner
 class FlakyLaunch:
     """roslaunch's ROSLaunch whose first starts fail as they did across the lossy link."""
 

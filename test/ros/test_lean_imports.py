@@ -1,6 +1,6 @@
-"""bite.ros.lean: BITE's processes import rospy and roslaunch without numpy, setuptools
+"""bite.ros.process.lean: BITE's processes import rospy and roslaunch without numpy, setuptools
 and pyparsing, and with ssl, xml.dom.minidom, html and multiprocessing put off until their
-first use (bite.ros.standin), and whatever wants them later still gets them."""
+first use (bite.ros.process.standin), and whatever wants them later still gets them."""
 import json
 import subprocess
 import sys
@@ -72,7 +72,7 @@ def test_rospy_comes_without_pyparsing_and_conditions_still_evaluate():
 DEFERRED_PROBE = """
 import json, sys
 import bite.ros, rospy, bite.ros.behavior
-from bite.ros.lean import DEFERRED
+from bite.ros.process.lean import DEFERRED
 seen = {"deferred": {n: type(sys.modules[n]).__name__ for n in DEFERRED}}
 import http.client
 seen["https"] = hasattr(http.client, "HTTPSConnection")

@@ -172,7 +172,7 @@ def test_the_mission_goes_on_when_a_new_master_comes_back(tmp_path, knowledge):
                        for line in out.splitlines()), f"{robot} registered again\n{out}"
             if knowledge == "true":
                 continue          # its knowledge base is in that process: asked above
-            # and so did its knowledge base, told by its BITE.py (bite.ros.reregister)
+            # and so did its knowledge base, told by its BITE.py (bite.ros.link.reregister)
             assert any("a new ROS master; registered" in path.read_text(errors="replace")
                        for path in run.home.rglob(f"{robot}-knowledge_base-*.log")), \
                 f"{robot}'s knowledge base registered again"

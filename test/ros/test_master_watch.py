@@ -7,9 +7,7 @@ import socket
 
 import pytest
 
-from bite.ros import master_watch
-
-
+from bite.ros.link import master_watch
 @pytest.fixture
 def watch(monkeypatch):
     """A watch that asks fast, of a master that never answers; the test says whether

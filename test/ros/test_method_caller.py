@@ -1,4 +1,4 @@
-"""BITE.py's calls of ALLOCATE and VOTE services (bite.ros.methods) when the master or the
+"""BITE.py's calls of ALLOCATE and VOTE services (bite.ros.nodes.methods) when the master or the
 service does not answer: a call whose service lookup fails because the master just died
 (test_master_loss once killed it at that moment) waits for the master instead of halting
 the robot; a service that answered with an error is reported at once."""
@@ -8,10 +8,8 @@ import pytest
 import rospy
 
 from bite import protocols
-from bite.messages import CallAllocate
-from bite.ros import methods
-
-
+from bite.team.messages import CallAllocate
+from bite.ros.nodes import methods
 class FakeProxy:
     """rospy's persistent ServiceProxy: each call takes the next outcome; an exception
     raised before the service was reached leaves `transport` None, as rospy's does."""

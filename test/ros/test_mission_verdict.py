@@ -2,7 +2,7 @@
 and died does not (the team goes on without it, by design). Before, both were "gone"
 and a mission whose far host never started its robots (40 % loss: its roslaunch could
 not reach the master) ended OK with half the team."""
-from bite.ros.mission import STARTUP, Mission, judged
+from bite.ros.nodes.mission import STARTUP, Mission, judged
 
 
 def mission_where_robot1_is_gone(seen: bool) -> Mission:

@@ -21,7 +21,7 @@ from contextlib import contextmanager
 
 import pytest
 
-from bite.bagtrace import read_bag
+from bite.runs.bagtrace import read_bag
 from rosprocs import wait_until
 
 NET = "10.213.0"
@@ -190,7 +190,7 @@ APART = "finished the plan while this robot was apart"   # bite.engine.transitio
 def halts_in_logs(home):
     """Each robot's HALT reason from its own BITE.py log (under ROS_HOME/log), and the
     robots that finished apart from the team (a MERGE saying so). A log line holds one
-    engine step (bite.ros.steplog): `[robot3] STOP a ...; STOP b ...; HALT (plan
+    engine step (bite.ros.nodes.steplog): `[robot3] STOP a ...; STOP b ...; HALT (plan
     finished)`, so the HALT is any of its parts."""
     halts, apart = {}, set()
     for path in glob.glob(str(home / "log" / "*" / "robot*-bite-*.log")):

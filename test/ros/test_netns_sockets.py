@@ -1,4 +1,4 @@
-"""A connection of a bite process rides out an outage of the link (bite.ros.sockets).
+"""A connection of a bite process rides out an outage of the link (bite.ros.link.sockets).
 
 Retransmitting within a second means many more tries in the same time, and Linux gives
 a connection up after 15 of them: with the 1 s cap alone a 15 s outage ended it (the
@@ -44,7 +44,7 @@ print("received", len(got), got == bytes(i % 251 for i in range(len(got))), flus
 
 SEND = f"""
 import socket, sys, time
-from bite.ros.sockets import tune_this_process
+from bite.ros.link.sockets import tune_this_process
 tune_this_process()
 for attempt in range(100):
     sock = socket.socket()

@@ -3,10 +3,10 @@ import time
 
 import roslaunch.pmon
 
-from bite.messages import (CallVote, EngineEvent, Entry, Send, StartEntry, StopEntry,
+from bite.team.messages import (CallVote, EngineEvent, Entry, Send, StartEntry, StopEntry,
                            TeamMsg)
-from bite.ros import slow_process_monitor
-from bite.ros.bite_node import urgency
+from bite.ros.process import slow_process_monitor
+from bite.ros.nodes.bite_node import urgency
 
 
 def test_a_batch_runs_ready_and_the_vote_call_first_and_the_heartbeat_last():
@@ -48,8 +48,8 @@ def test_the_main_node_leaves_other_robots_knowledge_unread(monkeypatch):
     import rospy
     from bite.msg import TeamMessage
 
-    from bite.messages import Counters
-    from bite.ros.channel import TeamChannel
+    from bite.team.messages import Counters
+    from bite.ros.link.channel import TeamChannel
     monkeypatch.setattr(rospy, "Publisher", _NoTopic)
     monkeypatch.setattr(rospy, "Subscriber", _NoTopic)
     handled = []
@@ -71,7 +71,7 @@ def test_what_arrived_is_taken_in_before_a_tick_in_order_within_a_budget():
     tick back for longer than the budget."""
     import queue
 
-    from bite.ros.bite_node import drain
+    from bite.ros.nodes.bite_node import drain
     items: "queue.Queue" = queue.Queue()
     for n in range(5):
         items.put(("msg", n))
@@ -95,8 +95,8 @@ def test_a_knowledge_base_in_the_main_nodes_process_is_handed_what_it_needs_by_c
     leaves it the READYs (and a stack it already has) as it does on the topic."""
     import rospy
 
-    from bite.ros.outbox import Outbox
-    from bite.ros.relay import KnowledgeRelay
+    from bite.ros.link.outbox import Outbox
+    from bite.ros.nodes.relay import KnowledgeRelay
     made = []
     monkeypatch.setattr(rospy, "Publisher", lambda *a, **k: made.append(a) or _NoTopic())
     taken = []
@@ -120,10 +120,11 @@ def test_a_knowledge_base_asks_again_for_a_missing_version_at_once_not_at_its_ne
 
     import rospy
 
-    from bite.kb import KbConfig
-    from bite.knowledge import Fact
-    from bite.plan import load_plan
-    from bite.ros import kb_node, settings as robot_settings
+    from bite.knowledge.base import KbConfig
+    from bite.knowledge.facts import Fact
+    from bite.plan.model import load_plan
+    from bite.ros.nodes import kb_node
+    from bite.ros import settings as robot_settings
     sent = []
     nacked = threading.Event()
 

@@ -1,4 +1,4 @@
-"""The node's sending thread (bite.ros.outbox) on a real master: a subscriber that stops
+"""The node's sending thread (bite.ros.link.outbox) on a real master: a subscriber that stops
 reading costs its own connection, never the other subscribers' messages."""
 import os
 import queue

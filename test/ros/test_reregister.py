@@ -1,5 +1,5 @@
 """A robot's processes register again with a new master when its main node says so
-(bite.ros.reregister): the knowledge base and the behaviour processes follow the main
+(bite.ros.link.reregister): the knowledge base and the behaviour processes follow the main
 node's `bite/masters` count instead of each asking the master once a second."""
 import pathlib
 import xmlrpc.client
@@ -7,7 +7,7 @@ import xmlrpc.client
 import pytest
 from std_msgs.msg import UInt32
 
-from bite.ros import reregister
+from bite.ros.link import reregister
 from rosprocs import HelperNodes, wait_until
 
 NODES = str(pathlib.Path(__file__).with_name("follower_nodes.py"))

@@ -1,8 +1,8 @@
-"""bite.ros.steplog: BITE.py's log lines of a transition come out as one line per level,
+"""bite.ros.nodes.steplog: BITE.py's log lines of a transition come out as one line per level,
 in order, none lost, none held past a decision, a warning or the hold."""
 import logging
 
-from bite.ros.steplog import StepLog
+from bite.ros.nodes.steplog import StepLog
 
 INFO, DEBUG, WARN = logging.INFO, logging.DEBUG, logging.WARNING
 

@@ -1,5 +1,5 @@
 """A main node connects again to the team publishers rospy lost or never heard of
-(bite.ros.team_links): a publisherUpdate from the master that never arrived, a
+(bite.ros.link.team_links): a publisherUpdate from the master that never arrived, a
 connection its publisher closed, and one rospy gave up. Without it, rospy hears none of
 those publishers again."""
 import pathlib
@@ -116,8 +116,7 @@ class _Impl:
 @pytest.fixture
 def master_lists(monkeypatch):
     """connect_missing's master answers publishers A and B; what it handed over."""
-    from bite.ros import team_links
-
+    from bite.ros.link import team_links
     class Master:
         def registerSubscriber(self, *args):
             return 1, "", ["http://a:1/", "http://b:1/"]

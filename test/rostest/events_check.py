@@ -17,7 +17,7 @@ import unittest
 
 import rospy
 import rostest
-from bite import causes
+from bite.team import causes
 from bite.msg import Event
 
 ARGS = argparse.Namespace()

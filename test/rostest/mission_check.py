@@ -18,13 +18,13 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
-from bite import causes
+from bite.team import causes
 from bite.msg import Event
 from std_msgs.msg import String
 
-from bite.bagtrace import read_bag
-from bite.report import barrier_of, render
-from bite.story import attack_rounds, check_agreement, check_balanced, check_sample
+from bite.runs.bagtrace import read_bag
+from bite.runs.report import barrier_of, render
+from bite.runs.story import attack_rounds, check_agreement, check_balanced, check_sample
 
 ARGS = argparse.Namespace()
 

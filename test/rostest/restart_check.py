@@ -22,11 +22,11 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
-from bite import causes
+from bite.team import causes
 from bite.msg import Event
 from bite.srv import GetKnowledge
 
-from bite.story import check_sample
+from bite.runs.story import check_sample
 from mission_check import robot_pids, still_running
 
 ROBOTS = ["robot1", "robot2", "robot3"]

@@ -16,9 +16,9 @@ import unittest
 import rospy
 import rostest
 
-from bite import causes
-from bite.bagtrace import read_bag
-from bite.story import check_balanced, starts_of
+from bite.team import causes
+from bite.runs.bagtrace import read_bag
+from bite.runs.story import check_balanced, starts_of
 
 ARGS = argparse.Namespace()
 TEAM = ("w1", "w2", "w3", "w4", "w5")

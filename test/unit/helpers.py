@@ -14,7 +14,7 @@ def write(tmp_path, name, text):
 
 
 def sample_plan():
-    from bite.plan import load_plan
+    from bite.plan.model import load_plan
     return load_plan(SAMPLE_PLAN, SAMPLE_DEPS)
 
 
@@ -26,7 +26,7 @@ def counting_wait_for_information(record):
     behaviour that ended is freed, and the next one can get its address (a CI run read
     one instance counting 1, 2 and a later one 1..5 as one behaviour counting twice)."""
     import itertools
-    from bite.simhost import sample_behaviors
+    from bite.sim.host import sample_behaviors
     made = itertools.count(1)
 
     class Counting(sample_behaviors()["WaitForInformation"]):

@@ -68,7 +68,7 @@ CASES = _cases()
 
 def story(name: str) -> str:
     """What `bite_sim` prints for case `name` now (wall-clock figure blanked)."""
-    from bite.simcli import main
+    from bite.tools.sim import main
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         code = main(CASES[name])

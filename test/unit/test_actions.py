@@ -1,11 +1,11 @@
-"""Shells carry out the cores' actions through one table (bite.actions)."""
+"""Shells carry out the cores' actions through one table (bite.team.actions)."""
 import typing
 
 import pytest
 
-from bite.actions import Action, UnhandledAction, carry_out
-from bite.messages import Halt, Send, TeamMsg
-from bite.sim import Simulation
+from bite.team.actions import Action, UnhandledAction, carry_out
+from bite.team.messages import Halt, Send, TeamMsg
+from bite.sim.simulation import Simulation
 
 from helpers import sample_plan
 

@@ -1,7 +1,7 @@
-"""bite.answerbook alone, without a plan: each contradiction named once whichever way
+"""bite.engine.answerbook alone, without a plan: each contradiction named once whichever way
 round it is met, repeated heartbeats no news, and a heartbeat's list of answers."""
-from bite.answerbook import RECENT, AnswerBook
-from bite.answers import Answer
+from bite.engine.answerbook import RECENT, AnswerBook
+from bite.team.answers import Answer
 
 TEAM = ("w1", "w2", "w3")
 

@@ -1,13 +1,13 @@
 """Per-robot params, checked answers and named disagreements, engine by engine and in
 the simulation (the mission the issue found broken: each picker its own zone)."""
-from bite import causes
+from bite.team import causes
 from bite.engine import Engine
-from bite.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
+from bite.team.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
                            StartEntry, TeamMsg)
-from bite.missions import Mission, NodeSpec
-from bite.missionsim import NETWORKS, differences, simulate
-from bite.reference import run_reference
-from bite.strategies import Allocation, Traitor
+from bite.missions.generate import Mission, NodeSpec
+from bite.missions.simulate import NETWORKS, differences, simulate
+from bite.missions.reference import run_reference
+from bite.missions.strategies import Allocation, Traitor
 
 ROBOTS = ("w1", "w2", "w3", "w4", "w5")
 # The issue's mission: at the root the last robot guards alone and the other four pick
@@ -162,7 +162,7 @@ def test_a_heartbeat_carries_the_answers_behind_its_stack():
 
 
 def test_malformed_answers_are_refused_by_the_channel_and_ignored_by_the_engine():
-    from bite.validate import refusal
+    from bite.team.validate import refusal
     w2, call = at_root_decision("w2")
     w2.on_allocate_answer(call.request, "pick", ROBOTS[:4], "zone-1", 0.02)
     good = heartbeat_of(w2, 0.3)
@@ -181,9 +181,9 @@ def test_malformed_answers_are_refused_by_the_channel_and_ignored_by_the_engine(
 
 def test_the_reference_interpreter_is_written_apart_from_the_engine():
     import ast
-    import bite.reference
-    tree = ast.parse(open(bite.reference.__file__, encoding="utf-8").read())
+    import bite.missions.reference
+    tree = ast.parse(open(bite.missions.reference.__file__, encoding="utf-8").read())
     imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
     imported |= {alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
                  for alias in node.names}
-    assert not {m for m in imported if m and m.startswith("bite.")} - {"bite.missions"}
+    assert not {m for m in imported if m and m.startswith("bite.")} - {"bite.missions.generate"}

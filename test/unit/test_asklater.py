@@ -1,8 +1,8 @@
-"""bite.asklater: a want that lasts is asked about after a doubling wait, and a want that
+"""bite.team.asklater: a want that lasts is asked about after a doubling wait, and a want that
 ends starts the count over."""
 import pytest
 
-from bite.asklater import AskLater
+from bite.team.asklater import AskLater
 
 
 def asked_at(schedule, wants):

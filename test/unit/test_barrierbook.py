@@ -1,6 +1,6 @@
-"""What a robot remembers of barriers it is not at, alone without a plan (bite.barrierbook)."""
-from bite.barrierbook import BarrierBook, Outcome
-from bite.knowledge import Fact
+"""What a robot remembers of barriers it is not at, alone without a plan (bite.engine.barrierbook)."""
+from bite.engine.barrierbook import BarrierBook, Outcome
+from bite.knowledge.facts import Fact
 
 DONE = Outcome(("r1", "r2"), ("attack",), (Fact(3, "r1", "Attack", "True"),))
 

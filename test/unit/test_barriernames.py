@@ -1,6 +1,6 @@
-"""Barrier names (bite.barriernames): what a robot builds it can read back, and a name
+"""Barrier names (bite.team.barriernames): what a robot builds it can read back, and a name
 that a teammate (or anything on the team topic) sends is a merge only when it is one."""
-from bite.barriernames import (EXPAND, NEXT, ROOT, Merge, at_root, barrier_name, kind_of,
+from bite.team.barriernames import (EXPAND, NEXT, ROOT, Merge, at_root, barrier_name, kind_of,
                                merge_prefix, merge_subject, parse_merge, repair_subject)
 
 

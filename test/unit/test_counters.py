@@ -1,5 +1,5 @@
 """What a node publishes on bite/counters: its engine's counts and its channel's, added."""
-from bite.messages import Counters
+from bite.team.messages import Counters
 
 
 def test_two_counts_add_up_and_neither_changes():

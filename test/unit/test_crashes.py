@@ -6,11 +6,13 @@ import sys
 
 import pytest
 
-from bite import causes, crashnote
-from bite.behaviorload import FOLDER_PACKAGE, load, registered
-from bite.crashnote import CrashNote
+from bite.team import causes
+
+from bite.behaviors import crashnote
+from bite.behaviors.load import FOLDER_PACKAGE, load, registered
+from bite.behaviors.crashnote import CrashNote
 from bite.engine import Engine, EngineConfig
-from bite.messages import CallAllocate, EngineEvent, Halt, StartEntry
+from bite.team.messages import CallAllocate, EngineEvent, Halt, StartEntry
 from helpers import sample_plan
 
 PLAN = sample_plan()
@@ -92,7 +94,7 @@ def folder(tmp_path):
 def test_both_import_forms_load_and_find_the_same_base_class(folder):
     """In a process of its own: the loader changes sys.modules as the launcher's does."""
     code = ("import sys; sys.path.append(sys.argv[1]);"
-            "from bite.behaviorload import load, registered;"
+            "from bite.behaviors.load import load, registered;"
             "from bite.behaviorbase import BehaviorBase;"
             "table = registered(sys.argv[1] + '/BehaviorLauncher.py');"
             "classes = [load(table, n, sys.argv[1]) for n in ('R', 'A')];"

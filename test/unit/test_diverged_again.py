@@ -3,10 +3,10 @@ heartbeat is heard, is judged afresh from its readmission: if it stays elsewhere
 declared failed again two failure timeouts later, not at once at every heartbeat (at 32
 robots on two cores, 1089 FAILURE and 1024 READMIT events in two minutes, each with a
 heartbeat to the whole team: bench scale 32, 2026-12-17)."""
-from bite import causes
+from bite.team import causes
 from bite.engine import MONITORING, Engine, EngineConfig
-from bite.liveness import DIVERGED
-from bite.messages import HEARTBEAT, READY, EngineEvent, Send, TeamMsg
+from bite.engine.liveness import DIVERGED
+from bite.team.messages import HEARTBEAT, READY, EngineEvent, Send, TeamMsg
 from helpers import sample_plan
 
 ROBOTS = ["robot1", "robot2", "robot3"]

@@ -6,8 +6,8 @@ import os
 import re
 import xml.etree.ElementTree as ET
 
-from bite.checkcli import main as bite_check
-from bite.plan import load_plan
+from bite.tools.check import main as bite_check
+from bite.plan.model import load_plan
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DOCS = [os.path.join(ROOT, "README.md")] + sorted(glob.glob(os.path.join(ROOT, "docs",

@@ -1,10 +1,10 @@
 """The engine stepped by hand: barriers, stops, halts and method errors."""
 import pytest
 
-from bite import causes
+from bite.team import causes
 from bite.engine import Engine, EngineConfig
-from bite.knowledge import Fact
-from bite.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Inform,
+from bite.knowledge.facts import Fact
+from bite.team.messages import (COMMIT, READY, CallAllocate, CallVote, EngineEvent, Halt, Inform,
                            Send, StartEntry, StopEntry, TeamMsg)
 from helpers import sample_plan
 

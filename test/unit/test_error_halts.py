@@ -2,10 +2,10 @@
 answer) did not finish the plan: the team goes on without it, as without a robot that
 stopped, and it never counts toward "half the team finished" (which ends the plan for a
 robot that was apart from the finished half)."""
-from bite import causes
+from bite.team import causes
 from bite.engine import HALTED, MONITORING, Engine, EngineConfig
 from bite.engine.config import HALTED_NOT_OK
-from bite.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
+from bite.team.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
                            TeamMsg)
 from helpers import sample_plan
 

@@ -4,11 +4,11 @@ import string
 from hypothesis import given, strategies as st
 
 from bite.engine import Engine
-from bite.kb import KnowledgeBase
-from bite.knowledge import Fact
-from bite.messages import ALL_KINDS, TeamMsg
-from bite.plan import check_plan
-from bite.validate import refusal
+from bite.knowledge.base import KnowledgeBase
+from bite.knowledge.facts import Fact
+from bite.team.messages import ALL_KINDS, TeamMsg
+from bite.plan.model import check_plan
+from bite.team.validate import refusal
 from helpers import sample_plan
 
 PLAN = sample_plan()

@@ -15,8 +15,8 @@ from typing import Dict, List, Tuple
 from hypothesis import given, strategies as st
 
 from bite.engine import EXPANDING, HALTED, JOINING, MONITORING, VOTING, Engine
-from bite.messages import ALL_KINDS, TeamMsg
-from bite.sim import Simulation
+from bite.team.messages import ALL_KINDS, TeamMsg
+from bite.sim.simulation import Simulation
 from helpers import sample_plan
 
 PLAN = sample_plan()

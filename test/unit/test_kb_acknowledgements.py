@@ -3,8 +3,8 @@ lost tail is still found, and an acknowledgement counts only for the start of th
 knowledge base it was made for."""
 import random
 
-from bite.kb import KnowledgeBase
-from bite.messages import ACK, DIGEST, FACT, Send, TeamMsg
+from bite.knowledge.base import KnowledgeBase
+from bite.team.messages import ACK, DIGEST, FACT, Send, TeamMsg
 from helpers import sample_plan
 
 PLAN = sample_plan()

@@ -1,6 +1,6 @@
-"""What the main node passes on to its knowledge base (bite.kbfeed)."""
-from bite.kbfeed import KnowledgeFeed
-from bite.messages import TeamMsg
+"""What the main node passes on to its knowledge base (bite.knowledge.feed)."""
+from bite.knowledge.feed import KnowledgeFeed
+from bite.team.messages import TeamMsg
 
 
 def beat(sender, *stack):

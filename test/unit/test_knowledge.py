@@ -1,7 +1,7 @@
 """Fact versions and the FUSE policies."""
 from hypothesis import given, strategies as st
 
-from bite.knowledge import Fact, KnowledgeStore, Latest, Priority, TrustAll, make_policy
+from bite.knowledge.facts import Fact, KnowledgeStore, Latest, Priority, TrustAll, make_policy
 
 
 def test_unknown_key_reads_false_and_conditions_need_the_string_true():

@@ -4,12 +4,12 @@ import random
 
 import pytest
 
-from bite.kb import Deliver, KnowledgeBase
-from bite.knowledge import Latest, Priority, TrustAll
-from bite.messages import FACT, HEARTBEAT, Send, TeamMsg
-from bite.sim import NetConfig, Simulation
-from bite.simhost import sample_behaviors
-from bite.stackinfo import StackItem
+from bite.knowledge.base import Deliver, KnowledgeBase
+from bite.knowledge.facts import Latest, Priority, TrustAll
+from bite.team.messages import FACT, HEARTBEAT, Send, TeamMsg
+from bite.sim.simulation import NetConfig, Simulation
+from bite.sim.host import sample_behaviors
+from bite.team.stackinfo import StackItem
 from helpers import counting_wait_for_information, sample_plan
 
 PLAN = sample_plan()
@@ -194,7 +194,7 @@ def test_catch_up_gives_the_current_value_without_firing_on_receive():
 def test_only_this_robots_own_condition_facts_are_handed_to_its_engine():
     """The engine reads teammates' FACT messages itself; the knowledge base hands it only
     what a local behaviour wrote, so no fact reaches the engine twice."""
-    from bite.kb import ToEngine
+    from bite.knowledge.base import ToEngine
     team = robots(2)
     kb = KnowledgeBase("robot1", PLAN, team)
     key = sorted(PLAN.condition_keys())[0]
@@ -228,7 +228,7 @@ def test_a_broadcast_reaches_the_listed_robots_though_nobody_depends_on_its_key(
 def test_a_running_entry_whose_team_changes_hears_its_new_team():
     """A teammate declared failed mid-entry: the entry runs on with fewer robots, and its
     behaviour, counting its teammates, must know it (and one attaching later too)."""
-    from bite.knowledge import TEAM_KEY, TEAM_ORIGIN
+    from bite.knowledge.facts import TEAM_KEY, TEAM_ORIGIN
     kb = KnowledgeBase("robot1", PLAN, robots(3))
     assert kb.on_local_stack([StackItem("initialize", "e1", robots(3), 0.0)], 0.0) == []
     out = kb.on_local_stack([StackItem("initialize", "e1", ("robot1", "robot2"), 0.0),

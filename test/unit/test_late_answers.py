@@ -5,9 +5,9 @@ answer only if it comes again a retry period later (those answers did not reach 
 for about one READY, each read by the whole team (bench scale 32, 2026-12-17)."""
 import pytest
 
-from bite.barrierbook import first_answerers
+from bite.engine.barrierbook import first_answerers
 from bite.engine import MONITORING, Engine, EngineConfig
-from bite.messages import COMMIT, READY, CallAllocate, Send, TeamMsg
+from bite.team.messages import COMMIT, READY, CallAllocate, Send, TeamMsg
 from helpers import sample_plan
 
 ROBOTS = ["robot1", "robot2", "robot3", "robot4", "robot5"]

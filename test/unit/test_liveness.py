@@ -1,5 +1,5 @@
-"""The failure detector's clocks alone, without a plan (bite.liveness)."""
-from bite.liveness import DIVERGED, GROWTH_MOST, MEMORY, Liveness
+"""The failure detector's clocks alone, without a plan (bite.engine.liveness)."""
+from bite.engine.liveness import DIVERGED, GROWTH_MOST, MEMORY, Liveness
 
 TEAM = ("r1", "r2", "r3")
 

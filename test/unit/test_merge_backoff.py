@@ -5,13 +5,13 @@ times a second for as long as the silence lasts; and a robot that holds the fini
 half of its team failed still sees that half halt."""
 import pytest
 
-from bite import causes
+from bite.team import causes
 from bite.engine import HALTED, MONITORING, Engine, EngineConfig
-from bite.faults import Fault, healed_problems
-from bite.mergebackoff import MergeBackoff
-from bite.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
+from bite.sim.faults import Fault, healed_problems
+from bite.engine.mergebackoff import MergeBackoff
+from bite.team.messages import (HEARTBEAT, READY, CallAllocate, EngineEvent, Halt, Send,
                            TeamMsg)
-from bite.sim import Simulation
+from bite.sim.simulation import Simulation
 from helpers import sample_plan
 
 PLAN = sample_plan()
@@ -32,7 +32,7 @@ def test_a_long_one_way_silence_makes_a_few_merges_not_hundreds(seed, sender):
     # (before: 216 to 500 MERGE events in these 30 s, every robot merging four times a
     # second; the behaviours of the sample at time scale 3 end at once after each merge).
     # Nobody hears `sender`, which hears them all: a robot only one teammate cannot hear
-    # is vouched for by the others and not declared (bite.liveness)
+    # is vouched for by the others and not declared (bite.engine.liveness)
     sim = Simulation(PLAN, ROBOTS, seed=seed, time_scale=3)
     for receiver in ROBOTS:
         if receiver != sender:
@@ -65,7 +65,7 @@ def test_a_robot_that_holds_the_finished_half_failed_finishes_too():
     now = 0.0
     while now < 3 * config.failure_timeout:
         now += 0.2
-        # (robot3 does not hear them either: nobody vouches for them, bite.liveness)
+        # (robot3 does not hear them either: nobody vouches for them, bite.engine.liveness)
         engine.on_message(beat("robot3", now, heard=("robot3", "robot4")), now)
         engine.on_tick(now)
     assert engine.failed == {"robot1", "robot2"}

@@ -9,7 +9,7 @@ within the window, a member held failed takes part in the next one only once it 
 heard again, and a robot that hears half its team finished without it finishes with
 them rather than deciding alone. So, whatever the stalls:
 
-- every robot halts ok, and the team heals (bite.faults.healed_problems);
+- every robot halts ok, and the team heals (bite.sim.faults.healed_problems);
 - the team merges at most MERGES_PER_STALL times per stall: each stall splits the team
   once, and it is whole again after the merge that follows (a merge that itself is
   caught by the next stall is one more);
@@ -22,10 +22,10 @@ from typing import Dict, List, Tuple
 
 import pytest
 
-from bite import causes
-from bite.barriernames import parse_merge
-from bite.faults import Fault, healed_problems
-from bite.sim import Simulation
+from bite.team import causes
+from bite.team.barriernames import parse_merge
+from bite.sim.faults import Fault, healed_problems
+from bite.sim.simulation import Simulation
 from helpers import sample_plan
 
 PLAN = sample_plan()

@@ -7,10 +7,10 @@ network seed; `bite_sim --mission-seed N --net K --seed S` replays it.
 """
 import pytest
 
-from bite.missions import generate, generate_inconsistent
-from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
-from bite.reference import run_reference
-from bite.strategies import Allocation, Traitor
+from bite.missions.generate import generate, generate_inconsistent
+from bite.missions.simulate import NETWORKS, differences, disagreement_problems, simulate
+from bite.missions.reference import run_reference
+from bite.missions.strategies import Allocation, Traitor
 from sweeps import chunk_starts
 
 MISSIONS = 500

@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from bite.plan import ERROR, WARNING, PlanError, check_plan, load_plan
+from bite.plan.model import ERROR, WARNING, PlanError, check_plan, load_plan
 from helpers import ROOT, SAMPLE_DEPS, SAMPLE_PLAN, sample_plan, write
 
 NODE = '''<node nodeName="{name}"><behaviorName>{behavior}</behaviorName>

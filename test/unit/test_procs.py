@@ -4,7 +4,7 @@ import subprocess
 import sys
 import time
 
-from bite.procs import command_line, processes_naming
+from bite.tools.procs import command_line, processes_naming
 
 
 def test_a_process_is_found_by_a_marker_in_its_arguments_and_not_by_a_longer_one():

@@ -4,9 +4,9 @@ import random
 from hypothesis import given, settings, strategies as st
 
 from bite.behaviorbase import BehaviorBase
-from bite.plan import Plan, PlanNode
-from bite.sim import NetConfig, Simulation
-from bite.story import check_agreement
+from bite.plan.model import Plan, PlanNode
+from bite.sim.simulation import NetConfig, Simulation
+from bite.runs.story import check_agreement
 
 ALLOCATE = ["allocate_all", "allocate_separate", "allocate_half"]
 

@@ -2,8 +2,6 @@
 from hypothesis import given, strategies as st
 
 from bite import protocols
-
-
 TEAM = ["robot3", "robot1", "robot2"]
 
 

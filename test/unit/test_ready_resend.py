@@ -7,8 +7,8 @@ first decision in 600 s (bench scale 32, 2026-12-17)."""
 import pytest
 
 from bite.engine import Engine, EngineConfig
-from bite.messages import COMMIT, HEARTBEAT, READY, Send, TeamMsg
-from bite.sim import Simulation
+from bite.team.messages import COMMIT, HEARTBEAT, READY, Send, TeamMsg
+from bite.sim.simulation import Simulation
 from helpers import sample_plan
 
 PLAN = sample_plan()
@@ -46,7 +46,7 @@ def test_the_wait_between_resends_doubles_up_to_a_heartbeat_period():
 
 
 def test_with_a_heartbeat_as_short_as_the_retry_period_the_wait_stays_one_period():
-    """(bite.sim's defaults, with which its lossy links are tested: nothing changes)"""
+    """(bite.sim.simulation's defaults, with which its lossy links are tested: nothing changes)"""
     times = ready_times(EngineConfig(), 1.5)
     assert set(gaps(times)) <= {0.2, 0.21}, gaps(times)
     assert len(times) >= 7

@@ -3,13 +3,13 @@ how a copy counts where it arrives, how it is signed and checked, and a team who
 robots each miss one teammate deciding together through the others."""
 from dataclasses import replace
 
-from bite import causes
-from bite.auth import Authenticator
+from bite.team import causes
+from bite.team.auth import Authenticator
 from bite.engine.peers import Peers
 from bite.engine.relay import Relay
-from bite.messages import COMMIT, HEARTBEAT, READY, TeamMsg
-from bite.sim import Simulation
-from bite.validate import refusal
+from bite.team.messages import COMMIT, HEARTBEAT, READY, TeamMsg
+from bite.sim.simulation import Simulation
+from bite.team.validate import refusal
 from helpers import sample_plan
 
 TEAM = ("r1", "r2", "r3", "r4")

@@ -3,11 +3,11 @@ import random
 
 import pytest
 
-from bite import causes
+from bite.team import causes
 from bite.engine import EngineConfig
-from bite.faults import Fault, healed_problems
-from bite.sim import NetConfig, Simulation
-from bite.story import attack_rounds, check_agreement, check_sample
+from bite.sim.faults import Fault, healed_problems
+from bite.sim.simulation import NetConfig, Simulation
+from bite.runs.story import attack_rounds, check_agreement, check_sample
 from helpers import sample_plan
 from sweeps import seed_parts
 

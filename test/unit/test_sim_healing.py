@@ -3,9 +3,9 @@ restarts, at random moments; once the last has ended the team finishes the plan 
 team."""
 import pytest
 
-from bite import causes
-from bite.faults import Fault, draw, healed_problems
-from bite.sim import NetConfig, Simulation
+from bite.team import causes
+from bite.sim.faults import Fault, draw, healed_problems
+from bite.sim.simulation import NetConfig, Simulation
 from helpers import sample_plan
 from sweeps import seed_parts
 
@@ -132,8 +132,8 @@ def test_a_restarted_knowledge_base_is_caught_up_and_the_story_holds(at):
     what they received from it and catch it up; it asks for what it lacks. The sample's
     story holds (wait_for_information counts five reports per round, none twice), and it
     believes what its teammates believe."""
-    from bite.story import check_sample
-    from bite.simhost import sample_behaviors
+    from bite.runs.story import check_sample
+    from bite.sim.host import sample_behaviors
     from helpers import counting_wait_for_information
     counts = []
     behaviors = dict(sample_behaviors(), WaitForInformation=counting_wait_for_information(
@@ -157,7 +157,7 @@ def test_knowledge_made_apart_reaches_the_team_once_and_beliefs_converge():
     versions), for 40 seeds of a split of the robot that waits for information from its
     searchers, at a random moment of the patrol."""
     import random
-    from bite.simhost import sample_behaviors
+    from bite.sim.host import sample_behaviors
     from helpers import counting_wait_for_information
     bad, merged = [], 0
     for seed in range(40):

@@ -1,18 +1,18 @@
 """Two hosts (two robots each; three for the 40 % test), the link between them lossy,
 in the simulation: what
 test/ros/test_netns.py does with `nft` on ROS, here with the team topic's TCP connections
-modelled (bite.simlinks' `lossy`: nothing is lost, a lost packet stalls its connection for
+modelled (bite.sim.links' `lossy`: nothing is lost, a lost packet stalls its connection for
 a retransmission timeout, the same for its first 6 tries and then doubling, up to 1 s as
-bite.ros.sockets sets them on Linux 6.15 and later). A stall of seconds is common, and
+bite.ros.link.sockets sets them on Linux 6.15 and later). A stall of seconds is common, and
 a failure detector with a fixed timeout takes stall after stall for a death; the team
-re-allocates and merges over and over. With timeouts that follow the link, a teammate others still hear not taken for dead (bite.liveness), and its READYs
+re-allocates and merges over and over. With timeouts that follow the link, a teammate others still hear not taken for dead (bite.engine.liveness), and its READYs
 sent on by those who hear it (bite.engine.relay), the team finishes the plan as one team
 at 20 and 30 %, and within a bound at 40 %."""
 import pytest
 
-from bite import causes
-from bite.faults import Fault
-from bite.sim import NetConfig, Simulation
+from bite.team import causes
+from bite.sim.faults import Fault
+from bite.sim.simulation import NetConfig, Simulation
 from helpers import sample_plan
 from sweeps import seed_parts
 
@@ -61,13 +61,13 @@ def test_every_robot_finishes_the_plan_as_one_team_across_a_lossy_link(loss, see
 
 # virtual s: the bound README states; the slowest of bench/lossy.py's 300 runs at 40 %
 # (4, 6 and 8 robots) took 662 s, 12.9 times its clean run, with Linux's retransmission
-# timeouts; 89 s (1.12 times) with those bite.ros.sockets sets
+# timeouts; 89 s (1.12 times) with those bite.ros.link.sockets sets
 LIMIT_40 = 900.0
 
 
 @pytest.mark.parametrize("seed", range(3, 9))
 def test_at_40_percent_loss_six_robots_end_the_plan_within_a_bound(seed):
-    """Before vouching (bite.liveness), seeds 3-5 of this ran the full 3600 s, deciding
+    """Before vouching (bite.engine.liveness), seeds 3-5 of this ran the full 3600 s, deciding
     thousands of times and never getting through the plan; they take 72-78 s now."""
     robots = [f"robot{i}" for i in range(1, 7)]
     sim = Simulation(PLAN, robots, seed=seed)

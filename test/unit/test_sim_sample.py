@@ -3,8 +3,8 @@ import time
 
 import pytest
 
-from bite.sim import NetConfig, Simulation
-from bite.story import attack_rounds, check_sample
+from bite.sim.simulation import NetConfig, Simulation
+from bite.runs.story import attack_rounds, check_sample
 from helpers import counting_wait_for_information, sample_plan
 
 PLAN = sample_plan()
@@ -61,7 +61,7 @@ def test_no_robot_runs_an_entry_that_left_its_stack():
 
 def test_two_robots_count_exactly_five_reports():
     """The original never left patrol with 2 robots; every report must count once."""
-    from bite.simhost import sample_behaviors
+    from bite.sim.host import sample_behaviors
     counted = []
     counting = counting_wait_for_information(lambda _b, n: counted.append(n))
     behaviors = dict(sample_behaviors(), WaitForInformation=counting)
@@ -81,7 +81,7 @@ def test_eight_robots_run_well_under_a_second():
 
 def test_thirty_two_robots_and_every_message_passes_the_channel_filter():
     """The largest team the benchmarks run: what robots send must be what the ROS team
-    channel takes in (bite.validate), however long a 32-robot team makes the fields."""
+    channel takes in (bite.team.validate), however long a 32-robot team makes the fields."""
     sim = run(32, 0)
     assert sim.halted_ok()
     assert check_sample(sim.trace, robots(32)) == []

@@ -1,4 +1,4 @@
-"""The simulation's behaviour processes (bite.simhost): BehaviorBase classes written for
+"""The simulation's behaviour processes (bite.sim.host): BehaviorBase classes written for
 ROS, run on a virtual clock with what the ROS process promises them; first one process
 alone on a hand-driven clock, then crashing behaviours in a whole simulation."""
 import heapq
@@ -7,13 +7,13 @@ import os
 
 import pytest
 
-from bite import causes
+from bite.team import causes
 from bite.behaviorbase import BehaviorBase
 from bite.engine import EngineConfig
-from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact
-from bite.plan import load_plan
-from bite.sim import Simulation
-from bite.simhost import BehaviorClasses, SimProcess, registry_of, sample_behaviors
+from bite.knowledge.facts import TEAM_KEY, TEAM_ORIGIN, Fact
+from bite.plan.model import load_plan
+from bite.sim.simulation import Simulation
+from bite.sim.host import BehaviorClasses, SimProcess, registry_of, sample_behaviors
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 

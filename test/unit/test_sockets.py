@@ -1,13 +1,13 @@
-"""The socket options bite sets on rospy's connections (bite.ros.sockets), on real
-sockets of this kernel, and how the simulation models what they do (bite.simlinks)."""
+"""The socket options bite sets on rospy's connections (bite.ros.link.sockets), on real
+sockets of this kernel, and how the simulation models what they do (bite.sim.links)."""
 import random
 import socket
 import struct
 
-from bite.ros.sockets import (_REFUSED, RTO_MAX_MS, SYN_COUNT, TCP_RTO_MAX_MS,
+from bite.ros.link.sockets import (_REFUSED, RTO_MAX_MS, SYN_COUNT, TCP_RTO_MAX_MS,
                               TCP_THIN_LINEAR_TIMEOUTS, USER_TIMEOUT_MS, ConnectionTuner,
                               send_timeout, set_options, team_link, tune_this_process)
-from bite.simlinks import LINUX_RTO_MAX, Links, NetConfig
+from bite.sim.links import LINUX_RTO_MAX, Links, NetConfig
 
 
 class Connection:

@@ -6,7 +6,7 @@ uncaught exception also writes a small note, named after its process id, into th
 its BITE.py names in BITE_CRASH_DIR; BITE.py takes the note when it sees the exit and puts
 the exception into the FAILURE event, rosout, the status and the mission's verdict. A
 file, not a topic: an import that fails happens before the process has any ROS, and the
-note must be there by the time the exit is seen. No rospy here: bite.sim writes notes
+note must be there by the time the exit is seen. No rospy here: bite.sim.simulation writes notes
 the same way for its in-process behaviours.
 """
 from __future__ import annotations

@@ -117,7 +117,7 @@ def import_failures(registry: Mapping[str, str], folder: str
 
 
 def main(argv: List[str]) -> int:
-    """`python3 -m bite.behaviorload FOLDER BEHAVIORS_JSON`: each failure as one JSON line
+    """`python3 -m bite.behaviors.load FOLDER BEHAVIORS_JSON`: each failure as one JSON line
     (behaviour, error, file, line). bite_port runs it in a process of its own, so a
     package's modules run their top level there and nowhere else."""
     import contextlib

@@ -5,7 +5,7 @@ An answer can meet its contradiction either way round: this robot decides at a b
 teammate's heartbeat already told of, or a heartbeat tells of a barrier this robot
 decided. Either way each (barrier, teammate) contradiction comes out once, whatever the
 heartbeats repeat. Everything is bounded by the latest `limit` barriers, like the rest of
-what a robot remembers of barriers (bite.barrierbook). No plan, no stack: the engine
+what a robot remembers of barriers (bite.engine.barrierbook). No plan, no stack: the engine
 decides what a contradiction does to its stack (bite.engine).
 """
 from __future__ import annotations
@@ -14,8 +14,8 @@ import itertools
 from collections import OrderedDict
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
-from bite.answers import Answer, disagree, parse_answers
-from bite.barrierbook import remember
+from bite.team.answers import Answer, disagree, parse_answers
+from bite.engine.barrierbook import remember
 
 RECENT = 4   # own decisions a heartbeat repeats beyond those behind the stack
 

@@ -17,10 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Callable, ClassVar, Dict, Optional, Sequence, Set, Tuple
 
-from bite.barrierbook import BarrierBook, Outcome
-from bite.barriernames import EXPAND, NEXT, at_root
-from bite.knowledge import TRUE, Fact
-from bite.messages import Entry, TeamMsg
+from bite.engine.barrierbook import BarrierBook, Outcome
+from bite.team.barriernames import EXPAND, NEXT, at_root
+from bite.knowledge.facts import TRUE, Fact
+from bite.team.messages import Entry, TeamMsg
 
 Holds = Callable[[str], bool]
 
@@ -31,7 +31,7 @@ class Barrier:
 
     merge: ClassVar[bool] = False
     ident: str
-    kind: str                    # EXPAND or NEXT (bite.barriernames)
+    kind: str                    # EXPAND or NEXT (bite.team.barriernames)
     subject: Entry               # the entry expanded, or the entry that terminated
     members: Tuple[str, ...]
     mine: TeamMsg

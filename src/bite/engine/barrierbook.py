@@ -14,7 +14,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any, Dict, Hashable, Optional, Tuple
 
-from bite.knowledge import Fact
+from bite.knowledge.facts import Fact
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ GAVE_UP_POLICIES = ("halt", "wait")
 @dataclass(frozen=True)
 class EngineConfig:
     """Timing and policy knobs; seconds on whatever clock the shell feeds in. These are
-    the engine's defaults (bite.sim's); the ROS nodes change two of them, in one place
+    the engine's defaults (bite.sim.simulation's); the ROS nodes change two of them, in one place
     (bite.ros.settings.ROS_ENGINE). A config that cannot work raises ValueError."""
 
     heartbeat_period: float = 0.2

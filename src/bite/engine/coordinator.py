@@ -8,7 +8,7 @@ Transitions (the algorithm's steps, carried out on those parts); the Outbox coll
 what to do, in order.
 
 The engine never sleeps and never does I/O. Its shell (the ROS node `BITE.py`, or
-`bite.sim`) feeds it what happened (a team message, a condition fact from the knowledge
+`bite.sim.simulation`) feeds it what happened (a team message, a condition fact from the knowledge
 base, an allocate/vote answer, a behaviour's exit, the clock) and carries out what it
 returns (send, start, stop, call a method, inform the knowledge base, publish an event,
 halt). Every wait is "until this event": barriers complete when the last READY arrives,
@@ -27,14 +27,14 @@ How teammates stay in agreement:
   it, and a robot silent past the failure timeout is no longer waited for.
 - params never enter an identity: ALLOCATE and VOTE answer for each robot alone, and only
   the node and team are the sub-team's. Heartbeats carry each robot's recent answers
-  (bite.answers); answers to the same question that contradict each other are named
+  (bite.team.answers); answers to the same question that contradict each other are named
   (DISAGREEMENT), each robot keeps its own, and the entry goes on without the robot that
   did not join it, so a method's bug is never taken for a failure.
 
 How the team stays live when robots disagree about who failed, and heals:
 - a robot silent for its failure timeout is declared failed; barriers stop waiting for it
   and the level where it ran a child alone is re-allocated among the others (the timeout
-  grows for a teammate whose long silences ended: a stalling link, bite.liveness);
+  grows for a teammate whose long silences ended: a stalling link, bite.engine.liveness);
 - a member that is heard but has been at another barrier, not one this robot decided, for
   two failure timeouts has diverged (it cannot hear us) and is declared failed likewise;
 - a declaration is withdrawn (READMIT) once the robot is heard again and its heartbeat
@@ -45,7 +45,7 @@ How the team stays live when robots disagree about who failed, and heals:
   together under a barrier named after the entry and a generation; with no entry in
   common, they vote again on the root chain's node. A robot that arrives at a barrier its
   teammates decided without it (their COMMIT leaves it out) merges at that barrier's
-  entry, later each time it keeps being left out there (bite.mergebackoff: one teammate
+  entry, later each time it keeps being left out there (bite.engine.mergebackoff: one teammate
   that cannot hear it leaves it out of every decision); a READY names whom its sender
   waits for, so members that count different teammates at one barrier still count the
   same READYs and decide alike;
@@ -61,10 +61,10 @@ from __future__ import annotations
 
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
-from bite.answerbook import AnswerBook
-from bite.barrierbook import NO_OUTCOME
-from bite.barriernames import EXPAND, NEXT
-from bite.crashnote import CrashNote
+from bite.engine.answerbook import AnswerBook
+from bite.engine.barrierbook import NO_OUTCOME
+from bite.team.barriernames import EXPAND, NEXT
+from bite.behaviors.crashnote import CrashNote
 from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, JOINING, EngineConfig, answer_problem
 from bite.engine.healer import Healer
@@ -76,9 +76,9 @@ from bite.engine.rendezvous import Rendezvous
 from bite.engine.teaminput import TeamInput
 from bite.engine.transitions import Transitions
 from bite.engine.view import StatusView
-from bite.knowledge import Fact, FusePolicy, KnowledgeStore
-from bite.messages import Counters, Entry, Halt, TeamMsg
-from bite.plan import Plan
+from bite.knowledge.facts import Fact, FusePolicy, KnowledgeStore
+from bite.team.messages import Counters, Entry, Halt, TeamMsg
+from bite.plan.model import Plan
 
 
 class Engine:

@@ -1,6 +1,6 @@
 """What a disagreement of the methods says, and who goes on with whom.
 
-Two answers at one barrier that contradict each other (bite.answerbook names each once)
+Two answers at one barrier that contradict each other (bite.engine.answerbook names each once)
 are a disagreement of the allocation or vote methods, never a failure: each robot keeps
 its own answer, and the entry this robot pushed goes on without the teammate that did
 not join it (nor waits for it: its barriers never come). The event names this robot's
@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from typing import Tuple
 
-from bite import causes
-from bite.answers import Answer
-from bite.barriernames import EXPAND, kind_of
-from bite.messages import Entry
+from bite.team import causes
+from bite.team.answers import Answer
+from bite.team.barriernames import EXPAND, kind_of
+from bite.team.messages import Entry
 
 
 def described(robot: str, mine: Answer, peer: str, theirs: Answer, params: str

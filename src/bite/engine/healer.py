@@ -6,7 +6,7 @@ child alone, without it), Merge (stop what runs above an entry and expand it aga
 everyone), RootMerge (the parts share no entry: choose the root chain's node again). It
 owns what that takes: the merge generation each entry has reached (generations only go
 up, so two parts that counted merges apart meet at the higher), the repairs made, and
-when to merge back after being left out again and again (bite.mergebackoff).
+when to merge back after being left out again and again (bite.engine.mergebackoff).
 
 - A failure is repaired where the failed member ran a child alone; a repair READY that
   came first pulls this robot into the repair whatever it would have judged.
@@ -21,14 +21,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence, Set, Tuple, Union
 
-from bite.answerbook import AnswerBook
-from bite.barriernames import EXPAND, ROOT, barrier_name, parse_merge, repair_subject
+from bite.engine.answerbook import AnswerBook
+from bite.team.barriernames import EXPAND, ROOT, barrier_name, parse_merge, repair_subject
 from bite.engine.config import HALTED, IDLE, JOINING, EngineConfig
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
-from bite.mergebackoff import MergeBackoff
-from bite.messages import TeamMsg
+from bite.engine.mergebackoff import MergeBackoff
+from bite.team.messages import TeamMsg
 
 
 @dataclass(frozen=True)
@@ -223,7 +223,7 @@ class Healer:
     def left_out(self, msg: TeamMsg, now: float) -> Optional[Intent]:
         """The barrier this robot waits at was decided without it (its teammates took
         it for failed meanwhile): merge at the entry the barrier is about, at once the
-        first time, later if it keeps happening (bite.mergebackoff)."""
+        first time, later if it keeps happening (bite.engine.mergebackoff)."""
         if self.merge_due is not None and self.merge_due[1] == msg.barrier:
             return None     # already due to merge back from this barrier
         top = self.stack.top()

@@ -2,21 +2,21 @@
 
 A heartbeat goes out every heartbeat period, sooner when teammates may be waiting for
 the news (a declaration, a readmission: at once) or the stack changed (after
-stack_announce_delay). It names the running entries (bite.stackinfo), the barrier the
+stack_announce_delay). It names the running entries (bite.team.stackinfo), the barrier the
 robot is at, its phase, the members it counts (empty: all), its recent answers
-(bite.answers) and whom it hears (empty: everyone).
+(bite.team.answers) and whom it hears (empty: everyone).
 """
 from __future__ import annotations
 
 from typing import Tuple
 
-from bite.answerbook import AnswerBook
+from bite.engine.answerbook import AnswerBook
 from bite.engine.config import HALTED, HALTED_NOT_OK, EngineConfig
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
-from bite.messages import HEARTBEAT, TeamMsg
+from bite.team.messages import HEARTBEAT, TeamMsg
 
 
 class Heartbeats:

@@ -11,8 +11,8 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import List, Optional, Tuple
 
-from bite.messages import Counters, EngineEvent, Entry, Send, TeamMsg
-from bite.plan import Plan
+from bite.team.messages import Counters, EngineEvent, Entry, Send, TeamMsg
+from bite.plan.model import Plan
 
 RELAYED = "RELAYED"   # the counter of teammates' messages sent on (bite.engine.relay)
 
@@ -56,7 +56,7 @@ class Outbox:
         table[kind] = table.get(kind, 0) + 1
 
     def dropped(self, cause: str) -> None:
-        """A message left unread (bite.validate's causes and the engine's own): counted,
+        """A message left unread (bite.team.validate's causes and the engine's own): counted,
         and nothing else the message already brought about is lost."""
         self.counters.count(self.counters.dropped, cause)
 

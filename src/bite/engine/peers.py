@@ -1,7 +1,7 @@
 """What one robot knows of each teammate: the Peers tracker.
 
 Like raft's progress tracker, one part holds every teammate's state, so no other part
-keeps a set of its own about them: when it was heard and where (bite.liveness), which
+keeps a set of its own about them: when it was heard and where (bite.engine.liveness), which
 start of its node it runs (its incarnation), whether it is declared failed, halted,
 departed (halted, then quiet: not a failure), whether its heartbeats leave this robot out,
 whether it must be settled with after a readmission or a restart, the repairs its failure
@@ -14,9 +14,9 @@ from __future__ import annotations
 from typing import Container, Dict, Iterator, List, Sequence, Set, Tuple
 
 from bite.engine.config import HALTED, HALTED_NOT_OK
-from bite.liveness import Liveness
-from bite.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
-from bite.stackinfo import StackItem, parse_stack
+from bite.engine.liveness import Liveness
+from bite.team.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
+from bite.team.stackinfo import StackItem, parse_stack
 
 
 class Peers:

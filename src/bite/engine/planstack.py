@@ -14,13 +14,13 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-from bite import causes
-from bite.crashnote import CrashNote
+from bite.team import causes
+from bite.behaviors.crashnote import CrashNote
 from bite.engine.config import EngineConfig
 from bite.engine.outbox import Outbox
-from bite.messages import Entry, Halt, StartEntry, StopEntry
-from bite.plan import Plan
-from bite.stackinfo import StackItem
+from bite.team.messages import Entry, Halt, StartEntry, StopEntry
+from bite.plan.model import Plan
+from bite.team.stackinfo import StackItem
 
 Holds = Callable[[str], bool]
 
@@ -122,7 +122,7 @@ class PlanStack:
         self.entries = [Entry(item.ident, item.node, item.team) for item in items]
 
     def described(self) -> Tuple[str, ...]:
-        """The running entries as the heartbeat tells them (bite.stackinfo)."""
+        """The running entries as the heartbeat tells them (bite.team.stackinfo)."""
         return tuple(StackItem(e.node, e.ident, e.team, self._started.get(e.ident, 0.0))
                      .format() for e in self.entries if e.ident in self.running)
 

@@ -4,7 +4,7 @@ Each robot's messages reach each teammate over a connection of their own (rospy:
 connection per publisher and subscriber), and across a lossy link each stalls on its own,
 for seconds, and at a 30 % loss each way for minutes (the simulation at 51 % per try,
 seed 2: robot4 had not heard robot1 for 210 s and robot3 not robot2 for 168 s, while
-robot3 heard robot1 and robot4 heard robot3). Vouching (bite.liveness) keeps such a
+robot3 heard robot1 and robot4 heard robot3). Vouching (bite.engine.liveness) keeps such a
 teammate from being declared failed, but a barrier still waits for its READY, which does
 not come: the team stood still, or went on in parts. The team as a whole stays
 connected, so a robot that hears a READY or a COMMIT sends a copy on (`via` itself) when
@@ -24,9 +24,9 @@ from collections import OrderedDict
 from dataclasses import replace
 from typing import Optional, Tuple
 
-from bite.barrierbook import remember
+from bite.engine.barrierbook import remember
 from bite.engine.peers import Peers
-from bite.messages import COMMIT, READY, TeamMsg
+from bite.team.messages import COMMIT, READY, TeamMsg
 
 KINDS_SENT_ON = (READY, COMMIT)
 

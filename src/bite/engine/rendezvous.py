@@ -1,7 +1,7 @@
 """Where this robot meets its sub-team: the Rendezvous owns the open barrier and the book.
 
 It holds the one barrier this robot waits at (or none), the book of barriers completed,
-and READYs and COMMITs that came ahead of this robot (bite.barrierbook), and answers
+and READYs and COMMITs that came ahead of this robot (bite.engine.barrierbook), and answers
 with verdicts: whether a READY counts here, is late (answer it with this COMMIT), is
 early, or is from a robot that is not a member; whether the barrier can be decided;
 whom it still waits for; when this robot's READY goes out again. It never acts: the
@@ -12,11 +12,11 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Optional, Sequence, Tuple
 
-from bite.barrierbook import BarrierBook, first_answerers
+from bite.engine.barrierbook import BarrierBook, first_answerers
 from bite.engine.barrier import Barrier
 from bite.engine.config import EngineConfig
 from bite.engine.peers import Peers
-from bite.messages import COMMIT, TeamMsg
+from bite.team.messages import COMMIT, TeamMsg
 
 LATE = "late"              # a barrier decided already: answer with its COMMIT
 OPEN = "open"              # for the open barrier
@@ -80,7 +80,7 @@ class Rendezvous:
 
     def late_answer(self, msg: TeamMsg, now: float) -> Optional[TeamMsg]:
         """The COMMIT that answers `msg`, a READY for a barrier decided here, if this
-        robot is one to answer it now (bite.barrierbook.first_answerers)."""
+        robot is one to answer it now (bite.engine.barrierbook.first_answerers)."""
         outcome = self.book.outcome(msg.barrier)
         if outcome is None:
             return None

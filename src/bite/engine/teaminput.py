@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from typing import Iterable, Tuple
 
-from bite import causes
-from bite.answerbook import AnswerBook
-from bite.barrierbook import Outcome
-from bite.barriernames import merge_prefix, parse_merge
+from bite.team import causes
+from bite.engine.answerbook import AnswerBook
+from bite.engine.barrierbook import Outcome
+from bite.team.barriernames import merge_prefix, parse_merge
 from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
@@ -24,9 +24,9 @@ from bite.engine.relay import Relay
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous
 from bite.engine.transitions import Transitions
-from bite.knowledge import Fact, KnowledgeStore
-from bite.liveness import DIVERGED
-from bite.messages import COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, Inform, TeamMsg
+from bite.knowledge.facts import Fact, KnowledgeStore
+from bite.engine.liveness import DIVERGED
+from bite.team.messages import COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, Inform, TeamMsg
 
 
 class TeamInput:
@@ -95,7 +95,7 @@ class TeamInput:
     def _on_fact_message(self, msg: TeamMsg) -> None:
         """A teammate's knowledge base sent facts to this robot: take the condition facts
         here, as on_fact would. The local knowledge base reads the same message and
-        keeps the facts, but does not hand teammates' facts back (bite.kb.ToEngine): one
+        keeps the facts, but does not hand teammates' facts back (bite.knowledge.base.ToEngine): one
         process hop and two messages less per fact, and a termination the fact causes
         is noticed that hop earlier."""
         if self.robot in msg.recipients and \

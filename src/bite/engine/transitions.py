@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from typing import Optional, Sequence, Tuple
 
-from bite import causes
-from bite.answerbook import AnswerBook
-from bite.answers import Answer
-from bite.barrierbook import NO_OUTCOME, Outcome
-from bite.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
+from bite.team import causes
+from bite.engine.answerbook import AnswerBook
+from bite.team.answers import Answer
+from bite.engine.barrierbook import NO_OUTCOME, Outcome
+from bite.team.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
                                merge_prefix, merge_subject, parse_merge, repair_subject)
 from bite.engine.disagreement import described
 from bite.engine.barrier import Barrier, count, ending_at_once, kind_of_barrier
@@ -29,9 +29,9 @@ from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
-from bite.knowledge import KnowledgeStore
-from bite.messages import READY, CallAllocate, CallVote, Entry, Halt, Inform, TeamMsg
-from bite.plan import Plan
+from bite.knowledge.facts import KnowledgeStore
+from bite.team.messages import READY, CallAllocate, CallVote, Entry, Halt, Inform, TeamMsg
+from bite.plan.model import Plan
 
 
 class Transitions:

@@ -1,14 +1,14 @@
 """What a robot's status says, as one snapshot the engine returns (Engine.view).
 
 Shells publish it (ROS: bite/status), the monitor and the knowledge base's feed read it
-(bite.stackfeed); none of them reads the engine's fields.
+(bite.knowledge.stackfeed); none of them reads the engine's fields.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Tuple
 
-from bite.messages import Entry
+from bite.team.messages import Entry
 
 
 @dataclass(frozen=True)

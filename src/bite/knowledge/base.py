@@ -1,7 +1,7 @@
 """One robot's knowledge base (lines 21-25 of docs/algorithm.md): RECEIVE, FUSE, INFORM.
 
 What makes it exact (the original looped, duplicated and dropped updates):
-- every update is a new version (`bite.knowledge.Fact`); duplicates are recognised by the
+- every update is a new version (`bite.knowledge.facts.Fact`); duplicates are recognised by the
   version's identity and never fused or delivered twice;
 - routing: the origin sends a version only to the teammates that need it: all of them for
   condition keys (every engine tests those), and for other keys the robots whose running
@@ -28,13 +28,13 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from bite.knowledge import TEAM_KEY, TEAM_ORIGIN, Fact, FusePolicy, KnowledgeStore
-from bite.messages import (ACK, DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters,
+from bite.knowledge.facts import TEAM_KEY, TEAM_ORIGIN, Fact, FusePolicy, KnowledgeStore
+from bite.team.messages import (ACK, DIGEST, FACT, HEARTBEAT, KNOWLEDGE_KINDS, NACK, Counters,
                            Send, TeamMsg)
-from bite.plan import Plan
-from bite.receipts import Receipts
-from bite.stackinfo import StackItem, parse_stack
-from bite.validate import sequences_fit
+from bite.plan.model import Plan
+from bite.knowledge.receipts import Receipts
+from bite.team.stackinfo import StackItem, parse_stack
+from bite.team.validate import sequences_fit
 
 
 @dataclass(frozen=True)

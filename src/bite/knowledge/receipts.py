@@ -5,7 +5,7 @@ own for that teammate (1, 2, ...). The receiver keeps, per origin, the highest n
 to which it has them all (`contig`, what its ACK says), the numbers above that it has,
 the highest it knows exists (from the messages and the origin's DIGEST), since when it
 has known of a gap, and when it last asked (NACK) for the missing ones. A gap is asked
-for after nack_delay and again every retry_period until it is filled (bite.kb's on_tick).
+for after nack_delay and again every retry_period until it is filled (bite.knowledge.base's on_tick).
 """
 from __future__ import annotations
 

@@ -16,7 +16,7 @@ from typing import Optional, Tuple
 
 from bite.engine import HALTED, Engine
 from bite.engine.view import StatusView
-from bite.stackinfo import StackItem
+from bite.team.stackinfo import StackItem
 
 
 def status_view(engine: Engine) -> StatusView:

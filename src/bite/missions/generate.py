@@ -3,7 +3,7 @@
 The sample is one mission among many. A generated mission has a plan of depth 1-4 with
 fan-out 1-4 and 0-3 followers per node, pre- and termination conditions, behaviours that
 set conditions after deterministic delays, and an allocation or vote strategy per node
-(bite.strategies). `generate(seed)` always gives the same mission.
+(bite.missions.strategies). `generate(seed)` always gives the same mission.
 
 Missions are built so that what each robot runs does not depend on message timing, only
 on the algorithm, which is what lets the simulation be compared with the reference
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 from xml.sax.saxutils import quoteattr
 
-from bite.plan import Plan, load_plan
-from bite.strategies import Allocation, Strategy, Traitor, Vote
+from bite.plan.model import Plan, load_plan
+from bite.missions.strategies import Allocation, Strategy, Traitor, Vote
 
 STEP = 1.0      # allowance per decision on a chain (barrier, method, spawn, retries)
 MARGIN = 2.0    # a parent's delay beyond its subtree's longest chain
@@ -99,7 +99,7 @@ class Mission:
         return "\n".join(lines)
 
     def plan(self) -> Plan:
-        """The plan as BITE loads it: written to plan.xml and read by bite.plan."""
+        """The plan as BITE loads it: written to plan.xml and read by bite.plan.model."""
         with tempfile.TemporaryDirectory() as folder:
             path = os.path.join(folder, "plan.xml")
             with open(path, "w", encoding="utf-8") as out:
@@ -242,11 +242,11 @@ def generate(seed: int) -> Mission:
 
 
 def generate_inconsistent(seed: int) -> Tuple[Mission, str, str]:
-    """A mission of `seed` with one method made inconsistent (bite.strategies.Traitor):
+    """A mission of `seed` with one method made inconsistent (bite.missions.strategies.Traitor):
     (the mission, the method's name, the robot that answers differently). The method is
     one the mission really calls with two robots or more (a vote: with two candidates or
     more), found by running the consistent mission in the reference interpreter."""
-    from bite.reference import run_reference     # the reference reads missions, not v.v.
+    from bite.missions.reference import run_reference     # the reference reads missions, not v.v.
     for attempt in itertools.count():
         mission = generate(seed * 7919 + attempt)
         rng = random.Random(seed * 7919 + attempt)

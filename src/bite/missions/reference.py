@@ -1,4 +1,4 @@
-"""A reference interpreter of BITE's algorithm for generated missions (bite.missions).
+"""A reference interpreter of BITE's algorithm for generated missions (bite.missions.generate).
 
 It is written apart from the engine and the generator (it imports nothing of bite: it
 reads a mission through the plain description below, Mission) and as plainly as the algorithm's lines, so that the two can disagree: each
@@ -29,7 +29,7 @@ Run = Tuple[str, Tuple[str, ...], str]            # (node, team, params)
 
 
 class NodeDescription(Protocol):
-    """One plan node of a mission, as bite.missions.NodeSpec describes it."""
+    """One plan node of a mission, as bite.missions.generate.NodeSpec describes it."""
 
     name: str
     children: Tuple[str, ...]
@@ -43,7 +43,7 @@ class NodeDescription(Protocol):
 
 
 class Mission(Protocol):
-    """The plain description of a mission the reference reads (bite.missions.Mission
+    """The plain description of a mission the reference reads (bite.missions.generate.Mission
     is one): it imports nothing of the generator, so that it stays independent of what
     it checks."""
 

@@ -1,7 +1,7 @@
-"""A generated mission (bite.missions) on simulated robots, and its check against the
-reference interpreter (bite.reference).
+"""A generated mission (bite.missions.generate) on simulated robots, and its check against the
+reference interpreter (bite.missions.reference).
 
-The same engine and knowledge base as on ROS run the mission in `bite.sim`: its
+The same engine and knowledge base as on ROS run the mission in `bite.sim.simulation`: its
 behaviours are BehaviorBase classes made from each node's writes and delay, its
 allocation and vote methods the mission's strategies. What each robot started, in
 order, with which team and params, is read from the trace and compared with the
@@ -15,10 +15,10 @@ from typing import Dict, List, Optional
 
 from bite.behaviorbase import BehaviorBase
 from bite.engine import EngineConfig
-from bite.knowledge import TRUE
-from bite.missions import STEP, Mission, NodeSpec
-from bite.reference import ReferenceRun, Run, run_reference
-from bite.sim import NetConfig, Simulation, TraceLine
+from bite.knowledge.facts import TRUE
+from bite.missions.generate import STEP, Mission, NodeSpec
+from bite.missions.reference import ReferenceRun, Run, run_reference
+from bite.sim.simulation import NetConfig, Simulation, TraceLine
 
 # Three networks the property tests run every mission on: clean but jittery; lossy,
 # duplicating and reordering; slow and reordering.

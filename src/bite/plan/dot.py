@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import List
 
-from bite.plan import Plan
+from bite.plan.model import Plan
 
 
 def _quote(text: str) -> str:

@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Dict, FrozenSet, Iterable, List, Mapping, Optional, Sequence, Tuple
 
-from bite.xmlread import Element, XmlError, parse_xml
+from bite.plan.xmlread import Element, XmlError, parse_xml
 
 ERROR = "error"
 WARNING = "warning"

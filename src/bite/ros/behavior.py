@@ -29,17 +29,17 @@ import time
 import traceback
 from typing import Dict, List, Optional, Sequence, Set, Tuple
 
-import bite.ros  # noqa: F401  (before rospy: it imports without numpy, bite.ros.lean)
+import bite.ros  # noqa: F401  (before rospy: it imports without numpy, bite.ros.process.lean)
 import rospy
 from std_msgs.msg import String
 
-from bite import crashnote
+from bite.behaviors import crashnote
 from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
-from bite.behaviorload import load
+from bite.behaviors.load import load
 from bite.msg import Delivery
 from bite.srv import Attach, Broadcast, GetKnowledge, Update
-from bite.ros.reregister import follow_main_node
-from bite.ros.sockets import tune_this_process
+from bite.ros.link.reregister import follow_main_node
+from bite.ros.link.sockets import tune_this_process
 
 EXIT_GRACE = 1.0   # after onTerminate, how long run() may take to return
 TEARDOWN_DELAY = 0.3   # from the entry's end to the process's teardown (see _Process.run)
@@ -162,7 +162,7 @@ class _Process:
         try:
             if not behavior.isStopped():
                 behavior.run()
-        except Exception as error:  # noqa: BLE001 - a crash is reported (bite.crashnote)
+        except Exception as error:  # noqa: BLE001 - a crash is reported (bite.behaviors.crashnote)
             if not behavior.isStopped():
                 _crashed(behavior, "run()", error)
         self.terminator.run_returned.set()
@@ -189,7 +189,7 @@ def _exit_now(code: int) -> None:
 def _crash(robot: str, name: str, where: str, error: BaseException) -> None:
     """End the process with exit code 1 for an exception of the user's code: the
     traceback to this process's log (and rosout, once ROS is up), the note that tells
-    BITE.py the exception (bite.crashnote)."""
+    BITE.py the exception (bite.behaviors.crashnote)."""
     note = crashnote.CrashNote(crashnote.summary(error), where, crashnote.own_log())
     crashnote.write(os.environ.get(crashnote.ENV, ""), note)
     text = "".join(traceback.format_exception(type(error), error, error.__traceback__))
@@ -255,7 +255,7 @@ class _Deliveries:
                 continue
             try:
                 behavior.onReceive(key, value)
-            except Exception as error:  # noqa: BLE001 - reported (bite.crashnote)
+            except Exception as error:  # noqa: BLE001 - reported (bite.behaviors.crashnote)
                 if not behavior.isStopped():
                     _crashed(behavior, "onReceive()", error)
 
@@ -335,10 +335,10 @@ def _watch_parent() -> None:
 
 def _load(registry: Dict[str, str], name: str, robot: str) -> type:
     """The behaviour's class; one that cannot be imported is a crash like any other, so
-    BITE.py restarts it per its policy and says why (bite.behaviorload)."""
+    BITE.py restarts it per its policy and says why (bite.behaviors.load)."""
     try:
         return load(registry, name, _FOLDER[0])
-    except Exception as error:  # noqa: BLE001 - reported (bite.crashnote)
+    except Exception as error:  # noqa: BLE001 - reported (bite.behaviors.crashnote)
         _crash(robot, name, "import", error)
         raise
 
@@ -355,7 +355,7 @@ def _standby(registry: Dict[str, str], robot: str, name: str) -> int:
             load(registry, behavior_name, _FOLDER[0])
         except Exception:  # noqa: BLE001 - reported by _construct, for its entry
             pass
-    tune_this_process()     # (bite.ros.sockets)
+    tune_this_process()     # (bite.ros.link.sockets)
     rospy.init_node("behavior", disable_signals=True)
     follow_main_node(robot)
     process = _Process(standby=True)
@@ -391,7 +391,7 @@ def _construct(registry: Dict[str, str], name: str, robot: str, params: str
     cls = _load(registry, name, robot)
     try:
         return cls(robot, name, params)
-    except Exception as error:  # noqa: BLE001 - reported (bite.crashnote)
+    except Exception as error:  # noqa: BLE001 - reported (bite.behaviors.crashnote)
         _crash(robot, name, "__init__()", error)
         raise
 
@@ -440,7 +440,7 @@ def launch(registry: Dict[str, str], argv: Sequence[str]) -> int:
         return 2
     threading.Thread(target=_watch_parent, daemon=True).start()
     _load(registry, args.behavior, args.robot)
-    tune_this_process()     # (bite.ros.sockets)
+    tune_this_process()     # (bite.ros.link.sockets)
     rospy.init_node("behavior", disable_signals=True)
     follow_main_node(args.robot)
     process = _Process()

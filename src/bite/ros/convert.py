@@ -6,8 +6,8 @@ from typing import Iterable, List, Tuple
 import rospy
 from bite.msg import Event, Fact as FactMsg, StackEntry, TeamMessage
 
-from bite.knowledge import Fact
-from bite.messages import EngineEvent, Entry, TeamMsg
+from bite.knowledge.facts import Fact
+from bite.team.messages import EngineEvent, Entry, TeamMsg
 
 
 def fact_to_ros(fact: Fact) -> FactMsg:

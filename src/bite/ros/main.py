@@ -6,9 +6,9 @@ from typing import Callable, List
 
 import rospy
 
-from bite.plan import PlanError, load_plan
-from bite.ros.rosout import cache_rosout_setting
-from bite.ros.sockets import tune_this_process
+from bite.plan.model import PlanError, load_plan
+from bite.ros.process.rosout import cache_rosout_setting
+from bite.ros.link.sockets import tune_this_process
 from bite.ros.settings import RobotSettings, SettingsError, plan_paths, read_settings
 
 
@@ -22,7 +22,7 @@ def _fail(message: str, code: int) -> int:
 
 def run_robot_node(argv: List[str], script: str, default_name: str, need_team: bool,
                    build: Callable[[RobotSettings, object], object]) -> int:
-    tune_this_process()     # the team's connections and the master's (bite.ros.sockets)
+    tune_this_process()     # the team's connections and the master's (bite.ros.link.sockets)
     rospy.init_node(default_name)
     cache_rosout_setting()
     try:
@@ -37,7 +37,7 @@ def run_robot_node(argv: List[str], script: str, default_name: str, need_team: b
     except Exception as error:  # noqa: BLE001 - the launcher check raises its own kind
         from roslaunch.core import RLException
 
-        from bite.ros.bite_node import LauncherError
+        from bite.ros.nodes.bite_node import LauncherError
         if isinstance(error, (LauncherError, RLException)):
             return _fail(f"{script}: {error}", 1)
         raise

@@ -13,10 +13,10 @@ from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 import rospkg
 import rospy
 
-from bite.auth import KeyFileError, load_key_file
+from bite.team.auth import KeyFileError, load_key_file
 from bite.engine import EngineConfig
-from bite.knowledge import FusePolicy, make_policy
-from bite.plan import package_plan_paths
+from bite.knowledge.facts import FusePolicy, make_policy
+from bite.plan.model import package_plan_paths
 
 
 class SettingsError(Exception):
@@ -34,7 +34,7 @@ def default_heartbeat(failure_timeout: float) -> float:
 
 # The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
 # lost, and the period only sets how much later than failure_timeout a dead robot is
-# noticed (bite.sim runs the engine's 0.2 s because its network drops messages; here it is
+# noticed (bite.sim.simulation runs the engine's 0.2 s because its network drops messages; here it is
 # default_heartbeat's quarter of the failure timeout); and robots of a launch come up over
 # tens of seconds on a loaded machine.
 ROS_ENGINE = EngineConfig(heartbeat_period=default_heartbeat(EngineConfig.failure_timeout),

@@ -1,7 +1,7 @@
 """A recorded run, read back with `rosbags` (pure Python; no ROS needed to read).
 
 Registers the message definitions stored in the bag itself, so bags of older or newer
-versions of our messages still read. Gives the events per robot (what `bite.story`
+versions of our messages still read. Gives the events per robot (what `bite.runs.story`
 checks), the status snapshots, the team-channel traffic and the per-node counters.
 """
 from __future__ import annotations
@@ -33,7 +33,7 @@ class BagEvent:
     cause: str = ""       # (bags recorded before events had these read them as empty)
     barrier: str = ""
     peer: str = ""
-    error: str = ""       # a crashed behaviour's exception (bite.crashnote)
+    error: str = ""       # a crashed behaviour's exception (bite.behaviors.crashnote)
 
 
 @dataclass(frozen=True)

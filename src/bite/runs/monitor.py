@@ -11,9 +11,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Deque, Dict, List, Sequence, Tuple
 
-from bite import causes
-
-
+from bite.team import causes
 @dataclass
 class RobotRow:
     phase: str = "?"

@@ -18,8 +18,8 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
-from bite.bagtrace import BagEvent, BagRun, read_bag
-from bite.barriernames import NEXT, kind_of
+from bite.runs.bagtrace import BagEvent, BagRun, read_bag
+from bite.team.barriernames import NEXT, kind_of
 
 PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1",
            "#ff9da7", "#9c755f", "#86bcb6", "#d37295", "#a0cbe8"]

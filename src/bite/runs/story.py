@@ -1,6 +1,6 @@
 """What a correct run of the sample mission looks like, checked from its events.
 
-The same checks read a simulation's trace and a bag recorded on ROS (`bite.bagtrace`), so
+The same checks read a simulation's trace and a bag recorded on ROS (`bite.runs.bagtrace`), so
 "the sample halts with the expected story" means one thing everywhere. Events are any
 objects with `robot`, `kind`, `node`, `team`, `params` and `detail` attributes.
 """
@@ -9,8 +9,8 @@ from __future__ import annotations
 from collections import defaultdict
 from typing import Dict, Iterable, List, Sequence, Set, Tuple
 
-from bite import causes
-from bite.barriernames import NEXT, kind_of
+from bite.team import causes
+from bite.team.barriernames import NEXT, kind_of
 
 Triple = Tuple[str, Tuple[str, ...], str]
 

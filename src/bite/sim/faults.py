@@ -16,8 +16,8 @@ import random
 from dataclasses import dataclass
 from typing import List, Sequence, Tuple
 
-from bite.sim import Simulation
-from bite.story import check_agreement
+from bite.sim.simulation import Simulation
+from bite.runs.story import check_agreement
 
 KINDS = ("two-way", "one-way", "pause", "restart")
 SETTLE = 5.0   # seconds after the last fault ends from which decisions must agree

@@ -33,10 +33,10 @@ from typing import (Callable, Deque, Dict, Iterable, Iterator, List, Mapping, Op
 import greenlet
 
 from bite.behaviorbase import ADOPTERS, BehaviorBase, is_news
-from bite.behaviorload import load, registered
-from bite.crashnote import CrashNote, summary
-from bite.knowledge import Fact
-from bite.ownfiles import program
+from bite.behaviors.load import load, registered
+from bite.behaviors.crashnote import CrashNote, summary
+from bite.knowledge.facts import Fact
+from bite.tools.ownfiles import program
 
 _LOG = logging.getLogger("bite.sim")
 SLEEPS_AFTER_STOP = 100   # a run() still sleeping after that many, stopped, is given up
@@ -82,7 +82,7 @@ class BehaviorClasses(Mapping[str, type]):
 
 def sample_behaviors() -> BehaviorClasses:
     """The behaviours bite's own BehaviorLauncher.py registers (the sample mission's),
-    from the source tree or the install space (bite.ownfiles)."""
+    from the source tree or the install space (bite.tools.ownfiles)."""
     return BehaviorClasses(program("BehaviorLauncher.py"))
 
 
@@ -231,7 +231,7 @@ class SimProcess:
 
     def _crash(self, where: str) -> None:
         """The exception being handled ends the process, as on ROS: exit code 1 and the
-        exception's note (bite.crashnote) for the engine."""
+        exception's note (bite.behaviors.crashnote) for the engine."""
         if self.ended or (self.behavior is not None and self.behavior.isStopped()):
             return
         _LOG.warning("%s %s crashed in %s()\n%s", self.robot, self.name, where,

@@ -25,7 +25,7 @@ class NetConfig:
     jitter: float = 0.002
     drop: float = 0.0
     duplicate: float = 0.0
-    # A lossy link's TCP as bite.ros.sockets sets up the team topic's connections: the
+    # A lossy link's TCP as bite.ros.link.sockets sets up the team topic's connections: the
     # first `linear_retries` retransmissions of a flight wait RTO_MIN each (linear
     # timeouts for a thin stream), later ones double the wait, up to `rto_max` (1 s:
     # Linux 6.15 and later; an older kernel keeps LINUX_RTO_MAX). Linux's defaults, as

@@ -1,11 +1,11 @@
 """N robots in one process: engines and knowledge bases on a faulty, seeded network.
 
 Each robot is an `Engine` plus a `KnowledgeBase` wired the way the ROS nodes are: the engine
-hears the team channel and its knowledge base the messages bite.kbfeed picks for it, the
+hears the team channel and its knowledge base the messages bite.knowledge.feed picks for it, the
 knowledge base forwards condition facts to the engine, and the engine informs the knowledge
-base of barrier facts and, when bite.stackfeed says so, of its running entries. Behaviours
+base of barrier facts and, when bite.knowledge.stackfeed says so, of its running entries. Behaviours
 are the BehaviorBase classes a BehaviorLauncher.py registers (the sample's by default), run
-by bite.simhost on the virtual clock. The network delays
+by bite.sim.host on the virtual clock. The network delays
 (with jitter, hence reordering), drops and duplicates each copy of a message independently;
 a link can be cut, or made lossy the way TCP is over a lossy network (late and in order,
 never lost: `lossy`), and robots can be killed, paused and restarted. Everything runs on a virtual clock from one seeded random source,
@@ -20,22 +20,22 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from bite import protocols
-from bite.actions import carry_out
+from bite.team.actions import carry_out
 from bite.engine import HALTED, Engine, EngineConfig
-from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
-from bite.kbfeed import KnowledgeFeed
-from bite.knowledge import FusePolicy
-from bite.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inform, Send,
+from bite.knowledge.base import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge.feed import KnowledgeFeed
+from bite.knowledge.facts import FusePolicy
+from bite.team.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt, Inform, Send,
                            StartEntry, StopEntry, TeamMsg)
-from bite.plan import Plan
+from bite.plan.model import Plan
 from bite.behaviorbase import BehaviorBase
-from bite.simhost import SimProcess, sample_behaviors
-from bite.simlinks import Links, NetConfig
-from bite.stackfeed import StackFeed, status_view
-from bite.validate import refusal
+from bite.sim.host import SimProcess, sample_behaviors
+from bite.sim.links import Links, NetConfig
+from bite.knowledge.stackfeed import StackFeed, status_view
+from bite.team.validate import refusal
 
 
-LINGER = 5.0   # as bite.ros.bite_node: how long a halted robot still answers teammates
+LINGER = 5.0   # as bite.ros.nodes.bite_node: how long a halted robot still answers teammates
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ class TraceLine:
     team: Tuple[str, ...] = ()
     params: str = ""
     detail: str = ""
-    cause: str = ""        # bite.causes
+    cause: str = ""        # bite.team.causes
     barrier: str = ""
     peer: str = ""         # a DISAGREEMENT's other side
 
@@ -285,7 +285,7 @@ class Simulation:
         if not robot.alive:
             return
         if refusal(msg, self.robots) is not None:
-            # what the ROS channel would not take in (bite.validate), the robot never sees
+            # what the ROS channel would not take in (bite.team.validate), the robot never sees
             self.refused += 1
             return
         if robot.feed.wants(msg, self.now):

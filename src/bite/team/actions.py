@@ -1,7 +1,7 @@
 """What the cores ask their shells to do, and how a shell carries it out.
 
-The engine (bite.engine) and the knowledge base (bite.kb) return actions; BITE.py, the
-knowledge base node and bite.sim each carry them out through one table from the type of
+The engine (bite.engine) and the knowledge base (bite.knowledge.base) return actions; BITE.py, the
+knowledge base node and bite.sim.simulation each carry them out through one table from the type of
 an action to its handler. An action a shell has no handler for raises UnhandledAction:
 an action added to a core and forgotten in a shell fails the shell's tests instead of
 being dropped without a word.
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any, Callable, Iterable, Mapping, Union
 
-from bite.kb import Deliver, ToEngine
-from bite.messages import (CallAllocate, CallVote, EngineEvent, Halt, Inform, Send,
+from bite.knowledge.base import Deliver, ToEngine
+from bite.team.messages import (CallAllocate, CallVote, EngineEvent, Halt, Inform, Send,
                            StartEntry, StopEntry)
 
 Action = Union[Send, StartEntry, StopEntry, CallAllocate, CallVote, Inform, EngineEvent,

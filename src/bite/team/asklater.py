@@ -1,7 +1,7 @@
 """When to ask again for something that should be there and is not: a doubling wait.
 
 A robot that misses a teammate's connection on the team topic asks the ROS master which
-publishers it has (bite.ros.team_links). Asking at once would ask during every start
+publishers it has (bite.ros.link.team_links). Asking at once would ask during every start
 (connections take a moment to be made) and every failure; asking once a second for a
 teammate that is gone for good would, at 32 robots, be most of what the master is asked.
 So the first question waits `first` seconds of the want, each next one twice as long as

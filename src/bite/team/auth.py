@@ -17,7 +17,7 @@ import time
 from dataclasses import replace
 from typing import Dict, Optional, Tuple
 
-from bite.messages import ENGINE_KINDS, TeamMsg
+from bite.team.messages import ENGINE_KINDS, TeamMsg
 
 
 class KeyFileError(Exception):

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Tuple
 
-from bite.knowledge import Fact
+from bite.knowledge.facts import Fact
 
 HEARTBEAT = "HEARTBEAT"   # liveness + the sender's running entries (engine)
 READY = "READY"           # I am at this barrier; my candidates and condition facts (engine)
@@ -107,7 +107,7 @@ class Inform:
 @dataclass(frozen=True)
 class EngineEvent:
     """START, STOP, DECISION, FAILURE, HALT and the team's repairs, as published on
-    bite/events: `cause` (bite.causes) and `barrier` for programs, `detail` for people."""
+    bite/events: `cause` (bite.team.causes) and `barrier` for programs, `detail` for people."""
 
     kind: str
     node: str = ""
@@ -124,7 +124,7 @@ class EngineEvent:
 
 @dataclass(frozen=True)
 class Halt:
-    """The plan is finished for this robot: `reason` in prose, `cause` from bite.causes."""
+    """The plan is finished for this robot: `reason` in prose, `cause` from bite.team.causes."""
 
     ok: bool = True
     reason: str = ""

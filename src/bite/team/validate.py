@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from typing import Collection, Optional
 
-from bite.answers import parse_answers
-from bite.messages import (ACK, ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
+from bite.team.answers import parse_answers
+from bite.team.messages import (ACK, ALL_KINDS, COMMIT, DIGEST, FACT, HEARTBEAT, NACK, READY,
                            TeamMsg)
 
 MAX_TEXT = 256

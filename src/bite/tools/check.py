@@ -12,8 +12,8 @@ import subprocess
 import sys
 from typing import List, Optional
 
-from bite.plan import ERROR, check_plan
-from bite.plandot import plan_to_dot
+from bite.plan.model import ERROR, check_plan
+from bite.plan.dot import plan_to_dot
 
 
 def main(argv: Optional[List[str]] = None) -> int:

@@ -15,7 +15,7 @@ import os
 from typing import Optional
 
 PACKAGE = "bite"
-_ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+_ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
 
 class NotInstalled(FileNotFoundError):
@@ -32,10 +32,11 @@ def source_tree() -> Optional[str]:
 
 def _install_prefix() -> Optional[str]:
     """The install space holding this bite: the folder above the Python package whose
-    share/bite has bite's package.xml (lib/python3/dist-packages/bite sits four levels
-    below it on Debian and Ubuntu; other layouts are a level or two deeper or shallower)."""
+    share/bite has bite's package.xml (lib/python3/dist-packages/bite/tools, this file's
+    folder, sits five levels below it on Debian and Ubuntu; other layouts are a level or two
+    deeper or shallower)."""
     here = os.path.dirname(os.path.realpath(__file__))
-    for _ in range(6):
+    for _ in range(7):
         here = os.path.dirname(here)
         if os.path.isfile(os.path.join(here, "share", PACKAGE, "package.xml")):
             return here

@@ -23,10 +23,10 @@ import tokenize
 import xml.etree.ElementTree as ET
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from bite.behaviorload import registered
-from bite.plan import ERROR, WARNING, Problem
-from bite.ownfiles import NotInstalled, program   # where bite's files to copy are
-from bite.scaffold import launcher_with   # bite's launcher with a package's BEHAVIORS
+from bite.behaviors.load import registered
+from bite.plan.model import ERROR, WARNING, Problem
+from bite.tools.ownfiles import NotInstalled, program   # where bite's files to copy are
+from bite.tools.scaffold import launcher_with   # bite's launcher with a package's BEHAVIORS
 WRITTEN = ("BehaviorBase.py", "BehaviorLauncher.py")
 
 
@@ -167,14 +167,14 @@ def findings_in(package: str) -> List[Problem]:
 def import_findings(package: str, table: Dict[str, str]) -> List[Problem]:
     """Each behaviour of `table` whose class the launcher could not load, with the file
     and line the error came from: its modules are imported as BehaviorLauncher.py
-    imports them (bite.behaviorload), without ROS, in a process of their own."""
+    imports them (bite.behaviors.load), without ROS, in a process of their own."""
     src = os.path.join(package, "src")
     if not table or not os.path.isdir(src):
         return []
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         p for p in sys.path if p and os.path.isdir(p)))
     try:
-        done = subprocess.run([sys.executable, "-m", "bite.behaviorload", src,
+        done = subprocess.run([sys.executable, "-m", "bite.behaviors.load", src,
                                json.dumps(table)], capture_output=True, text=True,
                               timeout=120, env=env, cwd=src)
     except subprocess.TimeoutExpired:

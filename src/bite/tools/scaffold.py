@@ -13,7 +13,7 @@ import re
 import sys
 from typing import Dict, List, Optional
 
-from bite.ownfiles import NotInstalled, program
+from bite.tools.ownfiles import NotInstalled, program
 
 
 PACKAGE_XML = """<?xml version="1.0"?>

@@ -2,12 +2,12 @@
 
 Prints each robot's trace and a one-line summary; exits 0 only when every robot halted
 after the sample's story (two attack rounds, each robot in its expected roles).
-With `--mission-seed N` it replays generated mission N (bite.missions) instead, on one
+With `--mission-seed N` it replays generated mission N (bite.missions.generate) instead, on one
 of the property tests' networks (`--net`), and exits 0 only when every robot's run
 equals the reference interpreter's; `--inconsistent` makes one of its methods disagree,
 and then exits 0 only when the disagreement is reported by both sides and nobody fails.
 With `--faults-seed N` the sample meets the partitions and pauses the healing tests draw
-for seed N (bite.faults), and exits 0 only when the team finished it as one team.
+for seed N (bite.sim.faults), and exits 0 only when the team finished it as one team.
 With `--package-dir DIR` it runs another package's plan.xml with the behaviours its
 src/BehaviorLauncher.py registers (or `--launcher FILE`'s), and exits 0 when every robot
 halted ok: the sample's story is checked only for bite's own sample.
@@ -19,16 +19,16 @@ import os
 import time
 from typing import List, Optional, Tuple
 
-from bite import causes
-from bite.faults import Fault, draw, healed_problems
-from bite.missions import generate, generate_inconsistent
-from bite.missionsim import NETWORKS, differences, disagreement_problems, simulate
-from bite.ownfiles import NotInstalled, package_dir, program
-from bite.plan import PlanError, load_plan, package_plan_paths
-from bite.sim import NetConfig, Simulation
-from bite.simhost import BehaviorClasses
-from bite.simlinks import LINUX_RTO_MAX
-from bite.story import attack_rounds, check_sample
+from bite.team import causes
+from bite.sim.faults import Fault, draw, healed_problems
+from bite.missions.generate import generate, generate_inconsistent
+from bite.missions.simulate import NETWORKS, differences, disagreement_problems, simulate
+from bite.tools.ownfiles import NotInstalled, package_dir, program
+from bite.plan.model import PlanError, load_plan, package_plan_paths
+from bite.sim.simulation import NetConfig, Simulation
+from bite.sim.host import BehaviorClasses
+from bite.sim.links import LINUX_RTO_MAX
+from bite.runs.story import attack_rounds, check_sample
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -7,10 +7,10 @@ from typing import Callable, Iterable, Optional, Set
 import rospy
 from bite.msg import TeamMessage
 
-from bite.auth import Authenticator
-from bite.messages import KNOWLEDGE_KINDS, Counters, TeamMsg
+from bite.team.auth import Authenticator
+from bite.team.messages import KNOWLEDGE_KINDS, Counters, TeamMsg
 from bite.ros.convert import team_from_ros, team_to_ros
-from bite.validate import refusal
+from bite.team.validate import refusal
 
 
 class TeamChannel:
@@ -21,7 +21,7 @@ class TeamChannel:
                  on_message: Optional[Callable[[TeamMsg], None]], counters: Counters,
                  auth: Optional[Authenticator] = None) -> None:
         """`on_message` None: this node only sends (the knowledge base, which gets what
-        it needs through its main node: see bite.ros.relay)."""
+        it needs through its main node: see bite.ros.nodes.relay)."""
         self.robot = robot
         self.team = frozenset(team)
         self.counters = counters
@@ -30,7 +30,7 @@ class TeamChannel:
         self._logged: Set[str] = set()
         self._lock = threading.Lock()
         # rospy's own queued publisher, a thread per subscriber: one stalled teammate must
-        # not hold up, nor cost, anyone's messages (bite.ros.outbox is for local topics).
+        # not hold up, nor cost, anyone's messages (bite.ros.link.outbox is for local topics).
         self._pub = rospy.Publisher(topic, TeamMessage, queue_size=1000)
         self._sub = None if on_message is None else rospy.Subscriber(
             topic, TeamMessage, self._receive, queue_size=1000, tcp_nodelay=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import rospy
 from bite.msg import Counters as CountersMsg
 
-from bite.messages import Counters
+from bite.team.messages import Counters
 
 
 def counters_to_ros(robot: str, node: str, counters: Counters) -> CountersMsg:

@@ -13,7 +13,7 @@ A subscriber that stops reading would make such a write block once its socket bu
 full, and with it every publication of the node. So every connection gets a send
 timeout: a write that cannot finish within it fails, rospy closes that one connection,
 and its subscriber connects again. That is why the team topic is not sent from here
-(bite.ros.channel): with 32 robots on 2 cores, overloaded teammates lost connections
+(bite.ros.link.channel): with 32 robots on 2 cores, overloaded teammates lost connections
 that way, heard nothing more from some robots and declared them failed.
 """
 from __future__ import annotations
@@ -27,8 +27,8 @@ from typing import Any, Callable
 
 import rospy
 
-from bite.ros import sockets
-from bite.ros.sockets import ConnectionTuner
+from bite.ros.link import sockets
+from bite.ros.link.sockets import ConnectionTuner
 
 SEND_TIMEOUT = 1.0   # seconds a write to one subscriber may block before it is dropped
 

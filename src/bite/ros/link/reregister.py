@@ -10,7 +10,7 @@ registers each again; for each subscription the master's list of publishers is h
 this node's slave API (publisherUpdate), which connects to any it lacks.
 
 Who notices a new master: a robot's main node asks the master once a second
-(bite.ros.master_watch), and when it has registered with a new one it counts it on its
+(bite.ros.link.master_watch), and when it has registered with a new one it counts it on its
 latched `bite/masters` topic, whose connections outlive the master. The robot's other
 processes (its knowledge base, each behaviour process and pre-started launcher) follow
 that count (`follow_main_node`) instead of asking the master each: a question a second
@@ -31,7 +31,7 @@ import rospy
 from rospy.impl.registration import get_service_manager, get_topic_manager
 from std_msgs.msg import UInt32
 
-from bite.ros.master_watch import PERIOD, knows_node, master_proxy
+from bite.ros.link.master_watch import PERIOD, knows_node, master_proxy
 from bite.ros.names import robot_name
 
 MASTERS_TOPIC = "bite/masters"   # latched UInt32: the masters the main node registered with

@@ -5,7 +5,7 @@ publisher is there (its publisherUpdate call), and never by itself after. Two wa
 teammate's connection goes missing for good:
 
 - the master's publisherUpdate to this node failed: roscore's own sockets are not
-  bite's (bite.ros.sockets), and across a lossy link its one call for a publisher that
+  bite's (bite.ros.link.sockets), and across a lossy link its one call for a publisher that
   registered later can fail; it does not call again;
 - a connection closed (its publisher ended it, or the stream broke): rospy's receiving
   loop ends, and connects again only after an error it saw on the way in; and a
@@ -19,7 +19,7 @@ engine holds a teammate failed, or since a connection on the team topic closed, 
 main node asks the master for the topic's publishers (its own registerSubscriber, which
 answers with them) and, for those it still lacks SETTLE seconds later, hands the list
 to its own publisherUpdate, where rospy connects to each it has no connection to. The
-questions wait as bite.asklater says (the first after FIRST_ASK seconds of the want,
+questions wait as bite.team.asklater says (the first after FIRST_ASK seconds of the want,
 doubling up to MOST_ASK): with one robot of 32 gone for good, the 31 others ask the
 master about once a second between them.
 """
@@ -33,8 +33,8 @@ from typing import Any, Callable, List, Optional
 import rospy
 from rospy.impl.registration import get_topic_manager
 
-from bite.asklater import AskLater
-from bite.ros.master_watch import master_proxy
+from bite.team.asklater import AskLater
+from bite.ros.link.master_watch import master_proxy
 
 FIRST_ASK = 2.0
 MOST_ASK = 30.0
@@ -109,7 +109,7 @@ class TeamLinks:
         try:
             missing = connect_missing(self._sub.resolved_name, self._sub.type)
         except (OSError, xmlrpc.client.Error, ValueError):
-            missing = []            # no master now: bite.ros.master_watch says so
+            missing = []            # no master now: bite.ros.link.master_watch says so
         finally:
             self._asking.release()
         if missing:

@@ -23,31 +23,31 @@ import rospy
 from bite.msg import FactList, Status
 from std_msgs.msg import String, UInt32
 
-from bite import causes
-from bite.actions import carry_out
-from bite.auth import Authenticator
+from bite.team import causes
+from bite.team.actions import carry_out
+from bite.team.auth import Authenticator
 from bite.engine import Engine
-from bite.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, CallVote,
+from bite.team.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, CallVote,
                            Counters, EngineEvent, Halt, Inform, Send, StartEntry, StopEntry,
                            TeamMsg)
-from bite.plan import Plan
-from bite.stackfeed import StackFeed, StatusView, status_view
-from bite.ros.channel import TeamChannel
+from bite.plan.model import Plan
+from bite.knowledge.stackfeed import StackFeed, StatusView, status_view
+from bite.ros.link.channel import TeamChannel
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
-from bite.ros.counters import counters_to_ros
-from bite.ros.kb_node import LINGER as KB_LINGER, KnowledgeBaseNode
-from bite.ros.methods import MethodCaller
-from bite.ros.services_node import serve_in_main_node
-from bite.ros.outbox import Outbox
-from bite.ros.master_watch import MasterWatch
-from bite.ros.reregister import FIRST_MASTER, register_again
+from bite.ros.link.counters import counters_to_ros
+from bite.ros.nodes.kb_node import LINGER as KB_LINGER, KnowledgeBaseNode
+from bite.ros.nodes.methods import MethodCaller
+from bite.ros.nodes.services_node import serve_in_main_node
+from bite.ros.link.outbox import Outbox
+from bite.ros.link.master_watch import MasterWatch
+from bite.ros.link.reregister import FIRST_MASTER, register_again
 from bite.ros.names import robot_name
-from bite.ros.relay import TOPIC as RELAY_TOPIC, KnowledgeRelay
-from bite.ros.robottopics import RobotTopics
+from bite.ros.nodes.relay import TOPIC as RELAY_TOPIC, KnowledgeRelay
+from bite.ros.nodes.robottopics import RobotTopics
 from bite.ros.settings import RobotSettings
-from bite.ros.spawner import Spawner
-from bite.ros.steplog import StepLog
-from bite.ros.team_links import TeamLinks
+from bite.ros.process.spawner import Spawner
+from bite.ros.nodes.steplog import StepLog
+from bite.ros.link.team_links import TeamLinks
 
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
@@ -163,8 +163,8 @@ class BiteNode:
                              incarnation=time.time_ns() // 1_000_000)
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
-        # the robot's own topics go out through one sending thread (bite.ros.outbox); the
-        # team topic keeps rospy's queued publisher (bite.ros.channel)
+        # the robot's own topics go out through one sending thread (bite.ros.link.outbox); the
+        # team topic keeps rospy's queued publisher (bite.ros.link.channel)
         self.outbox = Outbox()
         self.topics = RobotTopics(self.outbox, settings.robot, settings.serve_knowledge)
         self._masters = FIRST_MASTER
@@ -342,7 +342,7 @@ class BiteNode:
             self._on_master(item[1], item[2])
 
     def _on_master(self, up: bool, when: float) -> None:
-        """The master went away or came back (bite.ros.master_watch)."""
+        """The master went away or came back (bite.ros.link.master_watch)."""
         uri = self.master.uri
         if not up:
             self._master_lost_at = when
@@ -357,7 +357,7 @@ class BiteNode:
             return        # halted: it unregisters as it ends, nothing to tell anyone
         if not self.master.knows_us():
             # A new master knows nothing registered before, nor the parameters: tell it
-            # again, then the robot's other processes (bite.ros.reregister)
+            # again, then the robot's other processes (bite.ros.link.reregister)
             try:
                 count = register_again(self._params)
             except (OSError, xmlrpc.client.Error, ValueError) as error:
@@ -376,7 +376,7 @@ class BiteNode:
 
     def _links_mended(self, missing: List[str]) -> None:
         """The master listed team publishers this node had no connection to (a thread
-        of bite.ros.team_links): say so, once each time."""
+        of bite.ros.link.team_links): say so, once each time."""
         rospy.logwarn(f"[{self.settings.robot}] bite: connecting to {len(missing)} team "
                       f"topic publisher(s) the master lists and this robot had no "
                       f"connection to: {', '.join(missing)}")
@@ -444,7 +444,7 @@ class BiteNode:
             text += f" ({event.detail})"
         # A DECISION line only at debug level: the START line of the same entry follows
         # it with the same node, team and params. The lines of a transition go out as
-        # one (bite.ros.steplog).
+        # one (bite.ros.nodes.steplog).
         level = {"FAILURE": logging.WARNING, "DISAGREEMENT": logging.WARNING,
                  "MASTER_LOST": logging.WARNING,
                  "DECISION": logging.DEBUG}.get(event.kind, logging.INFO)
@@ -469,7 +469,7 @@ class BiteNode:
             barrier=view.barrier, waiting_for=list(view.waiting_for),
             failed=list(view.failed))
         self.topics.status.publish(status)
-        # the knowledge base reads the same status, when bite.stackfeed says it needs it
+        # the knowledge base reads the same status, when bite.knowledge.stackfeed says it needs it
         if self._stack_feed.news(view) is not None:
             if self.knowledge is not None:
                 self.knowledge.take_stack(status)

@@ -6,10 +6,10 @@ condition facts its behaviours write (`knowledge/changes`; teammates' ones the m
 reads from the team channel itself), takes the facts the main node collected at
 barriers (`knowledge/inform`) and its running entries (`knowledge/stack`), and exchanges fact
 versions with teammates: it sends on the team channel and receives what its main node
-passes on (`knowledge/team`, see bite.ros.relay). One lock serialises the core.
+passes on (`knowledge/team`, see bite.ros.nodes.relay). One lock serialises the core.
 
 The same node lives in BITE.py's process when robot.launch asks for it (`~serve_knowledge`,
-bite.ros.bite_node): the same services and topics for behaviours and users, but the main
+bite.ros.nodes.bite_node): the same services and topics for behaviours and users, but the main
 node hands it team messages, barrier facts and its stack by call (`take_team`,
 `take_inform`, `take_stack`) and it hands the main node its condition facts by call
 (`to_engine`), on no topic of their own, and it runs in a thread of that process. A
@@ -28,21 +28,21 @@ from bite.msg import Counters as CountersMsg, Delivery, FactList, Status, TeamMe
 from bite.srv import (Attach, AttachResponse, Broadcast, BroadcastResponse, GetKnowledge,
                       GetKnowledgeResponse, Update, UpdateResponse)
 
-from bite.actions import carry_out
-from bite.auth import Authenticator
-from bite.kb import Deliver, KbConfig, KnowledgeBase, ToEngine
-from bite.knowledge import TEAM_KEY, Fact
-from bite.messages import Send, TeamMsg
-from bite.plan import Plan
-from bite.ros.channel import TeamChannel
-from bite.ros.reregister import follow_main_node
-from bite.ros import relay
+from bite.team.actions import carry_out
+from bite.team.auth import Authenticator
+from bite.knowledge.base import Deliver, KbConfig, KnowledgeBase, ToEngine
+from bite.knowledge.facts import TEAM_KEY, Fact
+from bite.team.messages import Send, TeamMsg
+from bite.plan.model import Plan
+from bite.ros.link.channel import TeamChannel
+from bite.ros.link.reregister import follow_main_node
+from bite.ros.nodes import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
-from bite.ros.counters import counters_to_ros
+from bite.ros.link.counters import counters_to_ros
 from bite.ros.names import original_name, robot_name
-from bite.ros.outbox import Outbox
+from bite.ros.link.outbox import Outbox
 from bite.ros.settings import RobotSettings
-from bite.stackinfo import StackItem
+from bite.team.stackinfo import StackItem
 
 LINGER = 3.0   # after the robot halted, keep answering NACKs this long
 
@@ -59,7 +59,7 @@ class KnowledgeBaseNode:
         self._engine_feed = to_engine     # None: KnowledgeBase.py's node, on topics
         self._handlers = {Send: self._send, Deliver: self._deliver,
                           ToEngine: self._to_engine}
-        # a millisecond clock: every start larger than the one before (bite.kb)
+        # a millisecond clock: every start larger than the one before (bite.knowledge.base)
         self.kb = KnowledgeBase(settings.robot, plan, settings.team, settings.policy(),
                                 KbConfig(), incarnation=int(time.time() * 1000))
         self.lock = threading.RLock()
@@ -75,7 +75,7 @@ class KnowledgeBaseNode:
             name("knowledge/changes"), FactList)
         self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
-        # sends on the team topic; receives through the main node (bite.ros.relay)
+        # sends on the team topic; receives through the main node (bite.ros.nodes.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    None, self.kb.counters, auth)
         if to_engine is None:

@@ -18,7 +18,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import rospy
 from bite.srv import Allocate, Vote
 
-from bite.messages import CallAllocate, CallVote
+from bite.team.messages import CallAllocate, CallVote
 from bite.ros.names import original_name, robot_name
 
 

@@ -20,12 +20,12 @@ from typing import Dict, List, Optional, Set, Tuple
 import rospy
 from bite.msg import Event, Status
 
-from bite import causes
+from bite.team import causes
 from bite.ros.names import ORIGINAL_ROOT
-from bite.ros.master_watch import publishers_answer
-from bite.ros.reregister import keep_registered
-from bite.ros.sockets import tune_this_process
-from bite.story import check_agreement, check_sample
+from bite.ros.link.master_watch import publishers_answer
+from bite.ros.link.reregister import keep_registered
+from bite.ros.link.sockets import tune_this_process
+from bite.runs.story import check_agreement, check_sample
 
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
@@ -204,7 +204,7 @@ def judged(mission: Mission, sample: bool) -> Tuple[bool, bool, List[str]]:
 
 def gave_up_lines(events: List[Event]) -> List[str]:
     """Each behaviour that crashed once too often, by robot, with its exception: what a
-    user debugging a mission looks for first (bite.crashnote)."""
+    user debugging a mission looks for first (bite.behaviors.crashnote)."""
     return [f"{e.robot} behaviour {e.behavior} of '{e.node}': " +
             (e.error or "no exception reported (killed, or it exited with an error code)")
             for e in events if e.kind == "FAILURE" and e.cause == causes.BEHAVIOUR_GAVE_UP]
@@ -243,7 +243,7 @@ def main(argv: Optional[List[str]] = None) -> int:
               f"{len(robots)}; give robots:={args.most} or fewer, or write a launch file "
               "with more includes of bite's robot.launch", file=sys.stderr, flush=True)
         return 2
-    tune_this_process()     # (bite.ros.sockets)
+    tune_this_process()     # (bite.ros.link.sockets)
     rospy.init_node("mission")
     keep_registered()
     mission = Mission(robots, args.quiet)

@@ -8,8 +8,8 @@ import threading
 import time
 from typing import List, Optional, Set
 
-from bite.bagtrace import NeedsRosbags, entry_text, read_bag
-from bite.monitor import TeamView
+from bite.runs.bagtrace import NeedsRosbags, entry_text, read_bag
+from bite.runs.monitor import TeamView
 
 CLEAR = "\x1b[H\x1b[2J"
 

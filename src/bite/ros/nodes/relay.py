@@ -3,7 +3,7 @@
 Only the main node of a robot subscribes to the team topic. Every team message is then
 delivered to one subscriber per robot instead of two, which halves the team channel's
 work: the knowledge base never reads the READYs and heartbeats it has no use for. What
-it does need (bite.kbfeed), already checked and authenticated by the main node's channel,
+it does need (bite.knowledge.feed), already checked and authenticated by the main node's channel,
 goes to it on the robot's own `knowledge/team` topic, or, when the knowledge base lives
 in the main node's process (`~serve_knowledge`), by a call.
 """
@@ -15,10 +15,10 @@ from typing import Callable, Optional
 
 from bite.msg import TeamMessage
 
-from bite.kbfeed import KnowledgeFeed
-from bite.messages import TeamMsg
+from bite.knowledge.feed import KnowledgeFeed
+from bite.team.messages import TeamMsg
 from bite.ros.convert import team_to_ros
-from bite.ros.outbox import Outbox
+from bite.ros.link.outbox import Outbox
 
 TOPIC = "knowledge/team"
 STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled running entries changed

@@ -6,7 +6,7 @@ own: bite/status changes with every READY a barrier collects and would wake it a
 one), latched bite/halted (the reason, for those that only need to know when the robot
 is done, as the standard service nodes), bite/counters, and latched bite/masters (how
 many masters it registered with: the robot's other processes register again when it goes
-up, bite.ros.reregister, so that only BITE.py asks the master how it is).
+up, bite.ros.link.reregister, so that only BITE.py asks the master how it is).
 """
 from __future__ import annotations
 
@@ -16,9 +16,9 @@ from bite.msg import Counters as CountersMsg, Event, Status
 from std_msgs.msg import String, UInt32
 
 from bite.ros.names import robot_name
-from bite.ros.outbox import Outbox
-from bite.ros.relay import STACK_TOPIC
-from bite.ros.reregister import MASTERS_TOPIC
+from bite.ros.link.outbox import Outbox
+from bite.ros.nodes.relay import STACK_TOPIC
+from bite.ros.link.reregister import MASTERS_TOPIC
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 

@@ -19,11 +19,11 @@ from std_msgs.msg import String
 from bite.srv import Allocate, AllocateResponse, Vote, VoteResponse
 
 from bite import protocols
-from bite.ros.methods import Local
+from bite.ros.nodes.methods import Local
 from bite.ros.names import robot_name
-from bite.ros.reregister import keep_registered
-from bite.ros.rosout import cache_rosout_setting
-from bite.ros.sockets import tune_this_process
+from bite.ros.link.reregister import keep_registered
+from bite.ros.process.rosout import cache_rosout_setting
+from bite.ros.link.sockets import tune_this_process
 
 LINGER = 3.0
 
@@ -85,7 +85,7 @@ def _advertise(robot: str, kinds: List[_Kind]) -> List[rospy.Service]:
 
 def _serve(argv: List[str], node: str, kinds: List[_Kind]) -> int:
     """A node of its own that serves the methods of `kinds` until its robot halted."""
-    tune_this_process()     # (bite.ros.sockets)
+    tune_this_process()     # (bite.ros.link.sockets)
     rospy.init_node(node)
     cache_rosout_setting()
     robot = _robot_name(rospy.myargv(argv)[1:])

@@ -23,7 +23,7 @@ effect once the module it guards is in.
   package parser, which imports `catkin_pkg.condition` for one function,
   `evaluate_condition`, and that module imports pyparsing whole. Only a process that
   reads a package.xml with conditions calls it (BITE.py, once, finding BehaviorLauncher.py).
-  A stand-in module (bite.ros.standin) takes its place until any of its names is used,
+  A stand-in module (bite.ros.process.standin) takes its place until any of its names is used,
   then imports the real one and hands over to it.
 - ssl, xml.dom.minidom, html, multiprocessing (about 1.6 MiB per process together):
   see DEFERRED. Each has a stand-in until its first use.
@@ -31,7 +31,7 @@ effect once the module it guards is in.
 import sys
 import warnings
 
-from bite.ros.standin import stand_in
+from bite.ros.process.standin import stand_in
 
 # Imported at the top of modules that rospy imports, and used only in calls that no BITE
 # process makes: http.client's HTTPS (ssl), package manifests' XML parser

@@ -33,13 +33,13 @@ import roslaunch
 import rospy
 from std_msgs.msg import String
 
-from bite import crashnote
-from bite.crashnote import CrashNote
-from bite.messages import Entry
-from bite.ros import slow_process_monitor
-from bite.ros.master_watch import master_refuses
+from bite.behaviors import crashnote
+from bite.behaviors.crashnote import CrashNote
+from bite.team.messages import Entry
+from bite.ros.process import slow_process_monitor
+from bite.ros.link.master_watch import master_refuses
 from bite.ros.names import robot_name, robot_namespace
-from bite.ros.outbox import Outbox
+from bite.ros.link.outbox import Outbox
 
 LAUNCHER_PATIENCE = 30.0   # seconds roslaunch's launcher may take to reach the master
 LAUNCHER_BUSY_PATIENCE = 300.0   # the same, while the master's port does not refuse
@@ -102,7 +102,7 @@ class Spawner:
         # stopped entries killed after the grace period, with what to say of each
         self.killed: List[Tuple[Entry, str]] = []
         self._terminated: Deque[str] = deque(maxlen=64)
-        # where a crashing behaviour process leaves its exception (bite.crashnote)
+        # where a crashing behaviour process leaves its exception (bite.behaviors.crashnote)
         self.crash_dir = crashnote.new_folder(robot)
         self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
@@ -125,7 +125,7 @@ class Spawner:
         to start a master of its own, which finds the port taken). So the start is
         tried again for a while, and for longer while the master's port does not refuse
         connections: a busy master's takes them, or lets them time out once its listen
-        queue is full (bite.ros.master_watch.master_refuses, as MasterWatch asks)."""
+        queue is full (bite.ros.link.master_watch.master_refuses, as MasterWatch asks)."""
         began = time.time()
         while True:
             launch = roslaunch.scriptapi.ROSLaunch()

@@ -1,6 +1,6 @@
 """A module that is imported at the first use of one of its names, not when imported.
 
-bite.ros.lean puts these in `sys.modules` for modules that rospy's imports bring in at
+bite.ros.process.lean puts these in `sys.modules` for modules that rospy's imports bring in at
 their top and use only in calls no BITE process makes (ssl for HTTPS in http.client, the
 XML parser of package manifests, ...). Each such module is code objects and tables in
 every one of a robot's rospy processes, paid again per process: a stand-in holds none of
@@ -35,7 +35,7 @@ class StandIn(types.ModuleType):
     """Stands for the module of the same name until one of its names is used."""
 
     def __init__(self, name: str, spec: Any) -> None:
-        super().__init__(name, f"bite.ros.standin: {name} is imported at its first use")
+        super().__init__(name, f"bite.ros.process.standin: {name} is imported at its first use")
         self.__dict__["__spec__"] = spec
         self.__dict__[_REAL] = None
         self.__dict__[_LOCK] = threading.RLock()
