@@ -56,6 +56,11 @@ if ! "$VENV/bin/python3" -c "import rosbags" 2>/dev/null; then
   say "installing rosbags into the venv"
   "$VENV/bin/pip" install -q --disable-pip-version-check 'rosbags>=0.9'
 fi
+# vermin: make test's static check that the code runs on Python 3.8 (ROS Noetic's)
+if [ ! -x "$VENV/bin/vermin" ]; then
+  say "installing vermin into the venv"
+  "$VENV/bin/pip" install -q --disable-pip-version-check vermin
+fi
 
 # 3. The catkin workspace; rebuilt when the build inputs changed. The package folder holds
 #    one link per top-level entry of the repository, never one link to the repository

@@ -33,13 +33,26 @@ python3 -m pytest -q -p no:cacheprovider -n "$workers" "$ROOT/test/unit" \
   --junitxml="$OUT/unit.xml" ${PYTEST_ARGS:-}
 python3 -m pytest -q -p no:cacheprovider "$ROOT/test/ros" \
   --junitxml="$OUT/ros.xml" ${PYTEST_ARGS:-}
-for part in unit ros; do
-  counts="$(count "$OUT/$part.xml")"
+# 2. The pure tests on Python 3.8 and the newest Python here, and the static check that
+#    every module of src/, scripts/ and the unit tests runs on 3.8 (vermin).
+bash "$ROOT/tools/pythons.sh" "$OUT"
+for file in "$OUT/unit.xml" "$OUT/ros.xml" "$OUT"/python*.xml; do
+  [ "$file" = "$OUT/python*.xml" ] && continue   # no other Python here (said above)
+  counts="$(count "$file")"
   passed=$((passed + ${counts% *}))
   failed=$((failed + ${counts#* }))
 done
+if vermin -t=3.8- --no-tips --violations --eval-annotations "$ROOT/src" "$ROOT"/scripts/bite_* \
+     "$ROOT/scripts/mission_result.py" "$ROOT/test/unit" >"$OUT/vermin.log" 2>&1; then
+  echo "vermin: every module runs on Python 3.8"
+  passed=$((passed + 1))
+else
+  echo "vermin FAILED: a module needs a Python newer than 3.8 (log: $OUT/vermin.log)"
+  grep -E "requires|Minimum" "$OUT/vermin.log" | head -10
+  failed=$((failed + 1))
+fi
 
-# 2. rostest files, each with its own master (rostest starts one on a free port).
+# 3. rostest files, each with its own master (rostest starts one on a free port).
 for test in "$ROOT"/test/rostest/*.test; do
   [ -n "${ROSTEST_ONLY:-}" ] && [[ "$(basename "$test")" != ${ROSTEST_ONLY} ]] && continue
   name="$(basename "$test" .test)"

@@ -52,6 +52,17 @@ class Barrier:
         """A merge of the root: the parts share no entry."""
         return False
 
+    def pause(self, gap: float) -> None:
+        """Its robot was paused for `gap` seconds: its wait began that much later."""
+        self.entered += gap
+
+    def drop(self, member: str) -> bool:
+        """Whether `member` was one of the members; from now it is not."""
+        if member not in self.members:
+            return False
+        self.members = tuple(m for m in self.members if m != member)
+        return True
+
     def takes(self, sender: str) -> bool:
         """Whether a READY of member `sender` counts here (once undecided)."""
         return sender not in self.excluded

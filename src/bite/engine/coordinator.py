@@ -121,10 +121,10 @@ class Engine:
         listens: teammates that hear its new incarnation merge with it at the deepest
         entry they ran with it, and it takes the stack below that entry from their
         heartbeats. Heard by nobody within the startup grace, it starts at the root."""
-        self.steps.now = now
+        self.steps.at(now)
         self.peers.liveness.expect_all(now, self.config.startup_grace)
         if rejoin:
-            self.steps.phase = JOINING
+            self.steps.join()
             self._join_by = now + self.config.startup_grace
             self.steps.heartbeat()
         else:
@@ -310,9 +310,8 @@ class Engine:
         gap = now - self.steps.now
         if gap > self.config.failure_timeout / 2:
             self.peers.liveness.shift(gap)
-            if self.rendezvous.open is not None:
-                self.rendezvous.open.entered += gap
-        self.steps.now = now
+            self.rendezvous.pause(gap)
+        self.steps.at(now)
 
     def _asked(self, request: int, kind: str) -> Optional[Barrier]:
         """The open barrier whose method call `request` is, if it is of `kind`."""

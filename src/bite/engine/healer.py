@@ -98,7 +98,7 @@ class Healer:
                     barrier_name(EXPAND, repair_subject(entry.ident, member))):
                 return Repair(index, member)
         if not monitoring:
-            self.peers.pending_repairs.add(member)
+            self.peers.repair_later(member)
             return None
         return self.judge_repair(member)
 
@@ -188,7 +188,7 @@ class Healer:
         entries = self.stack.entries
         if not entries:
             return None
-        self.peers.restarted.discard(member)
+        self.peers.merged_back(member)
         index = max((i for i, e in enumerate(entries) if member in e.team), default=0)
         return Merge(index, self.next_generation(entries[index].ident), (member,))
 

@@ -31,6 +31,10 @@ class Heartbeats:
         self.next = 0.0       # when the next one is due
         self.halted_ok = True  # once halted, how: a halt with an error says HALTED_NOT_OK
 
+    def halted(self, ok: bool) -> None:
+        """This robot halted, with an error unless `ok`: what its heartbeats say from now."""
+        self.halted_ok = ok
+
     def announce(self, now: float) -> None:
         """The stack changed: tell the team soon, not at once. Teammates decide at
         about the same moment; a heartbeat sent by the first one to settle would reach

@@ -30,9 +30,6 @@ class Outbox:
     def put(self, action: object) -> None:
         self._actions.append(action)
 
-    def extend(self, actions: List[object]) -> None:
-        self._actions.extend(actions)
-
     def take(self) -> List[object]:
         """The actions collected since the last take, in order; the outbox is empty."""
         actions, self._actions = self._actions, []

@@ -111,6 +111,23 @@ class Peers:
     def declare(self, member: str) -> None:
         self.failed.add(member)
 
+    def started_again(self, member: str) -> None:
+        """`member` was heard in a new incarnation: a stop it sent before no longer holds."""
+        self.stopped.discard(member)
+
+    def rejoining(self, member: str) -> None:
+        """`member`, not held failed, started again: it rejoins and is not settled yet."""
+        self.unsettled.add(member)
+        self.restarted.add(member)
+
+    def repair_later(self, member: str) -> None:
+        """`member`'s repair waits until this robot monitors again."""
+        self.pending_repairs.add(member)
+
+    def merged_back(self, member: str) -> None:
+        """A merge takes in `member`, which had started again."""
+        self.restarted.discard(member)
+
     def readmit(self, member: str, now: float) -> None:
         """`member`, declared failed, is heard again and hears this robot."""
         self.failed.discard(member)
@@ -168,7 +185,3 @@ class Peers:
         """Every teammate halted, ok or not: nobody is left to answer."""
         return all(m == self.robot or m in self.halted or m in self.stopped
                    for m in self.team)
-
-    def counted(self, members: Tuple[str, ...]) -> Tuple[str, ...]:
-        """`members` without those declared failed."""
-        return tuple(m for m in members if m not in self.failed)

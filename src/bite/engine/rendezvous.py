@@ -35,6 +35,15 @@ class Rendezvous:
         self.book = BarrierBook(config.remember_barriers)
         self.open: Optional[Barrier] = None
 
+    def close(self) -> None:
+        """This robot left its open barrier: decided, popped past or halted."""
+        self.open = None
+
+    def pause(self, gap: float) -> None:
+        """This robot was paused for `gap` seconds: the open barrier's wait started later."""
+        if self.open is not None:
+            self.open.pause(gap)
+
     def undecided(self) -> Optional[Barrier]:
         """The open barrier while it waits (not yet decided)."""
         barrier = self.open

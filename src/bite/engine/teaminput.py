@@ -57,7 +57,7 @@ class TeamInput:
             self.out.send_on(copy)
         restarted = self.peers.heard(msg, steps.now)
         if restarted:
-            self.peers.stopped.discard(sender)     # started again: it takes part again
+            self.peers.started_again(sender)     # it takes part again
         if steps.phase == HALTED:
             # finished: it only answers late READYs, also of a robot it had as failed
             if msg.kind in ENGINE_KINDS:
@@ -72,8 +72,7 @@ class TeamInput:
             self.out.event("READMIT", None, f"robot '{msg.sender}' started again "
                            f"(incarnation {msg.incarnation}): it rejoins", causes.RESTARTED,
                            team=(msg.sender,))
-            self.peers.unsettled.add(msg.sender)
-            self.peers.restarted.add(msg.sender)
+            self.peers.rejoining(msg.sender)
         kind = msg.kind
         if kind == HEARTBEAT:
             self.out.received(kind)

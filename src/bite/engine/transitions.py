@@ -48,6 +48,14 @@ class Transitions:
         self.beats = Heartbeats(robot, team, config, out, stack, peers, rendezvous, answers)
         self._requests = 0
 
+    def at(self, now: float) -> None:
+        """The engine's clock reads `now`: the steps from here are taken at that time."""
+        self.now = now
+
+    def join(self) -> None:
+        """This robot's node restarted while its team runs: it listens before it acts."""
+        self.phase = JOINING
+
     # ------------------------------------------------------------ the stack
     def start_root(self) -> None:
         root = Entry(entry_ident("root", self.plan.root, self.team), self.plan.root,
@@ -72,9 +80,9 @@ class Transitions:
         the repairs that failures during the decision left pending, in name order (as
         every teammate judges them, not in a set's order, which differs by process)."""
         self.stack.settle(self.now)
-        self.rendezvous.open = None
+        self.rendezvous.close()
         self.phase = MONITORING
-        self.announce_stack()
+        self.beats.announce(self.now)
         if self.check_termination():
             return
         pending = self.peers.pending_repairs
@@ -97,7 +105,7 @@ class Transitions:
             return False
         done = self.stack.entries[index]
         self.stack.pop_from(index, f"'{done.node}' terminated")
-        self.rendezvous.open = None
+        self.rendezvous.close()
         self.phase = VOTING
         self.enter_barrier(NEXT, done, self.stack.followers(done.node), done.team)
         return True
@@ -205,7 +213,7 @@ class Transitions:
         """This robot's answer at `barrier` is `entry`: push it (goto 4), then compare
         the answer with those teammates already announced for the same barrier."""
         self.out.event("DECISION", entry, barrier.ident, barrier=barrier.ident)
-        self.rendezvous.open = None
+        self.rendezvous.close()
         asked = barrier.outcome.team if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
         contradictions = self.answers.decided(mine)
@@ -222,9 +230,9 @@ class Transitions:
 
     def halt(self, halt: Halt) -> None:
         self.stack.stop_all("halt")
-        self.rendezvous.open = None
+        self.rendezvous.close()
         self.phase = HALTED
-        self.beats.halted_ok = halt.ok
+        self.beats.halted(halt.ok)
         self.out.event("HALT", None, halt.reason, halt.cause, team=self.team)
         self.heartbeat()
         self.out.put(halt)
@@ -248,20 +256,12 @@ class Transitions:
             if entry.ident == ident and member in entry.team:
                 self.stack.set_team(index, tuple(m for m in entry.team if m != member))
         barrier = self.rendezvous.open
-        if barrier is not None and barrier.subject.ident == ident and \
-                member in barrier.members:
-            barrier.members = tuple(m for m in barrier.members if m != member)
+        if barrier is not None and barrier.subject.ident == ident and barrier.drop(member):
             self.try_complete(barrier)
 
     # ------------------------------------------------------------ heartbeats
-    def announce_stack(self) -> None:
-        self.beats.announce(self.now)
-
     def heartbeat(self) -> None:
         self.beats.send(self.now, self.phase)
-
-    def soon(self) -> None:
-        self.beats.at_once(self.now)
 
     # ------------------------------------------------------ team maintenance
     def declare_failed(self, member: str, detail: str, cause: str) -> None:
@@ -273,7 +273,7 @@ class Transitions:
             barrier.fail(member)
         self.out.event("FAILURE", None, detail, cause,
                        barrier.ident if barrier is not None else "", team=(member,))
-        self.soon()
+        self.beats.at_once(self.now)
         repair = self.healer.on_failure(member, self.phase == MONITORING)
         if repair is not None:
             self.start_repair(repair)
@@ -287,7 +287,7 @@ class Transitions:
         self.out.event("READMIT", None,
                        f"robot '{member}' is heard again (incarnation {incarnation}) and "
                        "hears this robot: readmitted", causes.HEARD_AGAIN, team=(member,))
-        self.soon()
+        self.beats.at_once(self.now)
 
     def carry_out(self, intent: Optional[Intent]) -> None:
         """What the Healer decided (None: nothing)."""

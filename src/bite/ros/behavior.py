@@ -320,7 +320,7 @@ def _watch_parent() -> None:
     # The spawner names itself: a parent that died before we got here is noticed too.
     parent = int(os.environ.get("BITE_PARENT_PID", "0") or 0) or os.getppid()
     try:
-        handle = os.pidfd_open(parent)      # readable once the parent has ended
+        handle = os.pidfd_open(parent)      # novermin (3.9+; 3.8: AttributeError below)
         if os.getppid() == parent:
             select.select([handle], [], [])
     except ProcessLookupError:

@@ -21,7 +21,7 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from bite import protocols
 from bite.team.actions import carry_out
-from bite.engine import HALTED, Engine, EngineConfig
+from bite.engine import Engine, EngineConfig
 from bite.knowledge.base import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.knowledge.feed import KnowledgeFeed
 from bite.knowledge.facts import FusePolicy
@@ -399,10 +399,3 @@ class Simulation:
 
     def survivors(self) -> List[str]:
         return [n for n, r in self.robots.items() if r.alive]
-
-    def engine_phase(self, name: str) -> str:
-        return self.robots[name].engine.phase
-
-
-def is_halted(sim: Simulation, name: str) -> bool:
-    return sim.robots[name].engine.phase == HALTED
