@@ -13,6 +13,10 @@
   <arg name="output" default="screen"/>
   <arg name="machine" default=""
        doc="the roslaunch machine (a machine tag of the top launch file) this robot's nodes run on; empty: this one. BITE.py starts the robot's behaviour processes where it runs"/>
+  <arg name="transport" default=""
+       doc="the team channel: topic (the ROS team topic) or udp (datagrams to each teammate); empty: /bite/transport, else topic"/>
+  <arg name="roster" default=""
+       doc="with transport udp and a master per robot: a file of 'robot: host:port' lines, one per robot of the team; empty: addresses are announced on the master"/>
   <arg name="respawn" default="false"
        doc="start BITE.py (and KnowledgeBase.py, with knowledge:=false) again when it dies: the robot rejoins the team where the team is, its knowledge base is caught up"/>
 
@@ -20,11 +24,16 @@
 
   <group ns="$(arg robot)">
     <node unless="$(arg knowledge)" name="knowledge_base" pkg="bite" type="KnowledgeBase.py"
-          machine="$(arg machine)" respawn="$(arg respawn)" args="$(arg package) $(arg robot) $(arg team)" output="log"/>
+          machine="$(arg machine)" respawn="$(arg respawn)" args="$(arg package) $(arg robot) $(arg team)" output="log">
+      <param if="$(eval arg('transport') != '')" name="transport" value="$(arg transport)"/>
+      <param if="$(eval arg('roster') != '')" name="roster" value="$(arg roster)"/>
+    </node>
     <node name="bite" pkg="bite" type="BITE.py" machine="$(arg machine)" respawn="$(arg respawn)"
           args="$(arg package) $(arg robot) $(arg team)" output="$(arg output)">
       <param name="serve_standard_methods" value="$(arg services)"/>
       <param name="serve_knowledge" value="$(arg knowledge)"/>
+      <param if="$(eval arg('transport') != '')" name="transport" value="$(arg transport)"/>
+      <param if="$(eval arg('roster') != '')" name="roster" value="$(arg roster)"/>
     </node>
   </group>
 </launch>

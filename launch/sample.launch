@@ -11,6 +11,7 @@
   <arg name="required" default="true" doc="end the launch when the mission ends"/>
   <arg name="output" default="log" doc="where the robots' own logs go"/>
   <arg name="knowledge" default="true" doc="each BITE.py keeps its robot's knowledge base in its process (false: KnowledgeBase.py nodes)"/>
+  <arg name="transport" default="topic" doc="the team channel: topic (the ROS team topic) or udp (datagrams to each teammate)"/>
   <arg name="team" value="$(eval 'robot' + ',robot'.join(map(str, range(1, int(arg('robots')) + 1))))"/>
   <arg name="listeners" value="$(eval 2 if str(arg('record')).lower() in ('true', '1') else 1)"/>
   <arg name="record_bag" value="$(eval arg('bag') if str(arg('record')).lower() in ('true', '1') else '')"/>
@@ -26,6 +27,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(2, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot2"/>
@@ -33,6 +35,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(3, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot3"/>
@@ -40,6 +43,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(4, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot4"/>
@@ -47,6 +51,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(5, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot5"/>
@@ -54,6 +59,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(6, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot6"/>
@@ -61,6 +67,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(7, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot7"/>
@@ -68,6 +75,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(8, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot8"/>
@@ -75,6 +83,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(9, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot9"/>
@@ -82,6 +91,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(10, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot10"/>
@@ -89,6 +99,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(11, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot11"/>
@@ -96,6 +107,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(12, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot12"/>
@@ -103,6 +115,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(13, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot13"/>
@@ -110,6 +123,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(14, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot14"/>
@@ -117,6 +131,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(15, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot15"/>
@@ -124,6 +139,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(16, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot16"/>
@@ -131,6 +147,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(17, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot17"/>
@@ -138,6 +155,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(18, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot18"/>
@@ -145,6 +163,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(19, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot19"/>
@@ -152,6 +171,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(20, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot20"/>
@@ -159,6 +179,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(21, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot21"/>
@@ -166,6 +187,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(22, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot22"/>
@@ -173,6 +195,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(23, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot23"/>
@@ -180,6 +203,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(24, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot24"/>
@@ -187,6 +211,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(25, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot25"/>
@@ -194,6 +219,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(26, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot26"/>
@@ -201,6 +227,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(27, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot27"/>
@@ -208,6 +235,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(28, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot28"/>
@@ -215,6 +243,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(29, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot29"/>
@@ -222,6 +251,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(30, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot30"/>
@@ -229,6 +259,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(31, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot31"/>
@@ -236,6 +267,7 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include if="$(eval int(arg('robots')) in range(32, 33))" file="$(find bite)/launch/robot.launch">
     <arg name="robot" value="robot32"/>
@@ -243,5 +275,6 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
 </launch>

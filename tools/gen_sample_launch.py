@@ -17,6 +17,7 @@ HEAD = '''<!-- The sample mission (docs/algorithm.md §4) with robots robot1..ro
   <arg name="required" default="true" doc="end the launch when the mission ends"/>
   <arg name="output" default="log" doc="where the robots' own logs go"/>
   <arg name="knowledge" default="true" doc="each BITE.py keeps its robot's knowledge base in its process (false: KnowledgeBase.py nodes)"/>
+  <arg name="transport" default="topic" doc="the team channel: topic (the ROS team topic) or udp (datagrams to each teammate)"/>
   <arg name="team" value="$(eval 'robot' + ',robot'.join(map(str, range(1, int(arg('robots')) + 1))))"/>
   <arg name="listeners" value="$(eval 2 if str(arg('record')).lower() in ('true', '1') else 1)"/>
   <arg name="record_bag" value="$(eval arg('bag') if str(arg('record')).lower() in ('true', '1') else '')"/>
@@ -34,6 +35,7 @@ ROBOT = '''  <include if="$(eval int(arg('robots')) in range(%d, %d))" file="$(f
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="knowledge" value="$(arg knowledge)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
 '''
 root = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..")

@@ -14,6 +14,7 @@ import rospkg
 import rospy
 
 from bite.team.auth import KeyFileError, load_key_file
+from bite.team.roster import Address, RosterError, read_roster
 from bite.engine import EngineConfig
 from bite.knowledge.facts import FusePolicy, make_policy
 from bite.plan.model import package_plan_paths
@@ -71,6 +72,12 @@ class RobotSettings:
     serve_knowledge: bool = False
     # /bite's parameters as read at start (Parameters), which BITE.py tells a new master
     team_parameters: Mapping[str, object] = field(default_factory=dict, compare=False)
+    # the team channel: "topic" (the team topic) or "udp" (bite.ros.link.udp), the port
+    # the main node listens on over UDP (0: any, announced on the master), and the
+    # roster of every robot's address for teams with a master per robot
+    transport: str = "topic"
+    udp_port: int = 0
+    roster: Optional[Mapping[str, Address]] = field(default=None, compare=False)
 
     def engine_config(self) -> EngineConfig:
         """The engine's timing as set (checked by read_settings), ROS_ENGINE otherwise."""
@@ -153,6 +160,36 @@ def _fuse(param: Parameters, node: str) -> Tuple[str, Tuple[str, ...]]:
     return fuse, ranking
 
 
+TRANSPORTS = ("topic", "udp")
+
+
+def _transport(param: Parameters, node: str, robot: str, team: Tuple[str, ...]
+               ) -> Tuple[str, int, Optional[Dict[str, Address]]]:
+    """The team channel's transport, the UDP port and the roster, checked."""
+    transport = str(param("transport", "topic")).strip().lower()
+    if transport not in TRANSPORTS:
+        raise SettingsError(f"{node}: parameter transport is '{transport}'; set it to "
+                            "'topic' (the team topic) or 'udp' (datagrams)")
+    try:
+        port = int(param("udp_port", 0))
+    except (TypeError, ValueError):
+        raise SettingsError(f"{node}: parameter udp_port is not a port number") from None
+    path = str(param("roster", "")).strip()
+    if not path:
+        return transport, port, None
+    if transport != "udp":
+        raise SettingsError(f"{node}: a roster ({path}) names UDP addresses; set "
+                            "transport to 'udp' as well")
+    try:
+        roster = read_roster(os.path.expanduser(path), team)
+    except RosterError as error:
+        raise SettingsError(f"{node}: {error}") from None
+    if robot not in roster:
+        raise SettingsError(f"{node}: {path}: no line for this robot, '{robot}'; add "
+                            f"'{robot}: host:port'")
+    return transport, roster[robot][1], roster
+
+
 def read_settings(argv: Sequence[str], node: str, need_team: bool,
                   param: Optional[Parameters] = None) -> RobotSettings:
     """The settings from the arguments and `param` (the node's Parameters unless given)."""
@@ -180,6 +217,7 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
         raise SettingsError(f"{node}: package '{package}' not found; source the workspace "
                             "that contains it (source devel/setup.bash)") from None
     key = _team_key(param, node)
+    transport, udp_port, roster = _transport(param, node, robot, team)
     fuse, ranking = _fuse(param, node)
     timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
               ("retry_period", "failure_timeout", "startup_grace")}
@@ -204,7 +242,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
         wait_for_listeners=int(param("wait_for_listeners", 0)),
         serve_standard_methods=_flag(param("serve_standard_methods", False)),
         serve_knowledge=_flag(param("serve_knowledge", False)),
-        team_parameters=param.shared)
+        team_parameters=param.shared,
+        transport=transport, udp_port=udp_port, roster=roster)
     try:
         settings.engine_config()
     except ValueError as error:

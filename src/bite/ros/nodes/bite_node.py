@@ -32,7 +32,7 @@ from bite.team.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, Cal
                            TeamMsg)
 from bite.plan.model import Plan
 from bite.knowledge.stackfeed import StackFeed, StatusView, status_view
-from bite.ros.link.channel import TeamChannel
+from bite.ros.link.channel import TeamChannel, datagrams
 from bite.ros.convert import event_to_ros, fact_to_ros, facts_from_ros, stack_to_ros
 from bite.ros.link.counters import counters_to_ros
 from bite.ros.nodes.kb_node import LINGER as KB_LINGER, KnowledgeBaseNode
@@ -177,9 +177,10 @@ class BiteNode:
             settings, plan, self.outbox, self.queue.put)
         self._knowledge_thread: Optional[threading.Thread] = None
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   self._on_team, Counters(), auth)
-        assert self.channel.subscriber is not None
-        self.links = TeamLinks(self.channel.subscriber, self._links_mended)
+                                   self._on_team, Counters(), auth, datagrams(settings))
+        # over the topic, the connections rospy does not make again (none over UDP)
+        self.links = None if self.channel.subscriber is None else \
+            TeamLinks(self.channel.subscriber, self._links_mended)
         self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
                                settings.behavior_output, settings.prestart)
         local, self._standard_services = None, []
@@ -248,7 +249,7 @@ class BiteNode:
             now = time.time()
             if now >= next_poll:
                 next_poll = now + POLL
-                if self.halt is None:
+                if self.halt is None and self.links is not None:
                     self.links.look(now, bool(self._last_status and
                                               self._last_status.failed))
                 self.spawner.refill(quiet=not self.engine.deciding())

@@ -34,7 +34,7 @@ from bite.knowledge.base import Deliver, KbConfig, KnowledgeBase, ToEngine
 from bite.knowledge.facts import TEAM_KEY, Fact
 from bite.team.messages import Send, TeamMsg
 from bite.plan.model import Plan
-from bite.ros.link.channel import TeamChannel
+from bite.ros.link.channel import TeamChannel, datagrams
 from bite.ros.link.reregister import follow_main_node
 from bite.ros.nodes import relay
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
@@ -77,7 +77,7 @@ class KnowledgeBaseNode:
         auth = Authenticator(settings.key) if settings.key else None
         # sends on the team topic; receives through the main node (bite.ros.nodes.relay)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
-                                   None, self.kb.counters, auth)
+                                   None, self.kb.counters, auth, datagrams(settings))
         if to_engine is None:
             rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team,
                              queue_size=10000, tcp_nodelay=True)

@@ -1,0 +1,37 @@
+"""Rosters (bite.team.roster): where each robot's datagram team channel listens, for teams
+with a master per robot; a line that cannot be used is named with its file and line."""
+import pytest
+
+from bite.team.roster import RosterError, parse_roster, read_roster
+
+
+def test_a_roster_names_each_robot_s_host_and_port():
+    text = """# the team over two hosts
+robot1: 10.0.0.11:7411
+robot2 : host-b.local:7412   # on host b
+robot3: [fd00::3]:7413
+"""
+    assert parse_roster(text) == {"robot1": ("10.0.0.11", 7411),
+                                  "robot2": ("host-b.local", 7412),
+                                  "robot3": ("fd00::3", 7413)}
+
+
+@pytest.mark.parametrize("text, said", [
+    ("robot1 10.0.0.1:7411", "team.roster:1: 'robot1 10.0.0.1:7411' is not 'robot: host:port'"),
+    ("robot1: 10.0.0.1", "is not 'robot: host:port'"),
+    ("robot1: 10.0.0.1:70000", "team.roster:1: port 70000 of 'robot1' is not 1-65535"),
+    ("robot1: a:1\nrobot1: b:2", "team.roster:2: 'robot1' is listed twice"),
+])
+def test_a_line_that_cannot_be_used_is_named(text, said):
+    with pytest.raises(RosterError) as error:
+        parse_roster(text, "team.roster")
+    assert said in str(error.value)
+
+
+def test_every_member_of_the_team_needs_a_line(tmp_path):
+    path = tmp_path / "team.roster"
+    path.write_text("robot1: 127.0.0.1:7411\n")
+    with pytest.raises(RosterError, match="no line for robot2, robot3; add 'robot2: host:port'"):
+        read_roster(str(path), ("robot1", "robot2", "robot3"))
+    with pytest.raises(RosterError, match="cannot read the roster"):
+        read_roster(str(tmp_path / "missing"), ("robot1",))
