@@ -70,33 +70,46 @@ def lossy_section(results: dict) -> List[str]:
 
 def netns_section(results: dict) -> List[str]:
     """The rows of bench/netns_lossy.py: the 4-robot sample on ROS across two network
-    namespaces, by packet loss."""
-    rows = sorted(results.get("netns_lossy") or [], key=lambda r: r["loss"])
+    namespaces, by team channel, TCP_RTO_MAX_MS cap and packet loss."""
+    order = {"topic": 0, "udp": 1}
+    rows = sorted(results.get("netns_lossy") or [],
+                  key=lambda r: (order.get(r.get("transport", "topic"), 2),
+                                 r.get("rto_cap", "on") != "on", r["loss"]))
     if not rows:
         return []
-    clean = next((r["time_p50"] for r in rows if r["loss"] == 0 and r["time_p50"]), None)
     lines = ["", "## A bad link on ROS: two network namespaces (bench/netns_lossy.py)", "",
              "test/ros/test_netns.py's set-up: the master and robots 1-2 on host a, robots "
              "3-4 on host b, the 4-robot sample at time scale 3, `--runs` runs per row; "
              "the loss drops that share of the packets crossing the link on the way into "
-             "each host (nftables). Outcomes as test_netns judges them; 'no end': the "
-             "mission did not end within test_netns's 240 s (slow or stuck: not told apart). Time from the first to the last recorded event; merges, "
+             "each host (nftables). 'channel': the team channel (`topic`, the ROS team "
+             "topic over TCP; `udp`, datagrams); 'cap': whether bite set TCP_RTO_MAX_MS "
+             "(Linux 6.15+; `off` is what every ROS 1 robot's older kernel gets, "
+             "`--rto-cap off`), which matters for every TCP connection left (the master, "
+             "services, the recorder) and, over the topic, for the team channel itself. "
+             "Outcomes as test_netns judges them, in runs; 'no end': the "
+             "mission did not end within test_netns's 240 s (slow or stuck: not told apart). Time from the first to the last recorded event, over the clean run of the same channel and cap; merges, "
              "declarations and READYs per decision from the recorded bag (the recorder's "
              "own connections lose some of them too), medians per run; 'decided two ways': "
-             "the share of runs with a barrier whose members took different decisions "
+             "runs with a barrier whose members took different decisions "
              "(one whose READY a stall kept from the others decided with them, they "
              "without it; it merged back later; bite_mission says FAILED for such a run, "
              "and the team still ends as one).", "",
-             "| loss | runs | one team | apart | halted | no end | decided two ways | "
-             "time p50 (s) | over clean | merges | declarations | READYs / decision | "
-             "measured |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| channel | cap | loss | runs | one team | apart | halted | no end | "
+             "decided two ways | time p50 (s) | over clean | merges | declarations | "
+             "READYs / decision | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        transport, cap = r.get("transport", "topic"), r.get("rto_cap", "on")
+        clean = next((c["time_p50"] for c in rows if c["loss"] == 0 and c["time_p50"] and
+                      c.get("transport", "topic") == transport and
+                      c.get("rto_cap", "on") == cap), None)
         ratio = _times(r["time_p50"] / clean) if clean and r["time_p50"] else "n/a"
+        runs = r["runs"]
+        count = lambda share: str(round(share * runs))   # noqa: E731
         lines.append(
-            f"| {r['loss']} % | {r['runs']} | {_share(r['one team'])} | {_share(r['apart'])} "
-            f"| {_share(r['halted'])} | {_share(r['churn'])} | "
-            f"{_share(r['two_ways_runs']) if 'two_ways_runs' in r else 'not counted'} | "
+            f"| {transport} | {cap} | {r['loss']} % | {runs} | {r.get('one_team', count(r['one team']))} "
+            f"| {count(r['apart'])} | {count(r['halted'])} | {count(r['churn'])} | "
+            f"{r['two_ways'] if 'two_ways' in r else 'not counted'} | "
             f"{_figure(r['time_p50'])} | "
             f"{ratio} | {_figure(r['merges_p50'])} | {_figure(r['declarations_p50'])} | "
             f"{_figure(r['readys_per_decision_p50'])} | {r['date']} |")

@@ -25,6 +25,7 @@ bench/results.json ("netns_lossy") and bench/RESULTS.md.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import sys
@@ -69,15 +70,17 @@ def figures(run) -> Dict[str, float]:
             "two_ways": len({p.split()[1] for p in check_agreement(events)})}
 
 
-def one_run(percent: int, scratch: Path, index: int) -> Dict[str, object]:
-    name = f"loss{percent}-{index}"
+def one_run(percent: int, scratch: Path, index: int, transport: str = "topic",
+            rto_cap: str = "on") -> Dict[str, object]:
+    name = f"{transport}-cap{rto_cap}-loss{percent}-{index}"
     began = time.monotonic()
     with netns.two_hosts() as hosts:
+        hosts.extra_env["BITE_TCP_RTO_CAP"] = rto_cap
         if percent:
             hosts.lossy(percent)
         verdict, run, out = None, None, ""
         try:
-            verdict, run, out = netns.mission(hosts, scratch, name)
+            verdict, run, out = netns.mission(hosts, scratch, name, transport=transport)
         except AssertionError as failed:
             out = str(failed)
         finally:
@@ -90,6 +93,16 @@ def one_run(percent: int, scratch: Path, index: int) -> Dict[str, object]:
     return row
 
 
+def over_clean(row: Dict[str, object], rows: List[Dict[str, object]]) -> Optional[float]:
+    """The row's median time over the clean run's of the same transport and cap."""
+    clean = [r for r in rows if r.get("loss") == 0 and
+             r.get("transport", "topic") == row["transport"] and
+             r.get("rto_cap", "on") == row["rto_cap"] and r.get("time_p50")]
+    if not clean or not row.get("time_p50"):
+        return None
+    return round(float(row["time_p50"]) / float(clean[0]["time_p50"]), 2)
+
+
 def median(values: List[float]) -> Optional[float]:
     values = sorted(v for v in values if v is not None)
     return round(values[len(values) // 2], 2) if values else None
@@ -99,6 +112,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--loss", type=int, action="append", help="percent (repeatable)")
+    parser.add_argument("--transport", choices=("topic", "udp"), default="topic",
+                        help="the team channel (robot.launch's transport)")
+    parser.add_argument("--rto-cap", choices=("on", "off"), default="on",
+                        help="off: bite does not set TCP_RTO_MAX_MS, as on every kernel "
+                        "before Linux 6.15 (BITE_TCP_RTO_CAP=off)")
+    parser.add_argument("--json", metavar="FILE", help="also write the rows to FILE")
     parser.add_argument("--no-save", action="store_true")
     parser.add_argument("--keep", metavar="DIR", help="leave each run's logs and bag in "
                         "DIR (default: a temporary folder, removed at the end)")
@@ -111,10 +130,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     scratch = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bite_netns_"))
     scratch.mkdir(parents=True, exist_ok=True)
     for percent in args.loss or LOSSES:
-        runs = [one_run(percent, scratch, i) for i in range(args.runs)]
+        runs = [one_run(percent, scratch, i, args.transport, args.rto_cap)
+                for i in range(args.runs)]
         for r in runs:
-            print(f"loss {percent} %: {r}", flush=True)
-        row = {"loss": percent, "runs": len(runs),
+            print(f"{args.transport}, cap {args.rto_cap}, loss {percent} %: {r}", flush=True)
+        row = {"transport": args.transport, "rto_cap": args.rto_cap,
+               "loss": percent, "runs": len(runs),
+               "one_team": sum(1 for r in runs if r["outcome"] == "one team"),
+               "two_ways": sum(1 for r in runs if r["two_ways"]),
                **{k: sum(1 for r in runs if r["outcome"] == k) / len(runs)
                   for k in ("one team", "apart", "halted", "churn")},
                **{f"{k}_p50": median([r[k] for r in runs])
@@ -122,11 +145,15 @@ def main(argv: Optional[List[str]] = None) -> int:
                "two_ways_runs": sum(1 for r in runs if r["two_ways"]) / len(runs),
                "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
         rows.append(row)
+    sys.path.insert(0, HERE)
+    from results import load_results, save_rows
+    for row in rows:
+        row["over_clean"] = over_clean(row, rows + load_results().get("netns_lossy", []))
         print(row, flush=True)
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
     if not args.no_save:
-        sys.path.insert(0, HERE)
-        from results import save_rows
-        save_rows("netns_lossy", rows, ("loss",))
+        save_rows("netns_lossy", rows, ("transport", "rto_cap", "loss"))
     if not args.keep:
         shutil.rmtree(scratch, ignore_errors=True)
     return 0

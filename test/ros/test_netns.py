@@ -61,6 +61,7 @@ class Hosts:
         self.ns = {h: f"bite_{h}_{tag}" for h in HOSTS}
         self.dev = {h: f"bv{h}{tag % 100000}" for h in HOSTS}
         self.procs = []
+        self.extra_env = {}       # set for every process started on the hosts
         for host in HOSTS:
             ip("netns", "add", self.ns[host])
         ip("link", "add", self.dev["a"], "type", "veth", "peer", "name", self.dev["b"])
@@ -72,7 +73,8 @@ class Hosts:
 
     def env(self, host, home):
         return dict(os.environ, ROS_IP=HOSTS[host], ROS_HOSTNAME=HOSTS[host],
-                    ROS_MASTER_URI=f"http://{HOSTS['a']}:{PORT}", ROS_HOME=str(home))
+                    ROS_MASTER_URI=f"http://{HOSTS['a']}:{PORT}", ROS_HOME=str(home),
+                    **self.extra_env)
 
     def run(self, host, args, home, log):
         proc = subprocess.Popen(["ip", "netns", "exec", self.ns[host], *args],
@@ -130,8 +132,9 @@ def two_hosts():
     assert not any(ns in ip("netns", "list").stdout for ns in hosts.ns.values())
 
 
-def launch_file(path, host, bag, result):
-    """The robots of `host` (and, on host a, the mission node recording the run)."""
+def launch_file(path, host, bag, result, transport="topic"):
+    """The robots of `host` (and, on host a, the mission node recording the run), on the
+    team channel `transport`."""
     parts = ['<launch>', '  <param name="/bite/seed" value="2"/>',
              '  <param name="/bite/wait_for_listeners" value="2"/>']
     for robot in ON_HOST[host]:
@@ -139,7 +142,8 @@ def launch_file(path, host, bag, result):
                   f'    <arg name="robot" value="{robot}"/>',
                   f'    <arg name="team" value="{",".join(ROBOTS)}"/>',
                   '    <arg name="time_scale" value="3"/>',
-                  '    <arg name="output" value="log"/>', '  </include>']
+                  '    <arg name="output" value="log"/>',
+                  f'    <arg name="transport" value="{transport}"/>', '  </include>']
     if host == "a":
         parts += ['  <node name="mission" pkg="bite" type="bite_mission" output="screen" '
                   f'required="true" args="--robots 4 --sample --record {bag} '
@@ -148,7 +152,7 @@ def launch_file(path, host, bag, result):
     return path
 
 
-def mission(hosts, tmp_path, name, during=None):
+def mission(hosts, tmp_path, name, during=None, transport="topic"):
     """One run of the sample across the two hosts; `during(text)` acts mid-mission.
     Returns (verdict, the recorded run, the mission's output)."""
     home = tmp_path / name
@@ -166,7 +170,7 @@ def mission(hosts, tmp_path, name, during=None):
         # is sent again after 1 and 3 s), which across a lossy link happens: wait for
         # the master, and launch again until it starts, as an operator would (at 30 %
         # loss each way five tries were not always enough)
-        path = launch_file(home / f"{host}.launch", host, bag, result)
+        path = launch_file(home / f"{host}.launch", host, bag, result, transport)
         hosts.run(host, ["sh", "-c", f"until roslaunch --wait {path}; do "
                          "echo 'roslaunch gave up: launching again'; sleep 1; done"],
                   home, logs[host])

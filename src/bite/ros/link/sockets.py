@@ -27,6 +27,7 @@ are left alone, as is every process that is not bite's.
 from __future__ import annotations
 
 import errno
+import os
 import socket
 import struct
 import weakref
@@ -53,10 +54,19 @@ def send_timeout(seconds: float) -> List[Option]:
              struct.pack("ll", int(seconds), int((seconds % 1.0) * 1e6)))]
 
 
-def team_link() -> List[Option]:
+def rto_cap_wanted() -> bool:
+    """Whether to ask for TCP_RTO_MAX_MS: yes, unless BITE_TCP_RTO_CAP=off, which makes a
+    Linux 6.15+ host behave as every ROS 1 robot's older kernel does (bench/netns_lossy.py
+    --rto-cap off measures that)."""
+    return os.environ.get("BITE_TCP_RTO_CAP", "on").strip().lower() != "off"
+
+
+def team_link(rto_cap: Optional[bool] = None) -> List[Option]:
     def tcp(name: int, value: int) -> Option:
         return (socket.IPPROTO_TCP, name, struct.pack("i", value))
-    return [tcp(TCP_THIN_LINEAR_TIMEOUTS, 1), tcp(TCP_RTO_MAX_MS, RTO_MAX_MS),
+    cap = [tcp(TCP_RTO_MAX_MS, RTO_MAX_MS)] if (rto_cap_wanted() if rto_cap is None
+                                                else rto_cap) else []
+    return [tcp(TCP_THIN_LINEAR_TIMEOUTS, 1), *cap,
             tcp(socket.TCP_USER_TIMEOUT, USER_TIMEOUT_MS), tcp(socket.TCP_SYNCNT, SYN_COUNT)]
 
 
