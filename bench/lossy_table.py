@@ -74,7 +74,8 @@ def netns_section(results: dict) -> List[str]:
     order = {"topic": 0, "udp": 1}
     rows = sorted(results.get("netns_lossy") or [],
                   key=lambda r: (order.get(r.get("transport", "topic"), 2),
-                                 r.get("rto_cap", "on") != "on", r["loss"]))
+                                 r.get("masters", 1), r.get("rto_cap", "on") != "on",
+                                 r["loss"]))
     if not rows:
         return []
     lines = ["", "## A bad link on ROS: two network namespaces (bench/netns_lossy.py)", "",
@@ -82,7 +83,7 @@ def netns_section(results: dict) -> List[str]:
              "3-4 on host b, the 4-robot sample at time scale 3, `--runs` runs per row; "
              "the loss drops that share of the packets crossing the link on the way into "
              "each host (nftables). 'channel': the team channel (`topic`, the ROS team "
-             "topic over TCP; `udp`, datagrams); 'cap': whether bite set TCP_RTO_MAX_MS "
+             "topic over TCP; `udp`, datagrams); 'masters': one master on host a for the team, or one per host (`--masters 2`, udp only, the addresses from a roster); 'cap': whether bite set TCP_RTO_MAX_MS "
              "(Linux 6.15+; `off` is what every ROS 1 robot's older kernel gets, "
              "`--rto-cap off`), which matters for every TCP connection left (the master, "
              "services, the recorder) and, over the topic, for the team channel itself. "
@@ -94,20 +95,22 @@ def netns_section(results: dict) -> List[str]:
              "(one whose READY a stall kept from the others decided with them, they "
              "without it; it merged back later; bite_mission says FAILED for such a run, "
              "and the team still ends as one).", "",
-             "| channel | cap | loss | runs | one team | apart | halted | no end | "
+             "| channel | masters | cap | loss | runs | one team | apart | halted | no end | "
              "decided two ways | time p50 (s) | over clean | merges | declarations | "
              "READYs / decision | measured |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         transport, cap = r.get("transport", "topic"), r.get("rto_cap", "on")
+        masters = r.get("masters", 1)
         clean = next((c["time_p50"] for c in rows if c["loss"] == 0 and c["time_p50"] and
                       c.get("transport", "topic") == transport and
-                      c.get("rto_cap", "on") == cap), None)
+                      c.get("rto_cap", "on") == cap and c.get("masters", 1) == masters),
+                     None)
         ratio = _times(r["time_p50"] / clean) if clean and r["time_p50"] else "n/a"
         runs = r["runs"]
         count = lambda share: str(round(share * runs))   # noqa: E731
         lines.append(
-            f"| {transport} | {cap} | {r['loss']} % | {runs} | {r.get('one_team', count(r['one team']))} "
+            f"| {transport} | {'one' if masters == 1 else 'per host'} | {cap} | {r['loss']} % | {runs} | {r.get('one_team', count(r['one team']))} "
             f"| {count(r['apart'])} | {count(r['halted'])} | {count(r['churn'])} | "
             f"{r['two_ways'] if 'two_ways' in r else 'not counted'} | "
             f"{_figure(r['time_p50'])} | "

@@ -71,8 +71,8 @@ def figures(run) -> Dict[str, float]:
 
 
 def one_run(percent: int, scratch: Path, index: int, transport: str = "topic",
-            rto_cap: str = "on") -> Dict[str, object]:
-    name = f"{transport}-cap{rto_cap}-loss{percent}-{index}"
+            rto_cap: str = "on", masters: int = 1) -> Dict[str, object]:
+    name = f"{transport}-cap{rto_cap}-m{masters}-loss{percent}-{index}"
     began = time.monotonic()
     with netns.two_hosts() as hosts:
         hosts.extra_env["BITE_TCP_RTO_CAP"] = rto_cap
@@ -80,7 +80,8 @@ def one_run(percent: int, scratch: Path, index: int, transport: str = "topic",
             hosts.lossy(percent)
         verdict, run, out = None, None, ""
         try:
-            verdict, run, out = netns.mission(hosts, scratch, name, transport=transport)
+            verdict, run, out = netns.mission(hosts, scratch, name, transport=transport,
+                                              masters=masters)
         except AssertionError as failed:
             out = str(failed)
         finally:
@@ -97,7 +98,8 @@ def over_clean(row: Dict[str, object], rows: List[Dict[str, object]]) -> Optiona
     """The row's median time over the clean run's of the same transport and cap."""
     clean = [r for r in rows if r.get("loss") == 0 and
              r.get("transport", "topic") == row["transport"] and
-             r.get("rto_cap", "on") == row["rto_cap"] and r.get("time_p50")]
+             r.get("rto_cap", "on") == row["rto_cap"] and
+             r.get("masters", 1) == row["masters"] and r.get("time_p50")]
     if not clean or not row.get("time_p50"):
         return None
     return round(float(row["time_p50"]) / float(clean[0]["time_p50"]), 2)
@@ -117,11 +119,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--rto-cap", choices=("on", "off"), default="on",
                         help="off: bite does not set TCP_RTO_MAX_MS, as on every kernel "
                         "before Linux 6.15 (BITE_TCP_RTO_CAP=off)")
+    parser.add_argument("--masters", type=int, choices=(1, 2), default=1,
+                        help="2: each host its own ROS master (needs --transport udp; "
+                        "the robots find each other through a roster)")
     parser.add_argument("--json", metavar="FILE", help="also write the rows to FILE")
     parser.add_argument("--no-save", action="store_true")
     parser.add_argument("--keep", metavar="DIR", help="leave each run's logs and bag in "
                         "DIR (default: a temporary folder, removed at the end)")
     args = parser.parse_args(argv)
+    if args.masters > 1 and args.transport != "udp":
+        parser.error("a master per host needs --transport udp (the team topic is a topic "
+                     "of one master)")
     why = netns.why_not()
     if why or not shutil.which("nft"):
         print(f"netns_lossy: cannot run here: {why or 'no nft (nftables)'}", file=sys.stderr)
@@ -130,11 +138,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     scratch = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bite_netns_"))
     scratch.mkdir(parents=True, exist_ok=True)
     for percent in args.loss or LOSSES:
-        runs = [one_run(percent, scratch, i, args.transport, args.rto_cap)
+        runs = [one_run(percent, scratch, i, args.transport, args.rto_cap, args.masters)
                 for i in range(args.runs)]
         for r in runs:
             print(f"{args.transport}, cap {args.rto_cap}, loss {percent} %: {r}", flush=True)
-        row = {"transport": args.transport, "rto_cap": args.rto_cap,
+        row = {"transport": args.transport, "rto_cap": args.rto_cap, "masters": args.masters,
                "loss": percent, "runs": len(runs),
                "one_team": sum(1 for r in runs if r["outcome"] == "one team"),
                "two_ways": sum(1 for r in runs if r["two_ways"]),
@@ -153,7 +161,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")
     if not args.no_save:
-        save_rows("netns_lossy", rows, ("transport", "rto_cap", "loss"))
+        save_rows("netns_lossy", rows, ("transport", "rto_cap", "masters", "loss"))
     if not args.keep:
         shutil.rmtree(scratch, ignore_errors=True)
     return 0

@@ -21,7 +21,7 @@ from contextlib import contextmanager
 
 import pytest
 
-from bite.runs.bagtrace import read_bag
+from bite.runs.bagtrace import merged, read_bag
 from rosprocs import wait_until
 
 NET = "10.213.0"
@@ -62,6 +62,7 @@ class Hosts:
         self.dev = {h: f"bv{h}{tag % 100000}" for h in HOSTS}
         self.procs = []
         self.extra_env = {}       # set for every process started on the hosts
+        self.master_of = {h: "a" for h in HOSTS}   # whose master each host's nodes use
         for host in HOSTS:
             ip("netns", "add", self.ns[host])
         ip("link", "add", self.dev["a"], "type", "veth", "peer", "name", self.dev["b"])
@@ -73,7 +74,8 @@ class Hosts:
 
     def env(self, host, home):
         return dict(os.environ, ROS_IP=HOSTS[host], ROS_HOSTNAME=HOSTS[host],
-                    ROS_MASTER_URI=f"http://{HOSTS['a']}:{PORT}", ROS_HOME=str(home),
+                    ROS_MASTER_URI=f"http://{HOSTS[self.master_of[host]]}:{PORT}",
+                    ROS_HOME=str(home),
                     **self.extra_env)
 
     def run(self, host, args, home, log):
@@ -132,19 +134,26 @@ def two_hosts():
     assert not any(ns in ip("netns", "list").stdout for ns in hosts.ns.values())
 
 
-def launch_file(path, host, bag, result, transport="topic"):
+def launch_file(path, host, bag, result, transport="topic", roster=None):
     """The robots of `host` (and, on host a, the mission node recording the run), on the
-    team channel `transport`."""
+    team channel `transport`. With a `roster` each host has its own master, and its own
+    mission node watching and recording its own robots."""
     parts = ['<launch>', '  <param name="/bite/seed" value="2"/>',
              '  <param name="/bite/wait_for_listeners" value="2"/>']
+    extra = [f'    <arg name="roster" value="{roster}"/>'] if roster else []
     for robot in ON_HOST[host]:
         parts += ['  <include file="$(find bite)/launch/robot.launch">',
                   f'    <arg name="robot" value="{robot}"/>',
                   f'    <arg name="team" value="{",".join(ROBOTS)}"/>',
                   '    <arg name="time_scale" value="3"/>',
                   '    <arg name="output" value="log"/>',
-                  f'    <arg name="transport" value="{transport}"/>', '  </include>']
-    if host == "a":
+                  f'    <arg name="transport" value="{transport}"/>', *extra,
+                  '  </include>']
+    if roster:
+        parts += ['  <node name="mission" pkg="bite" type="bite_mission" output="screen" '
+                  f'required="true" args="--team {",".join(ON_HOST[host])} --record {bag} '
+                  f'--result {result}"/>']
+    elif host == "a":
         parts += ['  <node name="mission" pkg="bite" type="bite_mission" output="screen" '
                   f'required="true" args="--robots 4 --sample --record {bag} '
                   f'--result {result}"/>']
@@ -152,25 +161,43 @@ def launch_file(path, host, bag, result, transport="topic"):
     return path
 
 
-def mission(hosts, tmp_path, name, during=None, transport="topic"):
+def roster_file(path):
+    """Every robot's datagram address: its host's, a port each."""
+    path.write_text("".join(f"{robot}: {HOSTS[host]}:{7411 + ROBOTS.index(robot)}\n"
+                            for host, robots in ON_HOST.items() for robot in robots))
+    return path
+
+
+def mission(hosts, tmp_path, name, during=None, transport="topic", masters=1):
     """One run of the sample across the two hosts; `during(text)` acts mid-mission.
+    `masters` 2: each host its own master (transport udp, a roster; each host's mission
+    node watches and records its own robots, and the run is both bags and outputs).
     Returns (verdict, the recorded run, the mission's output)."""
     home = tmp_path / name
     home.mkdir()
-    bag, result = home / "run.bag", home / "result"
+    per_host = masters > 1
+    masters_on = list(HOSTS) if per_host else ["a"]
+    for host in HOSTS:
+        hosts.master_of[host] = host if per_host else "a"
+    roster = roster_file(home / "team.roster") if per_host else None
+    bags = {h: home / (f"run-{h}.bag" if per_host else "run.bag") for h in masters_on}
+    results = {h: home / (f"result-{h}" if per_host else "result") for h in masters_on}
     logs = {h: open(home / f"launch-{h}.log", "w+") for h in HOSTS}
-    hosts.run("a", ["roscore", "-p", str(PORT)], home, logs["a"])
-    assert wait_until(lambda: subprocess.run(
-        ["ip", "netns", "exec", hosts.ns["a"], "rostopic", "list"],
-        env=hosts.env("a", home), capture_output=True, timeout=30).returncode == 0, 30), \
-        "the master did not start on host a"
+    for host in masters_on:
+        hosts.run(host, ["roscore", "-p", str(PORT)], home, logs[host])
+        assert wait_until(lambda: subprocess.run(
+            ["ip", "netns", "exec", hosts.ns[host], "rostopic", "list"],
+            env=hosts.env(host, home), capture_output=True, timeout=30).returncode == 0,
+            30), f"the master did not start on host {host}"
     for host in ("b", "a"):
         # roslaunch gives up on the master at its first unanswered question (its check
         # at start, or setting the parameters: 5 s for a new TCP connection whose SYN
         # is sent again after 1 and 3 s), which across a lossy link happens: wait for
         # the master, and launch again until it starts, as an operator would (at 30 %
         # loss each way five tries were not always enough)
-        path = launch_file(home / f"{host}.launch", host, bag, result, transport)
+        watcher = host if per_host else "a"
+        path = launch_file(home / f"{host}.launch", host, bags[watcher], results[watcher],
+                           transport, roster)
         hosts.run(host, ["sh", "-c", f"until roslaunch --wait {path}; do "
                          "echo 'roslaunch gave up: launching again'; sleep 1; done"],
                   home, logs[host])
@@ -180,12 +207,16 @@ def mission(hosts, tmp_path, name, during=None, transport="topic"):
         return (home / f"launch-{host}.log").read_text()
     if during is not None:
         during(text)
-    assert wait_until(result.exists, 240), \
+    assert wait_until(lambda: all(r.exists() for r in results.values()), 240), \
         f"the mission did not end\n{text()}\n--- host b:\n{text('b')[-3000:]}"
-    assert wait_until(lambda: bag.exists() and not (home / "run.bag.active").exists(), 30)
-    verdict = result.read_text()
+    assert wait_until(lambda: all(b.exists() and not b.with_suffix(".bag.active").exists()
+                                  for b in bags.values()), 30)
+    verdicts = [results[h].read_text() for h in masters_on]
     hosts.stop_all()
-    return verdict, read_bag(str(bag)), text()
+    verdict = "OK\n" if all(v.startswith("OK") for v in verdicts) else \
+        "".join(v for v in verdicts if not v.startswith("OK"))
+    run = merged([read_bag(str(bags[h])) for h in masters_on])
+    return verdict, run, "".join(text(h) for h in masters_on)
 
 
 APART = "finished the plan while this robot was apart"   # bite.engine.transitions (finish_with)

@@ -24,13 +24,17 @@ class SettingsError(Exception):
     """A setting is missing or wrong; the message says what to do."""
 
 
-def default_heartbeat(failure_timeout: float) -> float:
-    """The heartbeat period unless one is set: a quarter of the failure timeout (0.5 s
-    at the default 2 s). A large team on a loaded machine is given a longer timeout,
-    and then hears each teammate as often as that needs: every heartbeat is read by every
-    teammate's main node, so 32 robots at 2 a second took 2,000 receptions a second,
-    most of two cores, to say nothing new."""
-    return failure_timeout / 4
+def default_heartbeat(failure_timeout: float, transport: str = "topic") -> float:
+    """The heartbeat period unless one is set. Over the team topic a quarter of the
+    failure timeout (0.5 s at the default 2 s): TCP loses no heartbeat, it is only late. A
+    large team on a loaded machine is given a longer timeout, and then hears each teammate
+    as often as that needs: every heartbeat is read by every teammate's main node, so 32
+    robots at 2 a second took 2,000 receptions a second, most of two cores, to say
+    nothing new. Over UDP a tenth (0.2 s, the engine's own default, which the simulation
+    runs on its lossy network): a datagram is lost, not late, and a teammate is declared
+    failed only when every heartbeat of a failure timeout was lost (at 30 % loss 0.3^10,
+    where four a timeout would be 0.3^4, about once a minute per pair)."""
+    return failure_timeout / (10 if transport == "udp" else 4)
 
 
 # The engine's defaults, but for two: ROS topics are TCP, so a heartbeat is late, never
@@ -221,8 +225,8 @@ def read_settings(argv: Sequence[str], node: str, need_team: bool,
     fuse, ranking = _fuse(param, node)
     timing = {name: float(param(name, getattr(ROS_ENGINE, name))) for name in
               ("retry_period", "failure_timeout", "startup_grace")}
-    timing["heartbeat_period"] = float(param("heartbeat_period",
-                                             default_heartbeat(timing["failure_timeout"])))
+    timing["heartbeat_period"] = float(param("heartbeat_period", default_heartbeat(
+        timing["failure_timeout"], transport)))
     settings = RobotSettings(
         package=package, package_dir=package_dir, robot=robot, team=team,
         team_topic=str(param("team_topic", "/bite/team")),

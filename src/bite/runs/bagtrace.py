@@ -61,6 +61,24 @@ class BagRun:
         return sorted({e.robot for e in self.events})
 
 
+def merged(runs: Sequence[BagRun]) -> BagRun:
+    """One run from the bags of one mission recorded beside several masters (a master per
+    robot: each bag holds its own robots' events and the team messages they sent), in
+    time order."""
+    run = BagRun()
+    for part in runs:
+        run.events += part.events
+        run.team += part.team
+        run.counters.update(part.counters)
+        run.statuses += part.statuses
+    run.events.sort(key=lambda e: e.stamp)
+    run.team.sort(key=lambda m: m.stamp)
+    run.statuses.sort(key=lambda s: s[0])
+    run.start = min((part.start for part in runs), default=0.0)
+    run.end = max((part.end for part in runs), default=0.0)
+    return run
+
+
 def entry_text(node: str, team: Sequence[str], params: str) -> str:
     """How tools show a stack entry: node[team](params)."""
     return f"{node}[{','.join(team)}]" + (f"({params})" if params else "")

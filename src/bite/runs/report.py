@@ -1,4 +1,4 @@
-"""`bite_report run.bag -o report.html [--png report.png]`: a recorded run as one page.
+"""`bite_report run.bag [more.bag ...] -o report.html [--png report.png]`: a recorded run as one page.
 
 Read with rosbags (no ROS needed). The page is self-contained (inline SVG, no scripts):
 one lane per robot with a bar per running entry (coloured by plan node, labelled with its
@@ -18,7 +18,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
-from bite.runs.bagtrace import BagEvent, BagRun, read_bag
+from bite.runs.bagtrace import BagEvent, BagRun, merged, read_bag
 from bite.team.barriernames import NEXT, kind_of
 
 PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1",
@@ -281,22 +281,27 @@ def screenshot(page: str, png: str) -> Optional[str]:
 
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="bite_report", description=__doc__.split("\n")[0])
-    parser.add_argument("bag")
+    parser.add_argument("bags", nargs="+", metavar="bag",
+                        help="the run's bag; with a master per robot, one bag per master")
     parser.add_argument("-o", "--output", default="report.html")
     parser.add_argument("--png", help="also write a PNG picture of the page")
     args = parser.parse_args(argv)
-    try:
-        run = read_bag(args.bag)
-    except Exception as error:  # noqa: BLE001 - any unreadable bag gets one message
-        print(f"bite_report: cannot read {args.bag}: {error}", file=sys.stderr)
-        return 1
+    runs = []
+    for bag in args.bags:
+        try:
+            runs.append(read_bag(bag))
+        except Exception as error:  # noqa: BLE001 - any unreadable bag gets one message
+            print(f"bite_report: cannot read {bag}: {error}", file=sys.stderr)
+            return 1
+    run = merged(runs) if len(runs) > 1 else runs[0]
     if not run.events:
-        print(f"bite_report: {args.bag} holds no bite/events; record with "
+        print(f"bite_report: {' '.join(args.bags)} holds no bite/events; record with "
               "sample.launch record:=true or rosbag record the robots' bite/events",
               file=sys.stderr)
         return 1
+    names = " + ".join(os.path.basename(bag) for bag in args.bags)
     with open(args.output, "w", encoding="utf-8") as handle:
-        handle.write(render(run, f"BITE run {os.path.basename(args.bag)}"))
+        handle.write(render(run, f"BITE run {names}"))
     print(args.output)
     if args.png:
         problem = screenshot(args.output, args.png)
