@@ -2,11 +2,12 @@
 
 Host a holds the ROS master and robots 1 and 2, host b robots 3 and 4; every node gets
 its host's ROS_IP, so team traffic crosses the veth link as it would cross a network.
-The 4-robot sample runs across them three times: on a clean link (the story is exact),
+The 4-robot sample runs across them three times over the team topic: on a clean link (the story is exact),
 and, where the four must finish as one team, with 20 % of the packets that cross the link dropped on the way into each host
 (nftables: this kernel has no netem), and with the link down for 5 s mid-mission (the team splits, heals and
 finishes as one team; a robot a stall kept out of the last decisions may finish apart,
-as designed, never two halves). Everything runs inside the namespaces the test makes, and the
+as designed, never two halves); and once over datagrams, each host its own master, with
+30 % of the packets lost each way (one team). Everything runs inside the namespaces the test makes, and the
 test removes them at the end, also when it fails. Where namespaces cannot be made (not
 root, no `ip netns`), the test is skipped with the reason.
 """
@@ -310,3 +311,17 @@ def test_the_sample_across_two_hosts_clean_lossy_and_cut(tmp_path):
         finished_as_one_team(out, tmp_path / "cut")
         if not shutil.which("nft"):
             pytest.skip("the 20 % loss run needs nftables (nft), not installed")
+
+
+def test_the_sample_over_datagrams_with_a_master_per_host_at_30_percent_loss(tmp_path):
+    """The datagram team channel, each host its own master and the robots' addresses from
+    a roster, the kernel's TCP left as every ROS 1 robot's is (no TCP_RTO_MAX_MS): at 30 %
+    of the packets lost each way the four finish as one team."""
+    if not shutil.which("nft"):
+        pytest.skip("the lossy link needs nftables (nft), not installed")
+    with two_hosts() as hosts:
+        hosts.extra_env["BITE_TCP_RTO_CAP"] = "off"
+        hosts.lossy(30)
+        verdict, run, out = mission(hosts, tmp_path, "udp30", transport="udp", masters=2)
+        finished_as_one_team(out, tmp_path / "udp30")
+        assert run.robots() == ROBOTS
