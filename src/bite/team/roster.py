@@ -14,7 +14,7 @@ ask.
 from __future__ import annotations
 
 import re
-from typing import Dict, Iterable, Tuple
+from typing import Dict, Iterable, Mapping, Tuple
 
 Address = Tuple[str, int]
 _LINE = re.compile(r"^\s*([A-Za-z_][\w/-]*)\s*:\s*(\[[0-9A-Fa-f:.]+\]|[\w.-]+):(\d+)\s*$")
@@ -35,7 +35,11 @@ def parse_roster(text: str, path: str = "roster") -> Dict[str, Address]:
         if match is None:
             raise RosterError(f"{path}:{number}: '{line}' is not 'robot: host:port' "
                               "(for example 'robot1: 10.0.0.11:7411')")
-        robot, host, port = match.group(1), match.group(2).strip("[]"), int(match.group(3))
+        robot, host, port = match.group(1), match.group(2), int(match.group(3))
+        if host.startswith("["):
+            raise RosterError(f"{path}:{number}: '{robot}' has an IPv6 address; the "
+                              "datagram team channel is IPv4: give an IPv4 address or a "
+                              "host name")
         if not 0 < port < 65536:
             raise RosterError(f"{path}:{number}: port {port} of '{robot}' is not 1-65535")
         if robot in roster:
@@ -63,3 +67,18 @@ def read_roster(path: str, team: Iterable[str]) -> Dict[str, Address]:
     roster = parse_roster(text, path)
     check_covers(roster, team, path)
     return roster
+
+
+def parse_announced(announced: object, robot: str) -> Dict[str, Address]:
+    """The addresses teammates announced on a shared master (`/bite/udp`: robot ->
+    'host:port'), but this robot's own and what is not an address. Every robot announced
+    is kept, not only the team: a knowledge base started without the team list still
+    reaches the recipients of its facts."""
+    found: Dict[str, Address] = {}
+    if not isinstance(announced, Mapping):
+        return found
+    for member, where in announced.items():
+        host, _, port = str(where).rpartition(":")
+        if str(member) != robot and host and port.isdigit() and 0 < int(port) < 65536:
+            found[str(member)] = (host, int(port))
+    return found

@@ -26,7 +26,7 @@ import rosgraph.network
 import rospy
 
 from bite.team.datagrams import Reassembly, frames
-from bite.team.roster import Address
+from bite.team.roster import Address, parse_announced
 
 ANNOUNCED = "/bite/udp"
 LOOK_UNTIL_ALL = 0.5      # s between looks while a teammate's address is unknown
@@ -77,13 +77,7 @@ class AddressBook:
                 announced = rospy.get_param(ANNOUNCED, {})
             except Exception:  # noqa: BLE001 - the master away: keep what is known
                 announced = {}
-            fresh = {}
-            # every robot announced, not only the team: a knowledge base started without
-            # the team list still reaches the recipients of its facts
-            for member, where in (announced.items() if isinstance(announced, dict) else ()):
-                host, _, port = str(where).rpartition(":")
-                if member != self.robot and host and port.isdigit():
-                    fresh[str(member)] = (host, int(port))
+            fresh = parse_announced(announced, self.robot)
             with self._lock:
                 self._known.update(fresh)
             wait = LOOK_AGAIN if self.known() == len(self.team) else LOOK_UNTIL_ALL
