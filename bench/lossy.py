@@ -44,6 +44,7 @@ sys.path.insert(0, os.path.join(_SRC or os.path.dirname(HERE), "src"))
 from bite.team import causes  # noqa: E402
 from bite.sim.faults import Fault  # noqa: E402
 from bite.plan.model import load_plan, package_plan_paths  # noqa: E402
+from bite.sim.links import NetConfig  # noqa: E402
 from bite.sim.simulation import Simulation  # noqa: E402
 from bite.tools.ownfiles import package_dir, program  # noqa: E402
 from bite.tools.sim import BehaviorClasses  # noqa: E402
@@ -55,15 +56,18 @@ SIZES = (4, 6, 8)
 OUTCOMES = ("one team", "apart", "two parts", "halted", "churn")
 
 
-def run_once(robots: int, seed: int, loss: float, silence: float) -> Dict[str, object]:
-    """One simulated run: its outcome and figures."""
+def run_once(robots: int, seed: int, loss: float, silence: float, kind: str = "lossy",
+             net: Optional[NetConfig] = None) -> Dict[str, object]:
+    """One simulated run: its outcome and figures. `kind`: the link between the hosts
+    under TCP (`lossy`) or carrying datagrams (`dropping`); `net`: the network otherwise
+    (NetConfig's defaults: TCP as bite sets it on Linux 6.15+)."""
     plan = load_plan(*package_plan_paths(package_dir()))
     names = [f"robot{i}" for i in range(1, robots + 1)]
     behaviors = BehaviorClasses(program("BehaviorLauncher.py"))
-    sim = Simulation(plan, names, seed=seed, behaviors=behaviors)
+    sim = Simulation(plan, names, seed=seed, behaviors=behaviors, net=net or NetConfig())
     host_a, host_b = names[:robots // 2], names[robots // 2:]
     if loss:
-        Fault("lossy", tuple(host_a), 0.0, LIMIT, loss).apply(sim)
+        Fault(kind, tuple(host_a), 0.0, LIMIT, loss).apply(sim)
     if silence:
         start = random.Random(seed).uniform(0.0, 60.0)
         for sender in host_a:

@@ -119,6 +119,35 @@ def netns_section(results: dict) -> List[str]:
     return lines
 
 
+def sim_vs_ros_section(results: dict) -> List[str]:
+    """bench/sim_vs_ros.py: each ROS row of netns_lossy beside the simulation's."""
+    rows = results.get("sim_vs_ros") or []
+    if not rows:
+        return []
+    lines = ["", "## The simulation beside ROS (bench/sim_vs_ros.py)", "",
+             "For every row above, the simulation's 4-robot sample on the same two hosts "
+             "(`--seeds` seeds): udp as datagrams each lost with the row's loss; topic as "
+             "TCP whose tries are lost with 1 - (1 - p)^2 (a segment and its "
+             "acknowledgement), the retransmission timeout capped at 1 s or, cap off, "
+             "Linux's 120 s. The simulation has no master: with one master on host a, "
+             "ROS's host b registers, launches behaviours and reads parameters across the "
+             "link, which the simulation does not model. 'one team' as a share of runs; "
+             "time over the same seed's clean run, at the median.", "",
+             "| channel | masters | cap | loss | ROS runs | ROS one team | sim one team | "
+             "ROS over clean | sim over clean | sim / ROS | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ros, sim = r.get("ros_over_clean"), r.get("sim_over_clean")
+        ratio = f"{sim / ros:.2f}" if ros and sim else "n/a"
+        lines.append(
+            f"| {r['transport']} | {'one' if r['masters'] == 1 else 'per host'} | "
+            f"{r['rto_cap']} | {r['loss']} % | {r['ros_runs']} | "
+            f"{_share(r['ros_one_team'])} | {_share(r['sim_one_team'])} | "
+            f"{_times(ros) if ros else 'n/a'} | {_times(sim) if sim else 'n/a'} | {ratio} | "
+            f"{r['date']} |")
+    return lines
+
+
 def stalls_section(results: dict) -> List[str]:
     """The rows of bench/netns_stalls.py: how late one connection's messages arrive
     across the lossy link, by the sockets' set-up."""

@@ -26,7 +26,8 @@ SETTLE = 5.0   # seconds after the last fault ends from which decisions must agr
 @dataclass(frozen=True)
 class Fault:
     """One fault between virtual times `start` and `end`: `robots` are the part cut
-    off (partitions) or behind a lossy link (losing `loss` of its packets), the robot
+    off (partitions) or behind a lossy link (losing `loss` of its packets: under TCP,
+    `lossy`, late and in order; datagrams, `dropping`, each lost or not), the robot
     frozen (pause), or the robot whose main node dies at `start` and is started again
     at `end` (restart)."""
 
@@ -46,17 +47,18 @@ class Fault:
         rest = [r for r in sim.robots if r not in self.robots]
         for inside in self.robots:
             for outside in rest:
-                if self.kind == "lossy":
-                    sim.lossy(inside, outside, self.loss, self.start, self.end)
-                    sim.lossy(outside, inside, self.loss, self.start, self.end)
+                if self.kind in ("lossy", "dropping"):
+                    lose = sim.lossy if self.kind == "lossy" else sim.dropping
+                    lose(inside, outside, self.loss, self.start, self.end)
+                    lose(outside, inside, self.loss, self.start, self.end)
                     continue
                 sim.cut(inside, outside, self.start, self.end)
                 if self.kind == "two-way":
                     sim.cut(outside, inside, self.start, self.end)
 
     def __str__(self) -> str:
-        if self.kind == "lossy":
-            return (f"lossy ({self.loss:.0%}) between {'+'.join(self.robots)} and the rest "
+        if self.kind in ("lossy", "dropping"):
+            return (f"{self.kind} ({self.loss:.0%}) between {'+'.join(self.robots)} and the rest "
                     f"from {self.start:.1f} s to {self.end:.1f} s")
         return (f"{self.kind} {'+'.join(self.robots)} from {self.start:.1f} s "
                 f"to {self.end:.1f} s")

@@ -42,6 +42,7 @@ class Links:
         self.rng = rng
         self._cuts: List[Tuple[str, str, float, float]] = []
         self._lossy: List[Tuple[str, str, float, float, float]] = []
+        self._dropping: List[Tuple[str, str, float, float, float]] = []
         self._stalls: List[Tuple[str, str, float, float]] = []
         self._stream_last: Dict[Tuple[str, str], float] = {}   # by (sender, receiver)
         # the latest flight of each lossy link: (when it leaves, when it arrives)
@@ -65,6 +66,13 @@ class Links:
         drop, which loses single messages."""
         self._lossy.append((sender, receiver, loss, start, end))
 
+    def dropping(self, sender: str, receiver: str, loss: float, start: float,
+                 end: float) -> None:
+        """The link from `sender` to `receiver` carries datagrams (the udp team channel,
+        bite.ros.link.udp) and loses each with probability `loss` between virtual times
+        `start` and `end`: a lost one is gone, and nothing waits behind it."""
+        self._dropping.append((sender, receiver, loss, start, end))
+
     def stall(self, sender: str, receiver: str, start: float, end: float) -> None:
         """What `sender` sends `receiver` between virtual times `start` and `end` waits
         and arrives at `end`, in order, with nothing lost: a TCP connection stalled
@@ -87,6 +95,11 @@ class Links:
         if loss or (sender, receiver) in self._stream_last:
             # (once lossy, in order for good: nothing overtakes what is held)
             return [self._stream_delay(sender, receiver, loss, now)]
+        if self._dropping:
+            lost = max((p for s, r, p, start, end in self._dropping
+                        if s == sender and r == receiver and start <= now < end), default=0.0)
+            if lost and self.rng.random() < lost:
+                return []
         copies = 0 if self.rng.random() < self.net.drop else 1
         if copies and self.rng.random() < self.net.duplicate:
             copies = 2

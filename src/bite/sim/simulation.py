@@ -205,6 +205,10 @@ class Simulation:
               end: float) -> None:
         self.links.lossy(sender, receiver, loss, start, end)
 
+    def dropping(self, sender: str, receiver: str, loss: float, start: float,
+                 end: float) -> None:
+        self.links.dropping(sender, receiver, loss, start, end)
+
     def stall(self, sender: str, receiver: str, start: float, end: float) -> None:
         self.links.stall(sender, receiver, start, end)
 

@@ -59,6 +59,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help="the first half of the robots and the rest are two hosts "
                              "whose link loses P of its packets, under TCP (stalls, "
                              "in order), as test_netns's lossy run")
+    parser.add_argument("--udp-loss", type=float, default=0.0, metavar="P",
+                        help="the first half of the robots and the rest are two hosts "
+                             "whose link loses P of the datagrams crossing it, each way, "
+                             "as the udp team channel across test_netns's lossy link")
     parser.add_argument("--tcp-rto-max", type=float, default=NetConfig.rto_max,
                         metavar="S", help="with --tcp-loss: the most a retransmission "
                         "waits (1 s, as bite sets the team topic's sockets on Linux 6.15 "
@@ -104,7 +108,7 @@ def _problems(args: argparse.Namespace, sim: Simulation, faults: List[Fault],
     check), the sample with kills (two attack rounds each), or the sample's story."""
     if faults:
         return healed_problems(sim, faults)
-    if args.tcp_loss:
+    if args.tcp_loss or args.udp_loss:
         # merges on the way change the sample's story: finishing the plan is the check
         return [f"{r}: {robot.halted.reason if robot.halted else 'did not halt'}"
                 for r, robot in sim.robots.items()
@@ -162,10 +166,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     for fault in faults:
         print("fault:", fault)
         fault.apply(sim)
-    if args.tcp_loss:
-        lossy = Fault("lossy", tuple(robots[:len(robots) // 2]), 0.0, 3600.0, args.tcp_loss)
-        print("fault:", lossy)
-        lossy.apply(sim)
+    for kind, loss in (("lossy", args.tcp_loss), ("dropping", args.udp_loss)):
+        if loss:   # two hosts: the first half of the robots and the rest
+            link = Fault(kind, tuple(robots[:len(robots) // 2]), 0.0, 3600.0, loss)
+            print("fault:", link)
+            link.apply(sim)
     began = time.perf_counter()
     finished = sim.run()
     wall = time.perf_counter() - began

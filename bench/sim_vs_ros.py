@@ -1,0 +1,111 @@
+"""Does the simulation predict ROS across a lossy link? `bench/sim_vs_ros.py` (not CI).
+
+For every row of bench/netns_lossy.py in results.json (channel, masters, TCP cap, loss),
+the same shape in the simulation, `--seeds` seeds of the 4-robot sample with robots 1-2
+and 3-4 on two hosts, beside the ROS figures: the share of runs that finished as one team
+and the median time over the same seed's clean run.
+
+How a ROS row becomes a simulated one:
+- udp: each datagram crossing the link is lost with the row's loss (`dropping`), once: a
+  datagram needs no acknowledgement.
+- topic: the link is TCP (`lossy`: stalls, in order) and a try is lost with 1 - (1 - p)^2,
+  since a segment and its acknowledgement each cross the link once; with the cap the
+  retransmission timeout stops at 1 s, without it (`--rto-cap off`) at Linux's 120 s,
+  both with the thin-stream linear timeouts bite sets on every kernel.
+What the simulation leaves out, and where the two differ for it: the master. With one
+master on host a, host b's robots register, launch each behaviour and read parameters
+over TCP across the link; the simulation starts every robot at once and launches
+behaviours without a master. With a master per host nothing but datagrams crosses.
+
+`python3 bench/sim_vs_ros.py --seeds 20` writes results.json's "sim_vs_ros" and RESULTS.md.
+"""
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import os
+import sys
+import time
+from typing import Dict, List, Optional, Tuple
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
+
+from lossy import pct, run_once  # noqa: E402
+from bite.sim.links import LINUX_RTO_MAX, NetConfig  # noqa: E402
+
+ROBOTS = 4
+Shape = Tuple[str, str, int, int]      # transport, rto_cap, masters, loss (percent)
+
+
+def simulated(shape: Shape) -> Tuple[str, float, NetConfig]:
+    """(link kind, the simulation's loss, its network) for one ROS row."""
+    transport, cap, _masters, percent = shape
+    p = percent / 100.0
+    if transport == "udp":
+        return "dropping", p, NetConfig()
+    return "lossy", 1 - (1 - p) ** 2, NetConfig(rto_max=1.0 if cap == "on" else LINUX_RTO_MAX)
+
+
+def _job(job: Tuple[Shape, int]) -> Tuple[Shape, int, Dict[str, object]]:
+    shape, seed = job
+    kind, loss, net = simulated(shape)
+    return shape, seed, run_once(ROBOTS, seed, loss, 0.0, kind, net)
+
+
+def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict]) -> List[dict]:
+    jobs = [(shape, seed) for shape in shapes for seed in range(1, seeds + 1)]
+    clean_jobs = [(("udp", "on", 1, 0), seed) for seed in range(1, seeds + 1)]
+    with multiprocessing.Pool(min(2, os.cpu_count() or 1)) as pool:
+        done = pool.map(_job, jobs + clean_jobs)
+    clean = {seed: run["time"] for shape, seed, run in done if shape == ("udp", "on", 1, 0)}
+    rows = []
+    for shape in shapes:
+        runs = [run for s, _seed, run in done if s == shape]
+        ratios = [run["time"] / clean[seed] for s, seed, run in done
+                  if s == shape and run["outcome"] != "churn" and clean.get(seed)]
+        them = ros[shape]
+        rows.append({"transport": shape[0], "rto_cap": shape[1], "masters": shape[2],
+                     "loss": shape[3], "seeds": seeds,
+                     "sim_one_team": sum(1 for r in runs if r["outcome"] == "one team") /
+                     len(runs),
+                     "sim_over_clean": round(pct(ratios, 0.5) or 0.0, 2) or None,
+                     "ros_runs": them["runs"],
+                     "ros_one_team": them.get("one_team", round(them["one team"] *
+                                                               them["runs"])) / them["runs"],
+                     "ros_over_clean": them.get("over_clean"),
+                     "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())})
+    return rows
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--no-save", action="store_true")
+    args = parser.parse_args(argv)
+    from results import load_results, save_results
+    results = load_results()
+    ros: Dict[Shape, dict] = {}
+    for row in results.get("netns_lossy", []):
+        shape = (row.get("transport", "topic"), row.get("rto_cap", "on"),
+                 int(row.get("masters", 1)), int(row["loss"]))
+        ros[shape] = row
+    clean = {shape[:3]: row for shape, row in ros.items() if shape[3] == 0}
+    for shape, row in ros.items():          # over clean where the ROS row lacks it
+        base = clean.get(shape[:3])
+        if row.get("over_clean") is None and base and base.get("time_p50") and \
+                row.get("time_p50"):
+            row["over_clean"] = round(row["time_p50"] / base["time_p50"], 2)
+    shapes = sorted(s for s in ros if s[3] > 0)
+    rows = rows_for(shapes, args.seeds, ros)
+    for row in rows:
+        print(row, flush=True)
+    if not args.no_save:
+        results["sim_vs_ros"] = rows
+        save_results(results)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
