@@ -67,13 +67,14 @@ def main_decisions(args: argparse.Namespace) -> int:
         scenario.close()
         print("exchange", json.dumps(floor), flush=True)
         replace_rows(results["exchange"], floor, ("robots", "rounds", "cheapest"))
-        figures = run_team(n, args.prestart, args.observed, args.transitions, args.pause)
+        figures = run_team(n, args.prestart, args.observed, args.transitions, args.pause,
+                           args.transport)
         p50 = (figures.get("decision_latency_ms") or {}).get("p50")
         if one_hop and p50:
             figures["decision_latency_p50_in_floors"] = round(p50 / one_hop, 1)
         figures["date"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
         print("team", n, json.dumps(figures), flush=True)
-        replace_rows(results["team"], figures, ("robots", "prestart"))
+        replace_rows(results["team"], figures, ("robots", "prestart", "transport"))
     save_results(results)
     return 0
 
@@ -195,6 +196,8 @@ def main() -> int:
     dec.add_argument("--transitions", type=int, default=30)
     dec.add_argument("--observed", type=int, default=10)
     dec.add_argument("--pause", type=float, default=0.5)
+    dec.add_argument("--transport", choices=("topic", "udp"), default="topic",
+                     help="the team channel of the team's run (the floor is the topic's)")
     mem = sub.add_parser("memory", help="the memory scenarios alone; updates the files")
     mem.add_argument("robots", type=int, nargs="*", default=[3, 8])
     mem.add_argument("--prestart", type=int, nargs="+", default=list(MEMORY_PRESTARTS))

@@ -45,6 +45,11 @@ def save_rows(section: str, rows: List[dict], keys: Tuple[str, ...]) -> None:
         replace_rows(kept, row, keys)
     save_results(results)
 
+def robots_cell(team_row: dict) -> str:
+    """A team row's size, with its team channel where it is not the topic."""
+    transport = team_row.get("transport", "topic")
+    return f"{team_row['robots']}" + ("" if transport == "topic" else f" ({transport})")
+
 def scale_runs(row: dict) -> Tuple[int, int]:
     """(runs completed, runs) of a scale row; rows from before --runs were one run."""
     return row.get("completed_runs", int(row["completed"])), row.get("runs", 1)
@@ -127,7 +132,7 @@ def render(results: dict) -> str:
         if "error" in t:
             lines.append(f"| ? | | error: {t['error'][:80]} | | | | | | | | |")
             continue
-        lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t['transitions']} | "
+        lines.append(f"| {robots_cell(t)} | {t.get('prestart', 0)} | {t['transitions']} | "
                      f"{fmt(t['decision_latency_ms'])}"
                      f" | {t.get('decision_latency_p50_in_floors', 'n/a')} | "
                      f"{fmt((t.get('observed') or {}).get('decision_latency_ms', {}))} | "
@@ -149,7 +154,7 @@ def render(results: dict) -> str:
         busy = (watched.get("cores_busy_during_decision_percent") or {}).get("p50")
         waited = (watched.get("cpu_waited_during_decision_percent") or {}).get("p50")
         if parts:
-            lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | " + " | ".join(
+            lines.append(f"| {robots_cell(t)} | {t.get('prestart', 0)} | " + " | ".join(
                 str(parts[k].get("p50")) for k in ("made_to_fact_on_team_topic",
                                                    "fact_to_last_ready_sent",
                                                    "last_ready_to_last_decision")) +
@@ -246,7 +251,7 @@ def cpu_section(results: dict) -> List[str]:
         ratio = round(mine["total_ms_p50"] / floor, 2) if floor else "n/a"
         kinds = "; ".join(f"{k} {v}" for k, v in sorted(
             mine["by_kind_ms_p50"].items(), key=lambda kv: -kv[1]) if v >= 0.1)
-        lines.append(f"| {t['robots']} | {t.get('prestart', 0)} | {t.get('date', '')} | "
+        lines.append(f"| {robots_cell(t)} | {t.get('prestart', 0)} | {t.get('date', '')} | "
                      f"{floor} ms | {mine['total_ms_p50']} ms | {ratio} | {kinds} |")
     return lines
 
@@ -280,7 +285,7 @@ def goals(results: dict) -> List[str]:
         if t.get("prestart") and p50 is not None and floor:
             bound = 1.5 if t["robots"] >= 8 else 1.3
             out.append(f"Decision latency p50 within {bound}x the whole-architecture floor, "
-                       f"{t['robots']} robots (pre-started {t['prestart']}): {p50} ms = "
+                       f"{robots_cell(t)} robots (pre-started {t['prestart']}): {p50} ms = "
                        f"{round(p50 / floor, 2)}x the floor's {floor} ms, "
                        f"{verdict(p50 <= bound * floor)}")
     for t in results["team"]:
@@ -288,13 +293,13 @@ def goals(results: dict) -> List[str]:
         floor = exchange_cpu(results, t.get("robots")).get("total_ms_p50")
         if t.get("prestart") and mine is not None and floor:
             out.append(f"CPU per decision within 1.5x the whole-architecture floor's, "
-                       f"{t['robots']} robots: {mine} ms = {round(mine / floor, 2)}x the "
+                       f"{robots_cell(t)} robots: {mine} ms = {round(mine / floor, 2)}x the "
                        f"floor's {floor} ms, {verdict(mine <= 1.5 * floor)}")
     for t in results["team"]:
         p50 = (t.get("start_latency_ms") or {}).get("p50")
         if t.get("prestart") and p50 is not None:
             out.append(f"Start latency p50 within 50 ms with pre-started launchers, "
-                       f"{t['robots']} robots: {p50} ms, {verdict(p50 <= 50)}")
+                       f"{robots_cell(t)} robots: {p50} ms, {verdict(p50 <= 50)}")
     few = results.get("few") or {}
     if few.get("updates"):
         ok = few["fact_messages_per_update"] == 1 and \

@@ -105,8 +105,10 @@ def run_memory(n: int, prestart: int, scale: float, timeout: float) -> dict:
                     "date": time.strftime("%Y-%m-%d %H:%M:%S %Z")})
     return figures
 
-def run_team(n: int, prestart: int, observed: int, transitions: int, pause: float) -> dict:
-    """The toggle plan on n robots on a private master, measured by probe-team."""
+def run_team(n: int, prestart: int, observed: int, transitions: int, pause: float,
+             transport: str = "topic") -> dict:
+    """The toggle plan on n robots on a private master, measured by probe-team, on the
+    team channel `transport`."""
     port = free_port()
     marks = f"/tmp/bite-bench-marks-{port}.txt"
     if os.path.exists(marks):
@@ -116,6 +118,7 @@ def run_team(n: int, prestart: int, observed: int, transitions: int, pause: floa
   <param name="/bite/plan_file" value="{ROOT}/bench/plans/toggle.xml"/>
   <param name="/bite/dependencies_file" value="{ROOT}/dependencies.xml"/>
   <param name="/bite/wait_for_listeners" value="1"/>
+  <param name="/bite/transport" value="{transport}"/>
 {robot_includes(n, FIXTURES)}
 </launch>'''
     # an environment variable, inherited by every process roslaunch and BITE start: a
@@ -126,6 +129,7 @@ def run_team(n: int, prestart: int, observed: int, transitions: int, pause: floa
     if os.path.exists(marks) and not os.environ.get("BENCH_KEEP"):
         os.unlink(marks)
     figures["prestart"] = prestart
+    figures["transport"] = transport
     return figures
 
 def run_idle(seconds: float) -> dict:
