@@ -58,6 +58,7 @@ class TeamChannel:
         self.auth = auth
         self._on_message = on_message
         self._logged: Set[str] = set()
+        self._too_large: Set[str] = set()
         self._lock = threading.Lock()
         # rospy's own queued publisher, a thread per subscriber: one stalled teammate must
         # not hold up, nor cost, anyone's messages (bite.ros.link.outbox is for local topics).
@@ -110,8 +111,12 @@ class TeamChannel:
         except TooLarge as error:
             keys = ", ".join(sorted({f.key for f in msg.facts})) or "none"
             self._refuse("too_large", self.robot)
-            rospy.logerr("bite: a %s message (facts: %s) was not sent: %s; keep fact "
-                         "values shorter", msg.kind, keys, error)
+            with self._lock:
+                first = keys not in self._too_large
+                self._too_large.add(keys)
+            if first:   # the knowledge channel sends it again: say it once per facts
+                rospy.logerr("bite: a %s message (facts: %s) was not sent: %s; keep fact "
+                             "values shorter", msg.kind, keys, error)
 
     def _payload(self, payload: bytes) -> None:
         """A whole datagram message (the UDP thread)."""
