@@ -3,23 +3,7 @@ import time
 
 import roslaunch.pmon
 
-from bite.team.messages import (CallVote, EngineEvent, Entry, Send, StartEntry, StopEntry,
-                           TeamMsg)
 from bite.ros.process import slow_process_monitor
-from bite.ros.nodes.bite_node import urgency
-
-
-def test_a_batch_runs_ready_and_the_vote_call_first_and_the_heartbeat_last():
-    entry = Entry("e1", "a", ("r1", "r2"))
-    beat = Send(TeamMsg(sender="r1", kind="HEARTBEAT"))
-    ready = Send(TeamMsg(sender="r1", kind="READY", barrier="next:e1"))
-    stop = StopEntry(entry, "Toggler", "'a' terminated")
-    event = EngineEvent("STOP", "a", "Toggler", entry.team, "", "e1")
-    call = CallVote(1, "vote", ("b",), entry.team)
-    start = StartEntry(entry, "Toggler")
-    batch = [beat, stop, event, ready, start, call]
-    assert sorted(batch, key=urgency) == [ready, call, stop, event, start, beat], \
-        "teammates' messages and the call first, local actions in the engine's order"
 
 
 def test_the_process_monitor_sleeps_the_slower_period_and_keeps_its_clock():

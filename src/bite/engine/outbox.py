@@ -1,8 +1,9 @@
 """What one robot's engine asks its shell to do, in the order it asks: the Outbox.
 
 Every part of the engine that acts (the coordinator, the plan stack) puts its actions
-here, and each entry point hands the shell what it collected (`take`), so the shell
-carries them out in exactly the order they were decided. It also numbers the team
+here, and each entry point hands the shell what it collected (`take`) in the order it is
+to be carried out (`urgency`): every shell, BITE.py and the simulation alike, carries
+them out in exactly that order, so a recorded story checks the order ROS runs. It also numbers the team
 messages this robot sends (their `counter`, which receivers use to see duplicates) and
 keeps the robot's message counters. One thread owns it, the engine's.
 """
@@ -11,10 +12,25 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import List, Optional, Tuple
 
-from bite.team.messages import Counters, EngineEvent, Entry, Send, TeamMsg
+from bite.team.messages import (HEARTBEAT, CallAllocate, CallVote, Counters, EngineEvent,
+                                Entry, Send, TeamMsg)
 from bite.plan.model import Plan
 
 RELAYED = "RELAYED"   # the counter of teammates' messages sent on (bite.engine.relay)
+
+
+def urgency(action: object) -> int:
+    """The class of an action in the order a batch is carried out (a stable sort keeps
+    the order of decision within each class): first what teammates wait for (READY,
+    COMMIT, a fact) and the allocate/vote call, which the shell runs in a thread of its
+    own while it does the rest; then the local actions (stop, start, events, knowledge);
+    last the heartbeats, which nobody waits for. A loaded robot's process stop or start
+    takes milliseconds, and a READY queued behind it delays every teammate's decision."""
+    if isinstance(action, Send):
+        return 2 if action.msg.kind == HEARTBEAT else 0
+    if isinstance(action, (CallAllocate, CallVote)):
+        return 0
+    return 1
 
 
 class Outbox:
@@ -31,8 +47,10 @@ class Outbox:
         self._actions.append(action)
 
     def take(self) -> List[object]:
-        """The actions collected since the last take, in order; the outbox is empty."""
+        """The actions collected since the last take, in the order to carry them out
+        (`urgency`); the outbox is empty."""
         actions, self._actions = self._actions, []
+        actions.sort(key=urgency)
         return actions
 
     def send(self, msg: TeamMsg, now: float) -> None:

@@ -111,20 +111,6 @@ def drain(items: "queue.Queue[Tuple]", handle: Callable[[Tuple], None],
     return handed
 
 
-def urgency(action: object) -> int:
-    """The order a batch of engine actions is carried out in (a stable sort keeps the
-    order within each class). First what teammates wait for (READY, COMMIT) and the
-    allocate/vote call, which then runs in its thread while the rest is done; then the
-    local actions (stop, start, events, knowledge) as the engine ordered them; last the
-    heartbeats, which nobody waits for. A loaded robot's publish can take milliseconds,
-    and a READY behind a process stop delays every teammate's decision."""
-    if isinstance(action, Send):
-        return 2 if action.msg.kind == HEARTBEAT else 0
-    if isinstance(action, (CallAllocate, CallVote)):
-        return 0
-    return 1
-
-
 def connect_knowledge(settings: RobotSettings, plan: Plan, outbox: Outbox,
                       to_engine: Callable[[tuple], None]) -> tuple:
     """The robot's knowledge base: in this process (~serve_knowledge, robot.launch),
@@ -390,7 +376,7 @@ class BiteNode:
 
     def _execute(self, actions: Sequence[object]) -> None:
         with self._log.step(deciding=self._deciding):
-            carry_out(self._handlers, sorted(actions, key=urgency), "BITE.py")
+            carry_out(self._handlers, actions, "BITE.py")
             self._publish_status()
 
     def _deciding(self) -> bool:
