@@ -26,7 +26,7 @@ the robot's topics. This is the floor of the whole architecture: the figure any
 implementation of it with rospy on the machine pays, before it does any work of its own.
 
 The robot's own topics are written without a queue, straight from the sending thread,
-as bite.ros.link.outbox writes them; the team topic keeps rospy's queued publisher, as
+as bite.ros.link.writer writes them; the team topic keeps rospy's queued publisher, as
 bite.ros.link.channel does (a thread per subscriber, so that no stalled teammate holds up the
 rest).
 
@@ -55,7 +55,7 @@ TOPIC = "/bench/exchange/team"
 EVENTS = "/bench/exchange/events"
 TEAM_QUEUE = 1000            # bite.ros.link.channel's queue_size for the team topic
 
-# rospy warns about each publisher made without a queue (see bite.ros.link.outbox)
+# rospy warns about each publisher made without a queue (see bite.ros.link.writer)
 warnings.filterwarnings("ignore", message="The publisher should be created with an "
                         "explicit keyword argument 'queue_size'", category=SyntaxWarning)
 
@@ -129,7 +129,7 @@ class _Rounds:
         self._now = rospy.Time.now
         self._event, self._status, self._string = Event, Status, String
         self.robot = robot
-        # written without a queue, as bite.ros.link.outbox writes a robot's own topics
+        # written without a queue, as bite.ros.link.writer writes a robot's own topics
         self.kb = self.stack = None
         if kb_process:
             self.kb = rospy.Publisher(_robot_topic(robot, "kb_team"), TeamMessage,

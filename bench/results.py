@@ -95,7 +95,7 @@ def render(results: dict) -> str:
              "attaches to the knowledge base (the Attach service), and the new stack to "
              "the knowledge base. Still no engine, no logs, no work of its own in any "
              "process: what the architecture costs with rospy on this machine.", "",
-             "A robot's own topics are written without a queue, as bite.ros.link.outbox does; "
+             "A robot's own topics are written without a queue, as bite.ros.link.writer does; "
              "the team topic has rospy's queued publisher, as bite.ros.link.channel.", "",
              "'Cheapest' is the lowest any implementation of the architecture could reach "
              "with rospy here: the cheapest barrier there is instead of all to all (every "

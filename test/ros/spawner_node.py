@@ -9,14 +9,14 @@ import bite.ros  # noqa: F401  (bite's lean imports, as every BITE process)
 import rospy
 
 from bite.team.messages import Entry
-from bite.ros.link.outbox import Outbox
+from bite.ros.link.writer import Writer
 from bite.ros.process.spawner import Spawner
 
 
 def main() -> None:
     grace = float(sys.argv[2])
     rospy.init_node("bite", disable_signals=True)
-    spawner = Spawner("robot1", "bite_fixtures", Outbox(), grace)
+    spawner = Spawner("robot1", "bite_fixtures", Writer(), grace)
     entry = Entry("e1234567abcdef", "stubborn", ("robot1",))
     spawner.start(entry, "Stubborn")
     spawner.stop(entry)

@@ -3,6 +3,8 @@ import time
 
 import roslaunch.pmon
 
+from bite.team.messages import TeamMsg
+
 from bite.ros.process import slow_process_monitor
 
 
@@ -79,12 +81,12 @@ def test_a_knowledge_base_in_the_main_nodes_process_is_handed_what_it_needs_by_c
     leaves it the READYs (and a stack it already has) as it does on the topic."""
     import rospy
 
-    from bite.ros.link.outbox import Outbox
-    from bite.ros.nodes.relay import KnowledgeRelay
+    from bite.ros.link.writer import Writer
+    from bite.ros.nodes.kb_handover import KnowledgeHandover
     made = []
     monkeypatch.setattr(rospy, "Publisher", lambda *a, **k: made.append(a) or _NoTopic())
     taken = []
-    relay = KnowledgeRelay(Outbox(), "r1", local=taken.append)
+    relay = KnowledgeHandover(Writer(), "r1", local=taken.append)
     fact = TeamMsg(sender="r2", kind="FACT", recipients=("r1",))
     other = TeamMsg(sender="r2", kind="FACT", recipients=("r3",))
     beat = TeamMsg(sender="r2", kind="HEARTBEAT", stack=("a",))

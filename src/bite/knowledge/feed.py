@@ -1,6 +1,6 @@
 """Which team messages a robot's knowledge base needs, picked by the node that reads them.
 
-Only the main node of a robot reads the team topic (bite.ros.nodes.relay passes the rest on).
+Only the main node of a robot reads the team topic (bite.ros.nodes.kb_handover passes the rest on).
 Its knowledge base needs the fact messages (FACT, NACK, DIGEST, ACK) addressed to it
 (one topic carries every robot's; a knowledge base ignores those that do not list it, and
 learns each sender's incarnation from the digests a teammate is sent until it

@@ -50,7 +50,7 @@ class TeamChannel:
                  auth: Optional[Authenticator] = None,
                  datagrams: Optional[Datagrams] = None) -> None:
         """`on_message` None: this node only sends (the knowledge base, which gets what
-        it needs through its main node: see bite.ros.nodes.relay). `datagrams`: over
+        it needs through its main node: see bite.ros.nodes.kb_handover). `datagrams`: over
         UDP, not the topic."""
         self.robot = robot
         self.team = frozenset(team)
@@ -61,7 +61,7 @@ class TeamChannel:
         self._too_large: Set[str] = set()
         self._lock = threading.Lock()
         # rospy's own queued publisher, a thread per subscriber: one stalled teammate must
-        # not hold up, nor cost, anyone's messages (bite.ros.link.outbox is for local topics).
+        # not hold up, nor cost, anyone's messages (bite.ros.link.writer is for local topics).
         self._pub = rospy.Publisher(topic, TeamMessage, queue_size=1000)
         self._link: Optional[DatagramLink] = None
         self._sub = None

@@ -16,7 +16,7 @@ Two sets of options:
   second, the kernel's 15 retries would end it after a 15 s outage: so they did, and
   still do when this host's own network device is down, measured) and about 2 minutes
   of SYNs.
-- `send_timeout(seconds)`, for the node's own topics (bite.ros.link.outbox), set by a
+- `send_timeout(seconds)`, for the node's own topics (bite.ros.link.writer), set by a
   `ConnectionTuner` on each new connection of a publisher before it is written to: a write
   to a subscriber that stopped reading fails instead of blocking every publication.
 

@@ -38,11 +38,11 @@ from bite.ros.link.counters import counters_to_ros
 from bite.ros.nodes.kb_node import LINGER as KB_LINGER, KnowledgeBaseNode
 from bite.ros.nodes.methods import MethodCaller
 from bite.ros.nodes.services_node import serve_in_main_node
-from bite.ros.link.outbox import Outbox
+from bite.ros.link.writer import Writer
 from bite.ros.link.master_watch import MasterWatch
 from bite.ros.link.reregister import FIRST_MASTER, register_again
 from bite.ros.names import robot_name
-from bite.ros.nodes.relay import TOPIC as RELAY_TOPIC, KnowledgeRelay
+from bite.ros.nodes.kb_handover import TOPIC as RELAY_TOPIC, KnowledgeHandover
 from bite.ros.nodes.robottopics import RobotTopics
 from bite.ros.settings import RobotSettings
 from bite.ros.process.spawner import Spawner
@@ -111,7 +111,7 @@ def drain(items: "queue.Queue[Tuple]", handle: Callable[[Tuple], None],
     return handed
 
 
-def connect_knowledge(settings: RobotSettings, plan: Plan, outbox: Outbox,
+def connect_knowledge(settings: RobotSettings, plan: Plan, writer: Writer,
                       to_engine: Callable[[tuple], None]) -> tuple:
     """The robot's knowledge base: in this process (~serve_knowledge, robot.launch),
     handed what it needs by call, or KnowledgeBase.py's node, over the robot's topics.
@@ -120,15 +120,15 @@ def connect_knowledge(settings: RobotSettings, plan: Plan, outbox: Outbox,
     name = functools.partial(robot_name, settings.robot)
     if settings.serve_knowledge:
         knowledge = KnowledgeBaseNode(
-            settings, plan, lambda facts: to_engine(("facts", tuple(facts))), outbox)
-        return (knowledge, KnowledgeRelay(outbox, settings.robot, local=knowledge.take_team),
+            settings, plan, lambda facts: to_engine(("facts", tuple(facts))), writer)
+        return (knowledge, KnowledgeHandover(writer, settings.robot, local=knowledge.take_team),
                 None, None)
-    inform_pub = outbox.publisher(name("knowledge/inform"), FactList)
+    inform_pub = writer.publisher(name("knowledge/inform"), FactList)
     changes_sub = rospy.Subscriber(
         name("knowledge/changes"), FactList,
         lambda m: to_engine(("facts", facts_from_ros(m.facts))),
         queue_size=1000, tcp_nodelay=True)
-    return None, KnowledgeRelay(outbox, settings.robot, name(RELAY_TOPIC)), inform_pub, \
+    return None, KnowledgeHandover(writer, settings.robot, name(RELAY_TOPIC)), inform_pub, \
         changes_sub
 
 
@@ -149,10 +149,10 @@ class BiteNode:
                              incarnation=time.time_ns() // 1_000_000)
         self.queue: "queue.Queue[Tuple]" = queue.Queue()
         self.behaviors = {n.name: n.behavior for n in plan.nodes.values()}
-        # the robot's own topics go out through one sending thread (bite.ros.link.outbox); the
+        # the robot's own topics go out through one sending thread (bite.ros.link.writer); the
         # team topic keeps rospy's queued publisher (bite.ros.link.channel)
-        self.outbox = Outbox()
-        self.topics = RobotTopics(self.outbox, settings.robot, settings.serve_knowledge)
+        self.writer = Writer()
+        self.topics = RobotTopics(self.writer, settings.robot, settings.serve_knowledge)
         self._masters = FIRST_MASTER
         self.topics.masters.publish(UInt32(data=self._masters))
         auth = Authenticator(settings.key) if settings.key else None
@@ -160,14 +160,14 @@ class BiteNode:
             rospy.logwarn("bite: no team key set (~team_key_file or /bite/team_key): team "
                           "messages are not authenticated")
         self.knowledge, self.relay, self.inform_pub, self.changes_sub = connect_knowledge(
-            settings, plan, self.outbox, self.queue.put)
+            settings, plan, self.writer, self.queue.put)
         self._knowledge_thread: Optional[threading.Thread] = None
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    self._on_team, Counters(), auth, datagrams(settings))
         # over the topic, the connections rospy does not make again (none over UDP)
         self.links = None if self.channel.subscriber is None else \
             TeamLinks(self.channel.subscriber, self._links_mended)
-        self.spawner = Spawner(settings.robot, settings.package, self.outbox, settings.grace,
+        self.spawner = Spawner(settings.robot, settings.package, self.writer, settings.grace,
                                settings.behavior_output, settings.prestart)
         local, self._standard_services = None, []
         if settings.serve_standard_methods:
@@ -268,7 +268,7 @@ class BiteNode:
             # it answers teammates' late requests for a moment after the halt (kb_node)
             self._knowledge_thread.join(KB_LINGER + 1.0)
         self._publish_counters()
-        self.outbox.flush(2.0)
+        self.writer.flush(2.0)
         if self.halt is None:
             return 1
         return 0 if self.halt.ok else 1
@@ -443,7 +443,7 @@ class BiteNode:
         sending thread, after what was sent before it, not by the engine's thread."""
         log = {logging.DEBUG: rospy.logdebug, logging.WARNING: rospy.logwarn}.get(
             level, rospy.loginfo)
-        self.outbox.call(functools.partial(log, line))
+        self.writer.call(functools.partial(log, line))
 
     def _publish_status(self) -> None:
         view = status_view(self.engine)

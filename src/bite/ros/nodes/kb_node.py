@@ -6,7 +6,7 @@ condition facts its behaviours write (`knowledge/changes`; teammates' ones the m
 reads from the team channel itself), takes the facts the main node collected at
 barriers (`knowledge/inform`) and its running entries (`knowledge/stack`), and exchanges fact
 versions with teammates: it sends on the team channel and receives what its main node
-passes on (`knowledge/team`, see bite.ros.nodes.relay). One lock serialises the core.
+passes on (`knowledge/team`, see bite.ros.nodes.kb_handover). One lock serialises the core.
 
 The same node lives in BITE.py's process when robot.launch asks for it (`~serve_knowledge`,
 bite.ros.nodes.bite_node): the same services and topics for behaviours and users, but the main
@@ -36,11 +36,11 @@ from bite.team.messages import Send, TeamMsg
 from bite.plan.model import Plan
 from bite.ros.link.channel import TeamChannel, datagrams
 from bite.ros.link.reregister import follow_main_node
-from bite.ros.nodes import relay
+from bite.ros.nodes import kb_handover
 from bite.ros.convert import fact_to_ros, facts_from_ros, team_from_ros
 from bite.ros.link.counters import counters_to_ros
 from bite.ros.names import original_name, robot_name
-from bite.ros.link.outbox import Outbox
+from bite.ros.link.writer import Writer
 from bite.ros.settings import RobotSettings
 from bite.team.stackinfo import StackItem
 
@@ -50,10 +50,10 @@ LINGER = 3.0   # after the robot halted, keep answering NACKs this long
 class KnowledgeBaseNode:
     def __init__(self, settings: RobotSettings, plan: Plan,
                  to_engine: Optional[Callable[[Sequence[Fact]], None]] = None,
-                 outbox: Optional[Outbox] = None) -> None:
+                 writer: Optional[Writer] = None) -> None:
         """`to_engine` given: in the main node's process, which calls take_team,
         take_inform and take_stack, and is given the condition facts by `to_engine`;
-        `outbox` then is the main node's sending thread. Otherwise KnowledgeBase.py's
+        `writer` then is the main node's sending thread. Otherwise KnowledgeBase.py's
         node, on the robot's topics."""
         self.settings = settings
         self._engine_feed = to_engine     # None: KnowledgeBase.py's node, on topics
@@ -68,23 +68,23 @@ class KnowledgeBaseNode:
         self.halted_at: Optional[float] = None
         self.team_known = len(settings.team) > 1
         # one sending thread for the robot's own topics (the main node's, in its process)
-        self.outbox = outbox if outbox is not None else Outbox()
+        self.writer = writer if writer is not None else Writer()
         name = functools.partial(robot_name, settings.robot)
-        self.deliveries_pub = self.outbox.publisher(name("knowledge/deliveries"), Delivery)
-        self.changes_pub = None if to_engine is not None else self.outbox.publisher(
+        self.deliveries_pub = self.writer.publisher(name("knowledge/deliveries"), Delivery)
+        self.changes_pub = None if to_engine is not None else self.writer.publisher(
             name("knowledge/changes"), FactList)
-        self.counters_pub = self.outbox.publisher(name("bite/counters"), CountersMsg)
+        self.counters_pub = self.writer.publisher(name("bite/counters"), CountersMsg)
         auth = Authenticator(settings.key) if settings.key else None
-        # sends on the team topic; receives through the main node (bite.ros.nodes.relay)
+        # sends on the team topic; receives through the main node (bite.ros.nodes.kb_handover)
         self.channel = TeamChannel(settings.robot, settings.team, settings.team_topic,
                                    None, self.kb.counters, auth, datagrams(settings))
         if to_engine is None:
-            rospy.Subscriber(name(relay.TOPIC), TeamMessage, self._on_team,
+            rospy.Subscriber(name(kb_handover.TOPIC), TeamMessage, self._on_team,
                              queue_size=10000, tcp_nodelay=True)
             rospy.Subscriber(name("knowledge/inform"), FactList,
                              lambda m: self.take_inform(facts_from_ros(m.facts)),
                              queue_size=1000, tcp_nodelay=True)
-            rospy.Subscriber(name(relay.STACK_TOPIC), Status, self.take_stack,
+            rospy.Subscriber(name(kb_handover.STACK_TOPIC), Status, self.take_stack,
                              queue_size=100)
         rospy.Service(name("knowledge/get"), GetKnowledge, self._get)
         rospy.Service(name("knowledge/update"), Update, self._update)
@@ -194,7 +194,7 @@ class KnowledgeBaseNode:
         a linger), having registered again whenever the main node did."""
         follow_main_node(self.settings.robot)
         self.ticks()
-        self.outbox.flush(2.0)
+        self.writer.flush(2.0)
         return 0
 
     def ticks(self) -> None:

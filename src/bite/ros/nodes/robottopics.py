@@ -1,4 +1,4 @@
-"""The topics one robot's BITE.py publishes about itself, all through its Outbox.
+"""The topics one robot's BITE.py publishes about itself, all through its Writer.
 
 bite/events (every stack event), latched bite/status (its stack and what it waits for),
 latched knowledge/stack (the running entries once settled, for a KnowledgeBase.py of its
@@ -16,8 +16,8 @@ from bite.msg import Counters as CountersMsg, Event, Status
 from std_msgs.msg import String, UInt32
 
 from bite.ros.names import robot_name
-from bite.ros.link.outbox import Outbox
-from bite.ros.nodes.relay import STACK_TOPIC
+from bite.ros.link.writer import Writer
+from bite.ros.nodes.kb_handover import STACK_TOPIC
 from bite.ros.link.reregister import MASTERS_TOPIC
 
 HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
@@ -26,12 +26,12 @@ HALTED_TOPIC = "bite/halted"   # latched: the reason, once the robot halted
 class RobotTopics:
     """The publishers of one robot's own topics."""
 
-    def __init__(self, outbox: Outbox, robot: str, serve_knowledge: bool) -> None:
+    def __init__(self, writer: Writer, robot: str, serve_knowledge: bool) -> None:
         name = functools.partial(robot_name, robot)
-        self.events = outbox.publisher(name("bite/events"), Event)
-        self.status = outbox.publisher(name("bite/status"), Status, latch=True)
-        self.stack = None if serve_knowledge else outbox.publisher(
+        self.events = writer.publisher(name("bite/events"), Event)
+        self.status = writer.publisher(name("bite/status"), Status, latch=True)
+        self.stack = None if serve_knowledge else writer.publisher(
             name(STACK_TOPIC), Status, latch=True)
-        self.halted = outbox.publisher(name(HALTED_TOPIC), String, latch=True)
-        self.counters = outbox.publisher(name("bite/counters"), CountersMsg)
-        self.masters = outbox.publisher(name(MASTERS_TOPIC), UInt32, latch=True)
+        self.halted = writer.publisher(name(HALTED_TOPIC), String, latch=True)
+        self.counters = writer.publisher(name("bite/counters"), CountersMsg)
+        self.masters = writer.publisher(name(MASTERS_TOPIC), UInt32, latch=True)

@@ -39,7 +39,7 @@ from bite.team.messages import Entry
 from bite.ros.process import slow_process_monitor
 from bite.ros.link.master_watch import master_refuses
 from bite.ros.names import robot_name, robot_namespace
-from bite.ros.link.outbox import Outbox
+from bite.ros.link.writer import Writer
 
 LAUNCHER_PATIENCE = 30.0   # seconds roslaunch's launcher may take to reach the master
 LAUNCHER_BUSY_PATIENCE = 300.0   # the same, while the master's port does not refuse
@@ -59,9 +59,9 @@ class _Control:
     """The latched control topic of one pre-started launcher. Its whole history is sent
     each time (the assignment, then the stop), so a late subscriber misses nothing."""
 
-    def __init__(self, outbox: Outbox, name: str) -> None:
-        self.outbox = outbox
-        self.publication = outbox.publisher(f"{name}/control", String, latch=True)
+    def __init__(self, writer: Writer, name: str) -> None:
+        self.writer = writer
+        self.publication = writer.publisher(f"{name}/control", String, latch=True)
         # (`name` is the launcher's whole name: robot_name(robot, "standby_<n>"))
         self.lines: List[str] = []
 
@@ -70,7 +70,7 @@ class _Control:
         self.publication.publish(String(data="\n".join(self.lines)))
 
     def close(self) -> None:
-        self.outbox.unregister(self.publication)
+        self.writer.unregister(self.publication)
 
 
 def node_name(entry: Entry) -> str:
@@ -85,14 +85,14 @@ def node_name(entry: Entry) -> str:
 class Spawner:
     """Starts, stops and watches the behaviour processes of `robot`."""
 
-    def __init__(self, robot: str, package: str, outbox: Outbox, grace: float,
+    def __init__(self, robot: str, package: str, writer: Writer, grace: float,
                  output: str = "log", prestart: int = 0) -> None:
         self.robot = robot
         self.package = package
         self.grace = grace
         self.output = output
         self.prestart = max(0, prestart)
-        self.outbox = outbox
+        self.writer = writer
         self._refills: Deque[float] = deque()     # when each missing launcher is due
         self._standbys: Dict[str, Tuple[object, _Control]] = {}   # name: process, control
         self._standby_failures = 0
@@ -104,7 +104,7 @@ class Spawner:
         self._terminated: Deque[str] = deque(maxlen=64)
         # where a crashing behaviour process leaves its exception (bite.behaviors.crashnote)
         self.crash_dir = crashnote.new_folder(robot)
-        self._terminate_pub = outbox.publisher(robot_name(robot, "bite/terminate"), String,
+        self._terminate_pub = writer.publisher(robot_name(robot, "bite/terminate"), String,
                                                latch=True)
         slow_process_monitor.slow_down()
         self._launch = self._start_launcher()
@@ -153,7 +153,7 @@ class Spawner:
         self._counter += 1
         name = f"standby_{self._counter}"
         # before the launcher subscribes to it, in the namespace it is launched in
-        control = _Control(self.outbox, robot_name(self.robot, name))
+        control = _Control(self.writer, robot_name(self.robot, name))
         process = self._launch.launch(self._node(name, f"{shlex.quote(self.robot)} "
                                                        f"--standby {name}"))
         with self._lock:

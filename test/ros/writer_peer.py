@@ -1,4 +1,4 @@
-"""A peer process for test_outbox.py: `pub COUNT SIZE` sends through an Outbox, `sub`
+"""A peer process for test_writer.py: `pub COUNT SIZE` sends through an Writer, `sub`
 prints what it got (only the last message, to keep the pipe quiet)."""
 import sys
 import time
@@ -6,11 +6,11 @@ import time
 import rospy
 from std_msgs.msg import String
 
-TOPIC = "/outbox_test"
+TOPIC = "/writer_test"
 
 
 def subscriber() -> int:
-    rospy.init_node("outbox_sub", anonymous=True)
+    rospy.init_node("writer_sub", anonymous=True)
     count = [0]
 
     def on_message(msg: String) -> None:
@@ -23,10 +23,10 @@ def subscriber() -> int:
 
 
 def publisher(count: int, size: int) -> int:
-    from bite.ros.link.outbox import Outbox
-    rospy.init_node("outbox_pub")
-    outbox = Outbox(send_timeout=0.5)
-    pub = outbox.publisher(TOPIC, String)
+    from bite.ros.link.writer import Writer
+    rospy.init_node("writer_pub")
+    writer = Writer(send_timeout=0.5)
+    pub = writer.publisher(TOPIC, String)
     deadline = time.time() + 30
     while pub.get_num_connections() < 2 and time.time() < deadline:
         time.sleep(0.01)
@@ -36,7 +36,7 @@ def publisher(count: int, size: int) -> int:
     for _ in range(count):
         pub.publish(String(data=payload))
     pub.publish(String(data="last"))
-    flushed = outbox.flush(60.0)
+    flushed = writer.flush(60.0)
     print(f"flushed {flushed} connections {pub.get_num_connections()}", flush=True)
     sys.stdin.readline()
     return 0

@@ -1,4 +1,4 @@
-"""The node's sending thread (bite.ros.link.outbox) on a real master: a subscriber that stops
+"""The node's sending thread (bite.ros.link.writer) on a real master: a subscriber that stops
 reading costs its own connection, never the other subscribers' messages."""
 import os
 import queue
@@ -8,7 +8,7 @@ import sys
 import threading
 import time
 
-PEER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "outbox_peer.py")
+PEER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "writer_peer.py")
 
 
 class Lines:
@@ -60,7 +60,7 @@ def test_a_stalled_subscriber_is_dropped_and_the_others_get_everything(free_port
         assert live_lines.first("got last", deadline) == "got last after 3000", \
             "the reading subscriber got every message despite the stalled one"
         assert pub_lines.first("flushed", deadline) == "flushed True connections 1", \
-            "the stalled subscriber's connection was dropped, the outbox drained"
+            "the stalled subscriber's connection was dropped, the writer drained"
     finally:
         for proc in procs:
             if proc.poll() is None:

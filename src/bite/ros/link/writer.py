@@ -38,13 +38,13 @@ warnings.filterwarnings("ignore", message="The publisher should be created with 
                         "explicit keyword argument 'queue_size'", category=SyntaxWarning)
 
 
-class Outbox:
+class Writer:
     """The node's sending thread; `publisher()` makes the publishers that use it."""
 
     def __init__(self, send_timeout: float = SEND_TIMEOUT) -> None:
         self._tuner = ConnectionTuner(sockets.send_timeout(send_timeout))
         self._queue: "queue.Queue[Callable[[], None]]" = queue.Queue()
-        self._thread = threading.Thread(target=self._run, name="bite-outbox", daemon=True)
+        self._thread = threading.Thread(target=self._run, name="bite-writer", daemon=True)
         self._thread.start()
 
     def publisher(self, topic: str, msg_type: type, latch: bool = False) -> "Publication":
@@ -81,7 +81,7 @@ class Outbox:
             try:
                 work()
             except Exception as error:  # noqa: BLE001 - one failure must not end sending
-                rospy.logerr("bite: outbox: %r", error)
+                rospy.logerr("bite: writer: %r", error)
             finally:
                 self._queue.task_done()
 
@@ -97,14 +97,14 @@ class Outbox:
 
 
 class Publication:
-    """A publisher whose publish() only queues the message for the node's Outbox."""
+    """A publisher whose publish() only queues the message for the node's Writer."""
 
-    def __init__(self, outbox: Outbox, publisher: rospy.Publisher) -> None:
-        self._outbox = outbox
+    def __init__(self, writer: Writer, publisher: rospy.Publisher) -> None:
+        self._writer = writer
         self.publisher = publisher
 
     def publish(self, msg: Any) -> None:
-        self._outbox.put(self.publisher, msg)
+        self._writer.put(self.publisher, msg)
 
     def get_num_connections(self) -> int:
         return self.publisher.get_num_connections()

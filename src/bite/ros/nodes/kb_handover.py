@@ -18,18 +18,18 @@ from bite.msg import TeamMessage
 from bite.knowledge.feed import KnowledgeFeed
 from bite.team.messages import TeamMsg
 from bite.ros.convert import team_to_ros
-from bite.ros.link.outbox import Outbox
+from bite.ros.link.writer import Writer
 
 TOPIC = "knowledge/team"
 STACK_TOPIC = "knowledge/stack"   # latched: bite/status, when the settled running entries changed
 
 
-class KnowledgeRelay:
-    def __init__(self, outbox: Outbox, robot: str, topic: str = TOPIC,
+class KnowledgeHandover:
+    def __init__(self, writer: Writer, robot: str, topic: str = TOPIC,
                  local: Optional[Callable[[TeamMsg], None]] = None) -> None:
         """`local`: the knowledge base's own intake, in this process (no topic)."""
         self._local = local
-        self.publisher = None if local is not None else outbox.publisher(topic, TeamMessage)
+        self.publisher = None if local is not None else writer.publisher(topic, TeamMessage)
         self._lock = threading.Lock()
         self._feed = KnowledgeFeed(robot)
 
