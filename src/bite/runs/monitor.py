@@ -12,6 +12,9 @@ from dataclasses import dataclass, field
 from typing import Deque, Dict, List, Sequence, Tuple
 
 from bite.team import causes
+from bite.team.eventkinds import MASTER_NEWS, TEAM_NEWS
+
+
 @dataclass
 class RobotRow:
     phase: str = "?"
@@ -50,8 +53,7 @@ class TeamView:
             if cause in causes.NO_NEW_ENTRY:
                 what = detail.split(": ", 1)[-1]
             self.decisions.append(f"{at:8.2f}s {robot:>8} {what}")
-        elif kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "MASTER_LOST",
-                      "MASTER_BACK"):
+        elif kind in TEAM_NEWS + MASTER_NEWS:
             self.failures.append(f"{at:8.2f}s {robot:>8} {kind.lower()} {node} {detail}")
 
     def fact(self, stamp: float, key: str, value: str, origin: str) -> None:

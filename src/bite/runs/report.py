@@ -20,6 +20,7 @@ from typing import Dict, List, Optional, Tuple
 
 from bite.runs.bagtrace import BagEvent, BagRun, merged, read_bag
 from bite.team.barriernames import NEXT, kind_of
+from bite.team.eventkinds import DECISION, HALT, TEAM_NEWS
 
 PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1",
            "#ff9da7", "#9c755f", "#86bcb6", "#d37295", "#a0cbe8"]
@@ -99,7 +100,7 @@ class _Scale:
         return self.left + (t - self.start) / self.span * (self.width - self.left - 10)
 
 
-MARKED = ("DECISION", "FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT")
+MARKED = (DECISION, *TEAM_NEWS, HALT)
 
 
 def _bars(bars: List[Bar], robot: str, top: int, row_h: int, scale: _Scale,
@@ -134,7 +135,7 @@ def _marks(run: BagRun, robot: str, cy: float, scale: _Scale) -> List[str]:
         if e.kind == "DECISION":
             out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
                        f'<title>{tip}</title></path>')
-        elif e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE"):
+        elif e.kind in TEAM_NEWS:
             mark, fill = {"FAILURE": ("✕", "#d00"), "DISAGREEMENT": ("≠", "#c60"),
                           "READMIT": ("↺", "#080"), "MERGE": ("⋈", "#080")}[e.kind]
             out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
@@ -227,7 +228,7 @@ def render(run: BagRun, title: str) -> str:
                   for b in bars_of(run.events)]
     failures = [f"<li>{e.stamp - start:.3f} s {esc(e.robot)}: {esc(e.kind.lower())} "
                 f"{esc(e.node)} {esc(e.detail)}</li>" for e in run.events
-                if e.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE")]
+                if e.kind in TEAM_NEWS]
     legend = "".join(f'<span style="background:{colour(n)}">{esc(n)}</span> '
                      for n in sorted({b.node for b in bars_of(run.events)}))
     return f"""<!DOCTYPE html>

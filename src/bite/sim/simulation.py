@@ -33,6 +33,7 @@ from bite.sim.host import SimProcess, sample_behaviors
 from bite.sim.links import Links, NetConfig
 from bite.knowledge.stackfeed import StackFeed, status_view
 from bite.team.validate import refusal
+from bite.team.eventkinds import DETAIL_SHOWN, ENTRY_KINDS
 
 
 LINGER = 5.0   # as bite.ros.nodes.bite_node: how long a halted robot still answers teammates
@@ -54,10 +55,9 @@ class TraceLine:
     def __str__(self) -> str:
         team = ",".join(self.team)
         text = f"{self.time:9.3f} {self.robot:>8} {self.kind:<8} {self.node}"
-        if self.kind in ("START", "STOP", "DECISION"):
+        if self.kind in ENTRY_KINDS:
             text += f" [{team}]" + (f" ({self.params})" if self.params else "")
-        if self.detail and self.kind in ("FAILURE", "HALT", "DISAGREEMENT", "READMIT",
-                                                "MERGE"):
+        if self.detail and self.kind in DETAIL_SHOWN:
             text += f" {self.detail}"
         return text
 

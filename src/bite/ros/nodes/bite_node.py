@@ -27,7 +27,7 @@ from bite.team import causes
 from bite.team.actions import carry_out
 from bite.team.auth import Authenticator
 from bite.engine import Engine
-from bite.team.messages import (ENGINE_KINDS, FACT, HEARTBEAT, CallAllocate, CallVote,
+from bite.team.messages import (ENGINE_KINDS, FACT, CallAllocate, CallVote,
                            Counters, EngineEvent, Halt, Inform, Send, StartEntry, StopEntry,
                            TeamMsg)
 from bite.plan.model import Plan
@@ -48,6 +48,8 @@ from bite.ros.settings import RobotSettings
 from bite.ros.process.spawner import Spawner
 from bite.ros.nodes.steplog import StepLog
 from bite.ros.link.team_links import TeamLinks
+from bite.team.eventkinds import (DECISION, DETAIL_SHOWN, DISAGREEMENT, ENTRY_KINDS, FAILURE,
+                                  MASTER_LOST, STOP)
 
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
@@ -424,17 +426,17 @@ class BiteNode:
         self.topics.events.publish(event_to_ros(self.settings.robot, event))
         team = ",".join(event.team)
         text = f"{event.kind} {event.node}"
-        if event.kind in ("START", "STOP", "DECISION") and event.node:
+        if event.kind in ENTRY_KINDS and event.node:
             text += f" team=[{team}]" + (f" params={event.params}" if event.params else "")
-        if event.detail and event.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE",
-                                           "HALT", "STOP", "MASTER_LOST", "MASTER_BACK"):
+        # and the log says why an entry stopped, too (a story keeps its STOP lines short)
+        if event.detail and (event.kind in DETAIL_SHOWN or event.kind == STOP):
             text += f" ({event.detail})"
         # A DECISION line only at debug level: the START line of the same entry follows
         # it with the same node, team and params. The lines of a transition go out as
         # one (bite.ros.nodes.steplog).
-        level = {"FAILURE": logging.WARNING, "DISAGREEMENT": logging.WARNING,
-                 "MASTER_LOST": logging.WARNING,
-                 "DECISION": logging.DEBUG}.get(event.kind, logging.INFO)
+        level = {FAILURE: logging.WARNING, DISAGREEMENT: logging.WARNING,
+                 MASTER_LOST: logging.WARNING,
+                 DECISION: logging.DEBUG}.get(event.kind, logging.INFO)
         self._log.line(level, text, time.monotonic())
 
     def _write_log(self, level: int, line: str) -> None:

@@ -26,6 +26,7 @@ from bite.ros.link.master_watch import publishers_answer
 from bite.ros.link.reregister import keep_registered
 from bite.ros.link.sockets import tune_this_process
 from bite.runs.story import check_agreement, check_sample
+from bite.team.eventkinds import DETAIL_SHOWN
 
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
@@ -151,8 +152,7 @@ class Mission:
             if msg.cause in causes.NO_NEW_ENTRY:
                 what = f"{msg.detail.split(': ', 1)[-1]} [{','.join(msg.team)}]"
             print(f"{at:7.2f}s {msg.robot:>10}  decided  {what}", flush=True)
-        elif msg.kind in ("FAILURE", "DISAGREEMENT", "READMIT", "MERGE", "HALT",
-                          "MASTER_LOST", "MASTER_BACK"):
+        elif msg.kind in DETAIL_SHOWN:
             print(f"{at:7.2f}s {msg.robot:>10}  {msg.kind.lower():8} {msg.detail}", flush=True)
 
 
