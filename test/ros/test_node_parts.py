@@ -96,6 +96,40 @@ def test_a_knowledge_base_in_the_main_nodes_process_is_handed_what_it_needs_by_c
     assert taken == [fact, beat] and made == [] and relay.connected()
 
 
+def test_a_teammates_stack_offered_before_the_knowledge_base_connected_is_passed_on_once_it_has():
+    """KnowledgeBase.py as a node of its own: what the main node passes on before that
+    node has connected is lost, so the stack it carried must be passed on again with the
+    teammate's next heartbeat (not only at its next change: the knowledge base would
+    route this robot's first fact to nobody)."""
+    from bite.ros.nodes.kb_handover import KnowledgeHandover
+
+    class Publication:
+        def __init__(self) -> None:
+            self.connections, self.sent = 0, []
+
+        def get_num_connections(self) -> int:
+            return self.connections
+
+        def publish(self, msg) -> None:
+            if self.connections:         # with none, rospy's publish reaches nobody
+                self.sent.append(msg)
+
+    class Writer:
+        def publisher(self, topic, kind):
+            self.made = Publication()
+            return self.made
+
+    writer = Writer()
+    handover = KnowledgeHandover(writer, "r1")
+    beat = TeamMsg(sender="r2", kind="HEARTBEAT", stack=("a",))
+    handover.offer(beat)                 # the knowledge base's node is not there yet
+    writer.made.connections = 1
+    handover.offer(beat)                 # the same stack, heartbeats later
+    handover.offer(beat)
+    assert [m.stack for m in writer.made.sent] == [["a"]], \
+        "passed on once it could be heard, and then not again for the same stack"
+
+
 def test_a_knowledge_base_asks_again_for_a_missing_version_at_once_not_at_its_next_tick(
         monkeypatch):
     """The knowledge base in BITE.py's process sleeps to its next deadline, and is woken

@@ -268,3 +268,21 @@ def test_a_lost_version_is_asked_for_by_its_sequence_and_sent_again():
     two.on_message(again[0], 2.7)
     assert not [a for a in two.on_tick(3.5) if isinstance(a, Send) and a.msg.kind == "NACK"], \
         "the gap is closed: nothing more is asked"
+
+
+def test_a_knowledge_base_not_told_its_team_reads_the_heartbeats_heard_before_it_learnt_it():
+    """KnowledgeBase.py started the original's way (no team among its arguments) learns
+    the team from its main node's first stack. A teammate's heartbeat that came before
+    (over datagrams they come at once) still routes this robot's next fact to it."""
+    kb = KnowledgeBase("robot1", PLAN, ["robot1"])
+    item = StackItem("patrol", "p2", ("robot1", "robot2"), 1.0)
+    beat = TeamMsg(sender="robot2", kind=HEARTBEAT, stack=(item.format(),))
+    stranger = TeamMsg(sender="robot9", kind=HEARTBEAT, stack=(item.format(),))
+    kb.on_message(beat, 1.1)
+    kb.on_message(stranger, 1.1)
+    kb.set_team(["robot1", "robot2"], 1.2)
+    sends = [a.msg for a in kb.local_update("EnemyFound", "robot1", 2.0)
+             if isinstance(a, Send)]
+    assert [m.recipients for m in sends] == [("robot2",)], \
+        "robot2 runs patrol, which depends on EnemyFound"
+    assert kb.counters.dropped == {"foreign_sender": 1}, "the stranger's heartbeat, once known"

@@ -100,10 +100,25 @@ class KnowledgeBase:
         self._now = 0.0
         self._next_digest = 0.0
         self._out: List[object] = []
+        # while the team is not known (a team of this robot alone): by sender, the last
+        # heartbeat heard, read once it is (set_team)
+        self._early_heartbeats: Dict[str, TeamMsg] = {}
 
-    def set_team(self, team: Iterable[str]) -> None:
-        """The team, once known (the original KnowledgeBase.py is not told it)."""
+    def set_team(self, team: Iterable[str], now: float) -> List[object]:
+        """The team, once known (the original KnowledgeBase.py is not told it: it learns
+        it from its main node's first stack). Teammates' heartbeats that came before are
+        read now: over datagrams they arrive at once, and a knowledge base that had
+        dropped them knew nothing of its teammates' entries until their next change, so
+        a fact its behaviour wrote meanwhile went to nobody (legacy_3 over udp)."""
+        self._now = now
         self.team = tuple(sorted(set(team)))
+        early, self._early_heartbeats = self._early_heartbeats, {}
+        for sender, msg in early.items():
+            if sender in self.team and sender != self.robot:
+                self._on_heartbeat(msg)
+            else:
+                self.counters.count(self.counters.dropped, "foreign_sender")
+        return self._flush()
 
     # ----------------------------------------------------------------- reads
     def value(self, key: str) -> str:
@@ -174,6 +189,9 @@ class KnowledgeBase:
         if msg.sender == self.robot:
             return self._flush()
         if msg.sender not in self.team:
+            if msg.kind == HEARTBEAT and self.team == (self.robot,):
+                self._early_heartbeats[msg.sender] = msg     # the team is not known yet
+                return self._flush()
             return self._drop("foreign_sender")
         if msg.kind == HEARTBEAT:
             self._on_heartbeat(msg)

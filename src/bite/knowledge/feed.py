@@ -23,6 +23,11 @@ class KnowledgeFeed:
         self.refresh = refresh
         self._stacks: Dict[str, Tuple[Tuple[str, ...], float]] = {}
 
+    def forget(self) -> None:
+        """The knowledge base did not get what was passed on (its node was not connected
+        yet): pass every teammate's next heartbeat on again."""
+        self._stacks.clear()
+
     def wants(self, msg: TeamMsg, now: float) -> bool:
         """Whether the knowledge base should get `msg` (remembers what it was given)."""
         if msg.kind in KNOWLEDGE_KINDS:

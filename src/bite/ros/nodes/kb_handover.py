@@ -37,8 +37,16 @@ class KnowledgeHandover:
         return self.publisher is None or self.publisher.get_num_connections() > 0
 
     def offer(self, msg: TeamMsg) -> None:
-        """Pass `msg` on if the knowledge base needs it (any receiving thread)."""
+        """Pass `msg` on if the knowledge base needs it (any receiving thread). Until
+        KnowledgeBase.py's node has connected, nothing published reaches it: the feed
+        must not count a teammate's stack as passed on, or the knowledge base would not
+        hear of it until its next change or refresh (a robot whose first fact then went
+        to nobody: legacy_3 over udp, where teammates' heartbeats arrive before the
+        robot's own nodes have connected). A fact message lost so is asked for again."""
         with self._lock:
+            if self.publisher is not None and self.publisher.get_num_connections() == 0:
+                self._feed.forget()
+                return
             wanted = self._feed.wants(msg, time.monotonic())
         if not wanted:
             return

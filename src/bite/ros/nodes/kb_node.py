@@ -124,7 +124,7 @@ class KnowledgeBaseNode:
             if not self.team_known and msg.stack:
                 # the root entry is run by the whole starting team
                 self.team_known = True
-                self.kb.set_team(msg.stack[0].team)
+                self._execute(self.kb.set_team(msg.stack[0].team, time.time()))
             self._execute(self.kb.on_local_stack(items, time.time(), msg.failed))
             if msg.phase == "HALTED" and self.halted_at is None:
                 self.halted_at = time.time()
