@@ -59,7 +59,7 @@ How the team stays live when robots disagree about who failed, and heals:
 """
 from __future__ import annotations
 
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Dict, FrozenSet, Iterable, List, Optional, Sequence, Tuple
 
 from bite.engine.answerbook import AnswerBook
 from bite.engine.barrierbook import NO_OUTCOME
@@ -248,11 +248,13 @@ class Engine:
         return self.rendezvous.open
 
     @property
-    def failed(self) -> set:
+    def failed(self) -> FrozenSet[str]:
+        """The teammates this robot holds failed (a copy)."""
         return self.peers.failed
 
     @property
-    def declared_me(self) -> set:
+    def declared_me(self) -> FrozenSet[str]:
+        """The teammates whose heartbeats leave this robot out (a copy)."""
         return self.peers.declared_me
 
     @property

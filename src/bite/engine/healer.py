@@ -126,7 +126,7 @@ class Healer:
         which."""
         for index, entry in enumerate(self.stack.entries):
             for member in entry.team:
-                if member in self.peers.failed and barrier_name(EXPAND, repair_subject(
+                if self.peers.is_failed(member) and barrier_name(EXPAND, repair_subject(
                         entry.ident, member)) == barrier \
                         and (entry.ident, member) not in self._repaired:
                     return Repair(index, member)
@@ -141,7 +141,7 @@ class Healer:
         leaves it out. Not settled when it cannot tell yet (either stack is empty)."""
         if phase in (HALTED, IDLE, JOINING):
             return phase != JOINING, None
-        if member in self.peers.restarted:
+        if self.peers.is_restarted(member):
             intent = self.take_back(member)
             return intent is not None, intent
         known = self.peers.liveness.barrier_of(member)

@@ -1,47 +1,97 @@
 """What one robot knows of each teammate: the Peers tracker.
 
 Like raft's progress tracker, one part holds every teammate's state, so no other part
-keeps a set of its own about them: when it was heard and where (bite.engine.liveness), which
-start of its node it runs (its incarnation), whether it is declared failed, halted,
-departed (halted, then quiet: not a failure), whether its heartbeats leave this robot out,
-whether it must be settled with after a readmission or a restart, the repairs its failure
-still owes, and its last stack (parsed once per heartbeat that changed it). What these
+keeps a record of its own about them: when it was heard and where (bite.engine.liveness),
+its standing (bite.engine.teammate: which start of its node it runs, whether it is
+declared failed, halted, departed, whether its heartbeats leave this robot out, whether
+it must be settled with after a readmission or a restart, the repair its failure still
+owes), and its last stack (parsed once per heartbeat that changed it). Other parts ask
+with the predicates and views below (views are copies) and change a standing only
+through the methods named for what happened. What these
 mean for the stack (a repair, a merge, finishing apart) is the coordinator's and the
 Healer's; Peers answers questions about the team and changes its records when told.
 """
 from __future__ import annotations
 
-from typing import Container, Dict, Iterator, List, Sequence, Set, Tuple
+from dataclasses import replace
+from typing import Container, Dict, FrozenSet, Iterator, List, Optional, Sequence, Tuple
 
 from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.liveness import Liveness
+from bite.engine.teammate import DEPARTED, RUNNING, Teammate
 from bite.team.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
 from bite.team.stackinfo import StackItem, parse_stack
 
 
+# what a teammate's heartbeat calls for (Peers.after_heartbeat)
+STOPPED, APART, UNSETTLED = "stopped", "apart", "unsettled"
+
+
 class Peers:
-    """The teammates of `robot`, one record each (kept as the sets and maps below)."""
+    """The teammates of `robot`, one Teammate record each."""
 
     def __init__(self, robot: str, team: Tuple[str, ...], failure_timeout: float,
                  heartbeat_period: float = 0.2) -> None:
         self.robot = robot
         self.team = team
         self.liveness = Liveness(robot, team, failure_timeout, heartbeat_period)
-        self.failed: Set[str] = set()
-        self.departed: Set[str] = set()       # halted, then went quiet: not a failure
-        self.halted: Set[str] = set()
-        self.stopped: Set[str] = set()        # halted with an error: gone, not finished
-        self.declared_me: Set[str] = set()    # their heartbeats leave this robot out
-        self.unsettled: Set[str] = set()      # readmitted: compare stacks at its heartbeat
-        self.restarted: Set[str] = set()      # heard with a new incarnation
-        self.pending_repairs: Set[str] = set()   # failed while this robot decided
+        self._mates: Dict[str, Teammate] = {m: Teammate(m) for m in team if m != robot}
+        # the teammates still counted (not declared failed, not departed), in team order:
+        # asked for at every turn of a shell's loop (next_silence), so kept until one of
+        # the three changes that alter it (declare, readmit, departed)
+        self._counted: Optional[Tuple[str, ...]] = None
+        # the names of those declared failed: read for nearly every message, so kept as
+        # the two changes of a declaration (declare, readmit) make it
+        self._failed: FrozenSet[str] = frozenset()
         self.readmitted = 0                   # declarations withdrawn (robots heard again)
-        self._readmitted_at: Dict[str, float] = {}
-        self._incarnations: Dict[str, int] = {}
         self._stacks: Dict[str, Tuple[str, ...]] = {}
         self._hears: Dict[str, Tuple[str, ...]] = {}   # by member: whom it hears (empty: all)
         self._parsed: Dict[str, Tuple[Tuple[str, ...], List[StackItem]]] = {}
 
+    # ------------------------------------------------------------------ views
+    def standing(self, member: str) -> Teammate:
+        """A copy of `member`'s record (for tests and digests; nobody changes it here)."""
+        return replace(self._mates[member])
+
+    @property
+    def failed(self) -> FrozenSet[str]:
+        """The teammates this robot holds failed (an immutable value)."""
+        return self._failed
+
+    @property
+    def declared_me(self) -> FrozenSet[str]:
+        """The teammates whose heartbeats leave this robot out (a copy)."""
+        return frozenset(m for m, t in self._mates.items() if t.declares_me)
+
+    def is_failed(self, member: str) -> bool:
+        return member in self._failed
+
+    def is_halted(self, member: str) -> bool:
+        """It finished the plan (halted ok, or departed since)."""
+        mate = self._mates.get(member)
+        return mate is not None and mate.finish is not RUNNING
+
+    def is_departed(self, member: str) -> bool:
+        mate = self._mates.get(member)
+        return mate is not None and mate.finish is DEPARTED
+
+    def is_stopped(self, member: str) -> bool:
+        mate = self._mates.get(member)
+        return mate is not None and mate.stopped
+
+    def is_unsettled(self, member: str) -> bool:
+        mate = self._mates.get(member)
+        return mate is not None and mate.unsettled
+
+    def is_restarted(self, member: str) -> bool:
+        mate = self._mates.get(member)
+        return mate is not None and mate.restarted
+
+    def declares_me(self, member: str) -> bool:
+        mate = self._mates.get(member)
+        return mate is not None and mate.declares_me
+
+    # ------------------------------------------------------------ what happened
     def heard(self, msg: TeamMsg, now: float) -> bool:
         """A teammate's message arrived; True when it says its node started again.
 
@@ -58,40 +108,57 @@ class Peers:
             self.liveness.vouched(msg.via, (sender,), now)
         elif kind in ENGINE_KINDS:
             self.liveness.heard(sender, now)
-        known = self._incarnations.get(sender, 0)
+        mate = self._mates[sender]
+        known = mate.incarnation
         # (0: a sender that does not say. Knowledge messages carry their knowledge
         # base's incarnation, not the main node's, and say nothing of this one's start.)
         starts = 0 if kind in KNOWLEDGE_KINDS else msg.incarnation
         if starts <= known:
             return False
-        self._incarnations[sender] = starts
+        mate.incarnation = starts
         if known == 0:
             return False
         self.liveness.restarted(sender)
         return True
 
-    def heartbeat(self, msg: TeamMsg, now: float) -> None:
-        """A teammate's heartbeat: its stack, where it is, whether it halted."""
+    def heartbeat(self, msg: TeamMsg, now: float) -> str:
+        """A teammate's heartbeat: its stack, where it is, whether it halted; what it
+        calls for (after_heartbeat)."""
         self._stacks[msg.sender] = tuple(msg.stack)
         self._hears[msg.sender] = tuple(msg.heard)
         self.liveness.at_barrier(msg.sender, msg.barrier, now)
         self.liveness.vouched(msg.sender, tuple(msg.heard), now)
+        mate = self._mates[msg.sender]
         if msg.phase == HALTED:
-            # still waited for at barriers: it answers late READYs with COMMIT
-            self.halted.add(msg.sender)
+            mate.finished()
         elif msg.phase == HALTED_NOT_OK:
-            self.stopped.add(msg.sender)
-        if not msg.team or self.robot in msg.team:
-            self.declared_me.discard(msg.sender)
-        else:
-            self.declared_me.add(msg.sender)
+            mate.stopped = True
+        mate.declares_me = declares_me = bool(msg.team) and self.robot not in msg.team
+        # after_heartbeat, written out: this runs for every heartbeat of every teammate
+        if mate.stopped:
+            return STOPPED
+        if mate.finish is not RUNNING and (mate.unsettled or declares_me):
+            return APART
+        return UNSETTLED if mate.unsettled else ""
+
+    def after_heartbeat(self, member: str) -> str:
+        """What `member`'s heartbeat just read calls for: STOPPED (it halted with an
+        error), APART (it finished apart from this robot: heard again after a
+        readmission, or its heartbeats leave this robot out), UNSETTLED (compare
+        stacks: readmitted or rejoined), or "" (nothing)."""
+        mate = self._mates[member]
+        if mate.stopped:
+            return STOPPED
+        if mate.finish is not RUNNING and (mate.unsettled or mate.declares_me):
+            return APART
+        return UNSETTLED if mate.unsettled else ""
 
     def missed(self, sender: str) -> bool:
         """Whether a teammate's last heartbeat says it does not hear `sender` but hears
         this robot (which can send `sender`'s messages on to it: bite.engine.relay)."""
         for member, hears in self._hears.items():
             if hears and member != sender and self.robot in hears and sender not in hears \
-                    and member not in self.halted:
+                    and self._mates[member].finish is RUNNING:
                 return True
         return False
 
@@ -109,41 +176,69 @@ class Peers:
         return [self.stack_of(member) for member in self._stacks]
 
     def declare(self, member: str) -> None:
-        self.failed.add(member)
+        self._mates[member].declare()
+        self._failed = self._failed | {member}
+        self._counted = None
 
     def started_again(self, member: str) -> None:
         """`member` was heard in a new incarnation: a stop it sent before no longer holds."""
-        self.stopped.discard(member)
+        self._mates[member].started_again()
 
     def rejoining(self, member: str) -> None:
         """`member`, not held failed, started again: it rejoins and is not settled yet."""
-        self.unsettled.add(member)
-        self.restarted.add(member)
+        self._mates[member].rejoining()
+
+    def restarted_while_failed(self, member: str) -> None:
+        """`member`, held failed, was heard in a new incarnation: remembered now, as the
+        heartbeat that readmits it may be a later one."""
+        self._mates[member].restarted = True
+
+    def finished(self, member: str) -> None:
+        """`member`'s heartbeat says it halted (also while this robot holds it failed)."""
+        self._mates[member].finished()
+
+    def departed(self, member: str) -> None:
+        """`member` halted and then went quiet, or went on without this robot and has
+        finished since: apart, not failed."""
+        self._mates[member].departed()
+        self._counted = None
+
+    def settled(self, member: str) -> None:
+        """The stacks of `member` and this robot were compared after its readmission."""
+        self._mates[member].unsettled = False
 
     def repair_later(self, member: str) -> None:
         """`member`'s repair waits until this robot monitors again."""
-        self.pending_repairs.add(member)
+        self._mates[member].repair_pending = True
+
+    def take_pending_repair(self) -> Optional[str]:
+        """The first teammate (by name) whose repair waited, no longer waiting; None."""
+        pending = [m for m, t in self._mates.items() if t.repair_pending]
+        if not pending:
+            return None
+        member = min(pending)
+        self._mates[member].repair_pending = False
+        return member
 
     def merged_back(self, member: str) -> None:
         """A merge takes in `member`, which had started again."""
-        self.restarted.discard(member)
+        self._mates[member].restarted = False
 
     def readmit(self, member: str, now: float) -> None:
         """`member`, declared failed, is heard again and hears this robot."""
-        self.failed.discard(member)
-        self.departed.discard(member)
-        self.pending_repairs.discard(member)
+        self._mates[member].readmit(now)
         self.readmitted += 1
-        self._readmitted_at[member] = now
-        self.unsettled.add(member)
+        self._failed = self._failed - {member}
+        self._counted = None
 
     def newly_silent(self, now: float) -> Iterator[Tuple[str, float]]:
         """Teammates still counted that have been silent past their failure timeout,
         in team order, each with its timeout, each judged as it is asked for (what is
         done about one comes before the next is judged)."""
-        for member in self.team:
-            if member == self.robot or member in self.failed or member in self.departed:
-                continue
+        for member in self._still_counted():
+            mate = self._mates[member]
+            if mate.declared or mate.finish is DEPARTED:
+                continue        # (what was done about an earlier one changed it)
             timeout = self.liveness.timeout_of(member, now)
             if self.liveness.lost(member, now):
                 yield member, timeout
@@ -161,9 +256,10 @@ class Peers:
         asked for: declaring one may decide a barrier, which changes what `decided`
         holds for the next."""
         for member in waiting:
-            if member in self.halted:
+            mate = self._mates[member]
+            if mate.finish is not RUNNING:
                 continue
-            since = max(entered, self._readmitted_at.get(member, entered))
+            since = entered if mate.readmitted_at is None else max(entered, mate.readmitted_at)
             elsewhere = self.liveness.elsewhere(member, barrier, since, decided, now)
             if elsewhere is not None:
                 yield member, elsewhere, self.liveness.timeout_of(member, now)
@@ -171,17 +267,22 @@ class Peers:
     def next_silence(self, now: float, default: float) -> float:
         """When the first teammate still counted will have been silent too long."""
         lost_at = self.liveness.lost_at
-        return min((lost_at(m, now) for m in self.team if m != self.robot and
-                    m not in self.failed and m not in self.departed), default=default)
+        return min((lost_at(m, now) for m in self._still_counted()), default=default)
+
+    def _still_counted(self) -> Tuple[str, ...]:
+        if self._counted is None:
+            self._counted = tuple(m for m, mate in self._mates.items()
+                                  if not mate.declared and mate.finish is not DEPARTED)
+        return self._counted
 
     def half_halted(self) -> bool:
         """Half the team or more (this robot, running, is in the team) has finished the
         plan. A teammate that halted with an error did not finish it: it counts as a
         robot that stopped (declared failed), not toward this half, so that one robot's
         crash never makes the rest end the plan early."""
-        return 2 * len(self.halted) >= len(self.team)
+        return 2 * sum(1 for mate in self._mates.values() if mate.finish is not RUNNING) >= \
+            len(self.team)
 
     def all_halted(self) -> bool:
         """Every teammate halted, ok or not: nobody is left to answer."""
-        return all(m == self.robot or m in self.halted or m in self.stopped
-                   for m in self.team)
+        return all(mate.finish is not RUNNING or mate.stopped for mate in self._mates.values())

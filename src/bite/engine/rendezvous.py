@@ -107,9 +107,9 @@ class Rendezvous:
         it failed, except at a merge whose READYs name it, for one failure timeout:
         if it failed indeed, the wait ends."""
         peers = self.peers
-        if member in peers.departed or (member in barrier.excluded and not barrier.merge):
+        if peers.is_departed(member) or (member in barrier.excluded and not barrier.merge):
             return False
-        if member not in peers.failed:
+        if not peers.is_failed(member):
             return True
         return barrier.waits_for_failed(member) and self._within_timeout(member, barrier, now)
 
@@ -117,7 +117,8 @@ class Rendezvous:
         """Whether `barrier` can be decided here now: every awaited member's READY
         came, and no teammate decides it without this robot (its COMMIT tells how),
         and at a merge no READY awaits the readmission of this robot."""
-        if barrier.outcome is not None or barrier.left_out_by - self.peers.failed:
+        if barrier.outcome is not None or \
+                any(not self.peers.is_failed(m) for m in barrier.left_out_by):
             return False
         return all((m in barrier.readies and not self.readmitting(m, barrier, now))
                    or not self.awaited(m, barrier, now) for m in barrier.members)
@@ -131,7 +132,7 @@ class Rendezvous:
         held failed is: if this robot is not heard there, the wait ends."""
         peers = self.peers
         return barrier.merge and self.robot not in barrier.counts.get(member, (self.robot,)) \
-            and member not in peers.failed and member not in peers.halted \
+            and not peers.is_failed(member) and not peers.is_halted(member) \
             and self._within_timeout(member, barrier, now)
 
     def _within_timeout(self, member: str, barrier: Barrier, now: float) -> bool:

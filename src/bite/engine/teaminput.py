@@ -19,7 +19,7 @@ from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
 from bite.engine.outbox import Outbox
-from bite.engine.peers import Peers
+from bite.engine.peers import APART, STOPPED, UNSETTLED, Peers
 from bite.engine.relay import Relay
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous
@@ -65,7 +65,7 @@ class TeamInput:
             if msg.kind == READY:
                 self._answer_late_ready(msg)
             return
-        if msg.sender in self.peers.failed:
+        if self.peers.is_failed(msg.sender):
             if not self._from_failed(msg, restarted):
                 return
         elif restarted and msg.kind == HEARTBEAT:
@@ -108,10 +108,9 @@ class TeamInput:
         half the team halt, and ran on alone once they had gone quiet)."""
         peers = self.peers
         if restarted:
-            # remembered now: the heartbeat that readmits it may be a later one
-            peers.restarted.add(msg.sender)
-        if msg.kind == HEARTBEAT and msg.phase == HALTED and msg.sender not in peers.halted:
-            peers.halted.add(msg.sender)
+            peers.restarted_while_failed(msg.sender)
+        if msg.kind == HEARTBEAT and msg.phase == HALTED and not peers.is_halted(msg.sender):
+            peers.finished(msg.sender)
             self.steps.finish_with(msg.sender)
             if self.steps.phase == HALTED:
                 return False
@@ -133,24 +132,24 @@ class TeamInput:
 
     def _on_heartbeat(self, msg: TeamMsg) -> None:
         peers, sender = self.peers, msg.sender
-        peers.heartbeat(msg, self.steps.now)
-        if sender in peers.stopped:
+        news = peers.heartbeat(msg, self.steps.now)
+        if news == STOPPED:
             self.steps.declare_failed(sender, f"robot '{sender}' halted with an error: "
                                       "the team goes on without it", causes.ROBOT_STOPPED)
             return
         if msg.answers:
             for mine, peer, theirs in self.answers.heard(sender, msg.answers):
                 self.steps.disagreement(mine, peer, theirs)
-        if sender in peers.halted and (sender in peers.unsettled or
-                                       sender in peers.declared_me):
+            news = peers.after_heartbeat(sender)
+        if news == APART:
             # it finished apart from this robot (heard again, or it left us out)
-            peers.unsettled.discard(sender)
+            peers.settled(sender)
             self.steps.finish_with(sender)
-        elif sender in peers.unsettled:
+        elif news == UNSETTLED:
             settled, intent = self.healer.reconcile(sender, self.steps.phase)
             self.steps.carry_out(intent)
             if settled:
-                peers.unsettled.discard(sender)
+                peers.settled(sender)
 
     def _on_ready(self, msg: TeamMsg) -> None:
         facts = self._conditions(msg.facts)
@@ -203,19 +202,19 @@ class TeamInput:
     def _decided_without_me(self, msg: TeamMsg, barrier: Barrier) -> None:
         """A COMMIT for the barrier this robot waits at leaves it out."""
         peers, now = self.peers, self.steps.now
-        live = [m for m in barrier.members if m != self.robot and m not in peers.halted
+        live = [m for m in barrier.members if m != self.robot and not peers.is_halted(m)
                 and self.rendezvous.awaited(m, barrier, now)]
-        if msg.sender in peers.halted and not msg.nodes and \
+        if peers.is_halted(msg.sender) and not msg.nodes and \
                 (not live or peers.half_halted()):
             # the team found nothing to go on with while this robot was out, and has
             # finished: so does this robot (it ends the plan, or runs the entry as a
             # leaf), as with finish_with
             self.steps.decide(barrier, Outcome(tuple(msg.team), (),
                                                self._conditions(msg.facts)))
-        elif msg.sender in peers.halted:
+        elif peers.is_halted(msg.sender):
             # it went on without this robot and has finished since: nothing to merge
             # with, nor wait for
-            peers.departed.add(msg.sender)
+            peers.departed(msg.sender)
             barrier.left_out_by.discard(msg.sender)
             # its answer is in: if half the team finished so, this robot finishes with
             # them (deciding here without them would run the rest of the plan again)
@@ -231,9 +230,9 @@ class TeamInput:
         another barrier for too long have diverged."""
         steps, peers = self.steps, self.peers
         for member, timeout in peers.newly_silent(steps.now):
-            if member in peers.halted:
+            if peers.is_halted(member):
                 # done lingering, and this robot is still not done with it: apart
-                peers.departed.add(member)
+                peers.departed(member)
                 steps.finish_with(member, gone=True)
                 if steps.phase == HALTED:
                     return

@@ -85,10 +85,10 @@ class Transitions:
         self.beats.announce(self.now)
         if self.check_termination():
             return
-        pending = self.peers.pending_repairs
-        while pending and self.phase == MONITORING:
-            member = min(pending)
-            pending.discard(member)
+        while self.phase == MONITORING:
+            member = self.peers.take_pending_repair()
+            if member is None:
+                break
             repair = self.healer.judge_repair(member)
             if repair is not None:
                 self.start_repair(repair)
@@ -120,7 +120,7 @@ class Transitions:
         waits for, so one left out learns it (at a merge of the root, the nodes are the
         one this robot ran at the bottom)."""
         ident = barrier_name(kind, subject.ident)
-        excluded = set() if merge else set(self.peers.failed) & set(members)
+        excluded = set() if merge else {m for m in members if self.peers.is_failed(m)}
         mine = TeamMsg(sender=self.robot, kind=READY, barrier=ident,
                        team=tuple(m for m in members if m not in excluded),
                        nodes=going_on if merge and at_root(subject.ident)
@@ -300,7 +300,7 @@ class Transitions:
 
     def start_repair(self, repair: Repair) -> None:
         entry, member = self.stack.entries[repair.index], repair.member
-        survivors = tuple(m for m in entry.team if m not in self.peers.failed and m != member)
+        survivors = tuple(m for m in entry.team if not self.peers.is_failed(m) and m != member)
         if self.robot not in survivors:
             return
         self.healer.repaired(entry.ident, member)
@@ -316,7 +316,8 @@ class Transitions:
         the members both sides count (a member this robot has as failed stays in when
         the merge's starter names it), under a barrier every member names alike."""
         entry = self.stack.entries[merge.index]
-        members = tuple(sorted(set(merge.others) | (set(entry.team) - self.peers.failed)))
+        members = tuple(sorted(set(merge.others) |
+                               {m for m in entry.team if not self.peers.is_failed(m)}))
         if self.robot not in members or self.widen_merge(
                 merge_prefix(EXPAND, entry.ident), members, merge.generation):
             return
@@ -337,8 +338,7 @@ class Transitions:
         chain's node to go on with, as after a terminated root entry."""
         peers = self.peers
         members = tuple(sorted(set(merge.others) | {
-            m for m in self.team if m not in peers.failed and m not in peers.halted
-            and m not in peers.departed}))
+            m for m in self.team if not peers.is_failed(m) and not peers.is_halted(m)}))
         if self.widen_merge(merge_prefix(NEXT, ROOT), members, merge.generation):
             return
         self.healer.joined(ROOT, merge.generation)

@@ -1,0 +1,80 @@
+"""What one robot knows of one teammate's standing: the Teammate record.
+
+Each teammate's standing is one record, changed only by its own methods (called through
+bite.engine.peers), so a rule such as "a teammate that departed is not waited for" reads
+one field, and no combination of flags can arise that no method makes. How far the
+teammate is with the plan is one value (`Finish`): running, halted (it finished and still
+answers late READYs), departed (halted, then quiet, or gone on without this robot and
+finished since: apart, not a failure). Beside it, what this robot holds of it:
+declared failed, heard in a new incarnation, to be settled with (stacks compared) after
+a readmission or a rejoin, a repair its failure still owes, and whether its heartbeats
+leave this robot out.
+"""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Optional
+
+
+class Finish(enum.Enum):
+    RUNNING = "running"
+    HALTED = "halted"
+    DEPARTED = "departed"
+
+
+# the members as plain names: the engine compares them on every message, and a lookup
+# on the Enum class costs six times a module global's
+RUNNING, HALTED, DEPARTED = Finish.RUNNING, Finish.HALTED, Finish.DEPARTED
+
+
+@dataclass
+class Teammate:
+    name: str
+    finish: Finish = RUNNING
+    stopped: bool = False          # its node halted with an error: gone, not finished
+    declared: bool = False         # this robot declared it failed
+    declares_me: bool = False      # its heartbeats leave this robot out
+    unsettled: bool = False        # readmitted or rejoined: compare stacks at its heartbeat
+    restarted: bool = False        # heard with a new incarnation, not merged back yet
+    repair_pending: bool = False   # failed while this robot decided: repaired later
+    readmitted_at: Optional[float] = None
+    incarnation: int = 0           # the start of its node last heard (0: none said)
+
+    @property
+    def halted(self) -> bool:
+        """It finished the plan (halted, or departed since)."""
+        return self.finish is not RUNNING
+
+    def finished(self) -> None:
+        """Its heartbeat says it halted (ok): still waited for at barriers, it answers
+        late READYs with COMMIT."""
+        if self.finish is RUNNING:
+            self.finish = HALTED
+
+    def departed(self) -> None:
+        """Halted, and then quiet (or it went on without this robot and finished)."""
+        assert self.halted, f"{self.name} departs only after it halted"
+        self.finish = DEPARTED
+
+    def declare(self) -> None:
+        self.declared = True
+
+    def readmit(self, now: float) -> None:
+        """Declared failed, it is heard again and hears this robot: counted again, and
+        settled with at its next heartbeat; a departure and a repair it owed are void."""
+        self.declared = False
+        if self.finish is DEPARTED:
+            self.finish = HALTED
+        self.repair_pending = False
+        self.readmitted_at = now
+        self.unsettled = True
+
+    def started_again(self) -> None:
+        """Heard in a new incarnation: a stop it sent before no longer holds."""
+        self.stopped = False
+
+    def rejoining(self) -> None:
+        """Started again while not held failed: it rejoins, not settled yet."""
+        self.unsettled = True
+        self.restarted = True
