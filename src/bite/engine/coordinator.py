@@ -73,6 +73,7 @@ from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
 from bite.engine.relay import Relay
 from bite.engine.rendezvous import Rendezvous
+from bite.engine.snapshot import digest, snapshot
 from bite.engine.teaminput import TeamInput
 from bite.engine.transitions import Transitions
 from bite.engine.view import StatusView
@@ -272,6 +273,14 @@ class Engine:
                           tuple(sorted(self.plan_stack.running)),
                           barrier.ident if barrier else "", self.waiting_for(),
                           tuple(sorted(self.peers.failed)))
+
+    def snapshot(self) -> tuple:
+        """This robot's whole state as one value (bite.engine.snapshot)."""
+        return snapshot(self)
+
+    def digest(self) -> str:
+        """A stable name of that state: equal states, equal digests."""
+        return digest(self)
 
     def deciding(self) -> bool:
         """Whether a barrier is open (the team decides; a shell puts other work off)."""

@@ -30,6 +30,9 @@ STOPPED, APART, UNSETTLED = "stopped", "apart", "unsettled"
 class Peers:
     """The teammates of `robot`, one Teammate record each."""
 
+    # caches of what the other fields determine (bite.engine.snapshot leaves them out)
+    DERIVED = ("_counted", "_parsed")
+
     def __init__(self, robot: str, team: Tuple[str, ...], failure_timeout: float,
                  heartbeat_period: float = 0.2) -> None:
         self.robot = robot
