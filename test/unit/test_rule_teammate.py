@@ -1,4 +1,4 @@
-"""Table test of a teammate's standing (test/unit/rules/teammate.txt): each line is a
+"""Table test of a teammate's standing (test/unit/rules/teammate.table): each line is a
 sequence of what Peers is told about one teammate, and the record it must leave. A
 change of a rule shows here as the one line that names it."""
 import os
@@ -7,7 +7,7 @@ import pytest
 
 from bite.engine.peers import Peers
 
-TABLE = os.path.join(os.path.dirname(__file__), "rules", "teammate.txt")
+TABLE = os.path.join(os.path.dirname(__file__), "rules", "teammate.table")
 FRESH = {"finish": "running", "stopped": False, "declared": False, "declares_me": False,
          "unsettled": False, "restarted": False, "repair_pending": False,
          "readmitted_at": None}

@@ -31,7 +31,7 @@ class Peers:
     """The teammates of `robot`, one Teammate record each."""
 
     # caches of what the other fields determine (bite.engine.snapshot leaves them out)
-    DERIVED = ("_counted", "_parsed")
+    DERIVED = ("_counted", "_failed", "_parsed")
 
     def __init__(self, robot: str, team: Tuple[str, ...], failure_timeout: float,
                  heartbeat_period: float = 0.2) -> None:
@@ -43,8 +43,8 @@ class Peers:
         # asked for at every turn of a shell's loop (next_silence), so kept until one of
         # the three changes that alter it (declare, readmit, departed)
         self._counted: Optional[Tuple[str, ...]] = None
-        # the names of those declared failed: read for nearly every message, so kept as
-        # the two changes of a declaration (declare, readmit) make it
+        # the names of those declared failed, read for nearly every message: made again
+        # from the records whenever a declaration changes (_changed)
         self._failed: FrozenSet[str] = frozenset()
         self.readmitted = 0                   # declarations withdrawn (robots heard again)
         self._stacks: Dict[str, Tuple[str, ...]] = {}
@@ -180,8 +180,7 @@ class Peers:
 
     def declare(self, member: str) -> None:
         self._mates[member].declare()
-        self._failed = self._failed | {member}
-        self._counted = None
+        self._changed()
 
     def started_again(self, member: str) -> None:
         """`member` was heard in a new incarnation: a stop it sent before no longer holds."""
@@ -204,7 +203,7 @@ class Peers:
         """`member` halted and then went quiet, or went on without this robot and has
         finished since: apart, not failed."""
         self._mates[member].departed()
-        self._counted = None
+        self._changed()
 
     def settled(self, member: str) -> None:
         """The stacks of `member` and this robot were compared after its readmission."""
@@ -231,8 +230,7 @@ class Peers:
         """`member`, declared failed, is heard again and hears this robot."""
         self._mates[member].readmit(now)
         self.readmitted += 1
-        self._failed = self._failed - {member}
-        self._counted = None
+        self._changed()
 
     def newly_silent(self, now: float) -> Iterator[Tuple[str, float]]:
         """Teammates still counted that have been silent past their failure timeout,
@@ -271,6 +269,11 @@ class Peers:
         """When the first teammate still counted will have been silent too long."""
         lost_at = self.liveness.lost_at
         return min((lost_at(m, now) for m in self._still_counted()), default=default)
+
+    def _changed(self) -> None:
+        """A declaration or a departure changed: the caches follow the records."""
+        self._failed = frozenset(m for m, mate in self._mates.items() if mate.declared)
+        self._counted = None
 
     def _still_counted(self) -> Tuple[str, ...]:
         if self._counted is None:

@@ -1,0 +1,191 @@
+"""A few real engines (bite.engine.Engine, what BITE.py runs) on a network whose every
+step is chosen by the caller: deliver this message, lose that one, answer a method call,
+let a robot's next deadline come, end a behaviour, write a fact, kill a robot.
+
+Nothing happens by itself, so a test can script a case step by step and check the
+actions and state that follow (the rule tables, test/unit/rules/), and an explorer can
+enumerate the choices a real run could make in any state (`choices`). What stands
+around each engine is the least that answers it: the standard Allocate/Vote methods
+(or others by name), behaviours that are only the entries they run (they end, or write
+the facts their termination reads, when told), and condition facts sent as the
+knowledge base sends them (to every teammate, in a FACT message; the engine reads the
+condition facts of a FACT itself). `run(seconds)` is the fault-free fair continuation:
+messages delivered in the order sent, calls answered, deadlines met in time order.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+
+from bite import protocols
+from bite.engine import Engine
+from bite.engine.config import EngineConfig
+from bite.knowledge.facts import Fact
+from bite.plan.model import Plan
+from bite.team.messages import (FACT, CallAllocate, CallVote, EngineEvent, Entry, Halt,
+                                Send, StartEntry, StopEntry, TeamMsg)
+
+LATENCY = 0.001     # seconds a delivered message took, in `run`
+MOMENT = 1e-6       # how long after its deadline a robot's tick comes
+
+
+@dataclass(frozen=True)
+class Flight:
+    """A team message on its way from `sender` to `receiver`."""
+    sender: str
+    receiver: str
+    msg: TeamMsg
+
+
+@dataclass(frozen=True)
+class Happened:
+    """An event a robot published, and when."""
+    at: float
+    robot: str
+    event: EngineEvent
+
+
+@dataclass
+class World:
+    plan: Plan
+    robots: Sequence[str]
+    config: EngineConfig = field(default_factory=EngineConfig)
+    methods: Optional[Mapping[str, Callable[..., object]]] = None
+
+    def __post_init__(self) -> None:
+        team = tuple(sorted(self.robots))
+        self.team = team
+        self.engines: Dict[str, Engine] = {r: Engine(r, self.plan, team, self.config)
+                                           for r in team}
+        self.now = 0.0
+        self.flights: List[Flight] = []
+        self.calls: List[Tuple[str, object]] = []         # unanswered method calls
+        self.running: Dict[str, Dict[str, Entry]] = {r: {} for r in team}
+        self.happened: List[Happened] = []
+        self.halted: Dict[str, Halt] = {}
+        self.dead: List[str] = []
+        self.cuts: set = set()       # (sender, receiver): what is sent on these is lost
+        self._methods = dict(self.methods if self.methods is not None else
+                             {**protocols.ALLOCATE_METHODS, **protocols.VOTE_METHODS})
+        self._clock = itertools.count(1)                   # fact versions, world-wide
+
+    # ------------------------------------------------------------- the steps
+    def start(self) -> None:
+        for robot in self.team:
+            self._apply(robot, self.engines[robot].start(self.now))
+
+    def deliver(self, index: int = 0) -> None:
+        """The `index`th message in flight arrives."""
+        flight = self.flights.pop(index)
+        if flight.receiver in self.dead:
+            return
+        self._apply(flight.receiver,
+                    self.engines[flight.receiver].on_message(flight.msg, self.now))
+
+    def lose(self, index: int = 0) -> Flight:
+        """The `index`th message in flight never arrives."""
+        return self.flights.pop(index)
+
+    def answer(self, index: int = 0) -> None:
+        """The `index`th method call is answered, by its method."""
+        robot, call = self.calls.pop(index)
+        if robot in self.dead:
+            return
+        engine = self.engines[robot]
+        assert isinstance(call, (CallAllocate, CallVote))
+        try:
+            got = self._methods[call.method](call.nodes, call.team, robot)
+        except (KeyError, protocols.ProtocolError) as error:
+            self._apply(robot, engine.on_method_error(call.request, str(error), self.now))
+            return
+        if isinstance(call, CallAllocate):
+            actions = engine.on_allocate_answer(call.request, got.node, got.team,
+                                                got.params, self.now)
+        else:
+            actions = engine.on_vote_answer(call.request, got.node, got.params, self.now)
+        self._apply(robot, actions)
+
+    def tick(self, robot: str) -> None:
+        """`robot`'s next deadline comes (the world's clock moves on to it if later).
+        It comes a moment after it is due: the engine's tests are strict ("silent for
+        more than its timeout"), so at the very instant of next_deadline() on_tick may
+        find nothing to do and name the same deadline again. BITE.py and the simulation
+        never tick at that instant exactly; a world that did would tick for ever."""
+        engine = self.engines[robot]
+        self.now = max(self.now, engine.next_deadline() + MOMENT)
+        self._apply(robot, engine.on_tick(self.now))
+
+    def write(self, robot: str, key: str, value: str = "True") -> None:
+        """A behaviour of `robot` wrote key := value: its engine takes it, and a FACT
+        message goes to each teammate, as its knowledge base sends a condition fact."""
+        fact = Fact(next(self._clock), robot, key, value)
+        self._apply(robot, self.engines[robot].on_fact(fact, self.now))
+        others = tuple(m for m in self.team if m != robot)
+        msg = TeamMsg(sender=robot, kind=FACT, recipients=others,
+                      seqs=tuple(1 for _ in others), facts=(fact,))
+        self.flights.extend(Flight(robot, other, msg) for other in others
+                            if other not in self.dead and (robot, other) not in self.cuts)
+
+    def end(self, robot: str, node: str, code: int = 1) -> None:
+        """`robot`'s behaviour of the running entry of `node` exits with `code`."""
+        entry = next(e for e in self.running[robot].values() if e.node == node)
+        del self.running[robot][entry.ident]
+        self._apply(robot, self.engines[robot].on_behavior_exit(entry.ident, code,
+                                                                self.now))
+
+    def kill(self, robot: str) -> None:
+        """`robot` dies: what it sent and what was on its way to it are gone."""
+        self.dead.append(robot)
+        self.flights = [f for f in self.flights if robot not in (f.sender, f.receiver)]
+        self.calls = [(r, c) for r, c in self.calls if r != robot]
+        self.running[robot] = {}
+
+    def run(self, seconds: float) -> None:
+        """`seconds` of the fault-free fair continuation: calls answered and messages
+        delivered at once, in order, then the earliest deadline of any live robot, until
+        the clock would pass now + `seconds` or everyone alive has halted and nothing
+        is in flight."""
+        until = self.now + seconds
+        while True:
+            if self.calls:
+                self.answer(0)
+            elif self.flights:
+                self.now += LATENCY
+                self.deliver(0)
+            else:
+                live = [r for r in self.team if r not in self.dead]
+                if all(r in self.halted for r in live):
+                    return
+                robot = min(live, key=lambda r: (self.engines[r].next_deadline(), r))
+                if self.engines[robot].next_deadline() > until:
+                    self.now = max(self.now, until)
+                    return
+                self.tick(robot)
+
+    # ----------------------------------------------------------- what is seen
+    def events(self, robot: Optional[str] = None, kind: Optional[str] = None
+               ) -> List[EngineEvent]:
+        return [h.event for h in self.happened if (robot is None or h.robot == robot)
+                and (kind is None or h.event.kind == kind)]
+
+    def nodes_running(self, robot: str) -> List[str]:
+        return sorted(e.node for e in self.running[robot].values())
+
+    # ------------------------------------------------------------- internals
+    def _apply(self, robot: str, actions: Iterable[object]) -> None:
+        for action in actions:
+            if isinstance(action, Send):
+                self.flights.extend(Flight(robot, other, action.msg) for other in self.team
+                                    if other != robot and other not in self.dead
+                                    and (robot, other) not in self.cuts)
+            elif isinstance(action, (CallAllocate, CallVote)):
+                self.calls.append((robot, action))
+            elif isinstance(action, StartEntry):
+                self.running[robot][action.entry.ident] = action.entry
+            elif isinstance(action, StopEntry):
+                self.running[robot].pop(action.entry.ident, None)
+            elif isinstance(action, EngineEvent):
+                self.happened.append(Happened(self.now, robot, action))
+            elif isinstance(action, Halt):
+                self.halted[robot] = action

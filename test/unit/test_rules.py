@@ -1,0 +1,102 @@
+"""The rule tables (test/unit/rules/*.txt, their README says the language): each case a
+script of steps on a few real engines and what must follow, so a change of one rule
+fails the cases that name it, where a recorded story would only say that something
+changed."""
+import glob
+import os
+from typing import List, Tuple
+
+import pytest
+
+from bite.explore.world import World
+from helpers import sample_plan
+
+RULES = os.path.join(os.path.dirname(__file__), "rules")
+
+
+def cases() -> List[Tuple[str, List[Tuple[int, List[str]]]]]:
+    found = []
+    for path in sorted(glob.glob(os.path.join(RULES, "*.txt"))):
+        current = None
+        with open(path, encoding="utf-8") as handle:
+            for number, line in enumerate(handle, 1):
+                words = line.split("#", 1)[0].split()
+                if not words:
+                    continue
+                if words[0] == "case":
+                    current = []
+                    found.append(pytest.param(path, number, current, id=(
+                        f"{os.path.basename(path)[:-4]}:{'_'.join(words[1:])}")))
+                elif current is None:
+                    raise ValueError(f"{path}:{number}: a step before the first case")
+                else:
+                    current.append((number, words))
+    return found
+
+
+def step(world: World, words: List[str]) -> World:
+    verb, args = words[0], words[1:]
+    if verb == "robots":
+        return World(sample_plan(), args)
+    if verb == "start":
+        world.start()
+    elif verb == "run":
+        world.run(float(args[0]))
+    elif verb == "write":
+        world.write(args[0], args[1], args[2] if len(args) > 2 else "True")
+    elif verb == "end":
+        world.end(args[0], args[1], int(args[2]) if len(args) > 2 else 1)
+    elif verb == "kill":
+        world.kill(args[0])
+    elif verb == "cut":
+        world.cuts.add((args[0], args[1]))
+    elif verb == "isolate":
+        world.cuts |= {(a, b) for other in world.team if other != args[0]
+                       for a, b in ((args[0], other), (other, args[0]))}
+    elif verb == "heal":
+        world.cuts.clear()
+    elif verb == "lose":
+        index = next(i for i, f in enumerate(world.flights) if f.sender == args[0] and
+                     f.receiver == args[1] and f.msg.kind == args[2])
+        world.lose(index)
+    elif verb == "expect":
+        expect(world, args[0], args[1], args[2:])
+    else:
+        raise ValueError(f"unknown step '{verb}'")
+    return world
+
+
+def expect(world: World, robot: str, what: str, args: List[str]) -> None:
+    engine = world.engines[robot]
+    listed = [] if args == ["-"] else args
+    if what == "running":
+        assert world.nodes_running(robot) == sorted(listed), \
+            f"{robot} runs {world.nodes_running(robot)}"
+    elif what == "phase":
+        assert engine.phase == args[0], f"{robot} is {engine.phase}"
+    elif what == "failed":
+        assert sorted(engine.failed) == sorted(listed), f"{robot} holds {sorted(engine.failed)}"
+    elif what in ("event", "no-event"):
+        fields = dict(arg.split("=", 1) for arg in args[1:])
+        matching = [e for e in world.events(robot, args[0])
+                    if all(str(getattr(e, k)) == v for k, v in fields.items())]
+        shown = [(e.kind, e.node, e.cause) for e in world.events(robot)]
+        if what == "event":
+            assert matching, f"{robot} published no {' '.join(args)}: {shown}"
+        else:
+            assert not matching, f"{robot} published {matching[0]}"
+    elif what == "halted":
+        halt = world.halted.get(robot)
+        assert halt is not None and halt.cause == args[0], f"{robot} halt: {halt}"
+    else:
+        raise ValueError(f"unknown expectation '{what}'")
+
+
+@pytest.mark.parametrize("path,first,steps", cases())
+def test_rule(path, first, steps):
+    world = None
+    for number, words in steps:
+        try:
+            world = step(world, words)
+        except AssertionError as failed:
+            raise AssertionError(f"{path}:{number}: {' '.join(words)}: {failed}") from None
