@@ -37,6 +37,7 @@ catkin_add_env_hooks(50.bite_test_packages SHELLS sh
 catkin_install_python(PROGRAMS
   scripts/bite_check
   scripts/bite_create_pkg
+  scripts/bite_explore
   scripts/bite_mission
   scripts/bite_monitor
   scripts/bite_port

@@ -77,6 +77,10 @@ class BarrierBook:
     def outcome(self, ident: str) -> Optional[Outcome]:
         return self._completed.get(ident)
 
+    def completed(self) -> Dict[str, Outcome]:
+        """The barriers completed here (the latest `limit`), each with its outcome."""
+        return dict(self._completed)
+
     def __contains__(self, ident: object) -> bool:
         """Whether this robot completed barrier `ident` (among the latest `limit`)."""
         return ident in self._completed
