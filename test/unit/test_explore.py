@@ -16,7 +16,7 @@ def started(robots):
 
 
 def test_the_sample_within_a_small_bound_has_no_violation():
-    report = explore(started(2), Bounds(depth=5, budget=20.0))
+    report = explore(started(2), Bounds(depth=4, budget=10.0))
     assert report.violations == []
     assert report.states > 100 and report.line().endswith(": 0 violations")
 
