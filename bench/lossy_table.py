@@ -3,7 +3,20 @@ costs the team, one row per team size and link, written from results.json's "los
 so that the report always shows the figures last measured and their dates."""
 from __future__ import annotations
 
-from typing import List, Optional
+from typing import Dict, List, Optional
+
+
+def netns_over_clean(row: Dict[str, object], rows: List[Dict[str, object]]
+                     ) -> Optional[float]:
+    """A bench/netns_lossy.py row's median time over the clean run's of the same team
+    channel, cap and masters (rows written before those fields: topic, on, one)."""
+    def shape(r: Dict[str, object]) -> tuple:
+        return (r.get("transport", "topic"), r.get("rto_cap", "on"), r.get("masters", 1))
+    clean = next((c for c in rows if c.get("loss") == 0 and c.get("time_p50") and
+                  shape(c) == shape(row)), None)
+    if clean is None or not row.get("time_p50"):
+        return None
+    return round(float(row["time_p50"]) / float(clean["time_p50"]), 2)  # type: ignore[arg-type]
 
 
 def _share(value: float) -> str:
@@ -102,11 +115,8 @@ def netns_section(results: dict) -> List[str]:
     for r in rows:
         transport, cap = r.get("transport", "topic"), r.get("rto_cap", "on")
         masters = r.get("masters", 1)
-        clean = next((c["time_p50"] for c in rows if c["loss"] == 0 and c["time_p50"] and
-                      c.get("transport", "topic") == transport and
-                      c.get("rto_cap", "on") == cap and c.get("masters", 1) == masters),
-                     None)
-        ratio = _times(r["time_p50"] / clean) if clean and r["time_p50"] else "n/a"
+        over = netns_over_clean(r, rows)
+        ratio = _times(over) if over is not None else "n/a"
         runs = r["runs"]
         count = lambda share: str(round(share * runs))   # noqa: E731
         lines.append(

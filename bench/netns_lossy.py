@@ -40,6 +40,7 @@ sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 import test_netns as netns  # noqa: E402
+from lossy_table import netns_over_clean  # noqa: E402
 from bite.runs.story import check_agreement  # noqa: E402
 
 LOSSES = (0, 20, 30, 40)
@@ -94,17 +95,6 @@ def one_run(percent: int, scratch: Path, index: int, transport: str = "topic",
     return row
 
 
-def over_clean(row: Dict[str, object], rows: List[Dict[str, object]]) -> Optional[float]:
-    """The row's median time over the clean run's of the same transport and cap."""
-    clean = [r for r in rows if r.get("loss") == 0 and
-             r.get("transport", "topic") == row["transport"] and
-             r.get("rto_cap", "on") == row["rto_cap"] and
-             r.get("masters", 1) == row["masters"] and r.get("time_p50")]
-    if not clean or not row.get("time_p50"):
-        return None
-    return round(float(row["time_p50"]) / float(clean[0]["time_p50"]), 2)
-
-
 def median(values: List[float]) -> Optional[float]:
     values = sorted(v for v in values if v is not None)
     return round(values[len(values) // 2], 2) if values else None
@@ -156,7 +146,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     sys.path.insert(0, HERE)
     from results import load_results, save_rows
     for row in rows:
-        row["over_clean"] = over_clean(row, rows + load_results().get("netns_lossy", []))
+        row["over_clean"] = netns_over_clean(row, rows + load_results().get("netns_lossy", []))
         print(row, flush=True)
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1) + "\n")

@@ -33,6 +33,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 
 from lossy import pct, run_once  # noqa: E402
+from lossy_table import netns_over_clean  # noqa: E402
 from bite.sim.links import LINUX_RTO_MAX, NetConfig  # noqa: E402
 
 ROBOTS = 4
@@ -91,12 +92,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         shape = (row.get("transport", "topic"), row.get("rto_cap", "on"),
                  int(row.get("masters", 1)), int(row["loss"]))
         ros[shape] = row
-    clean = {shape[:3]: row for shape, row in ros.items() if shape[3] == 0}
-    for shape, row in ros.items():          # over clean where the ROS row lacks it
-        base = clean.get(shape[:3])
-        if row.get("over_clean") is None and base and base.get("time_p50") and \
-                row.get("time_p50"):
-            row["over_clean"] = round(row["time_p50"] / base["time_p50"], 2)
+    for row in ros.values():                # over clean where the ROS row lacks it
+        if row.get("over_clean") is None:
+            row["over_clean"] = netns_over_clean(row, list(ros.values()))
     shapes = sorted(s for s in ros if s[3] > 0)
     rows = rows_for(shapes, args.seeds, ros)
     for row in rows:

@@ -12,7 +12,7 @@ import socket
 import subprocess
 
 from bite.team.datagrams import frames
-from rosprocs import free_port, kill_naming, wait_until
+from rosprocs import free_port, free_udp_port, kill_naming, wait_until
 
 ROOT = os.path.realpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 ROBOTS = ("robot1", "robot2")
@@ -29,12 +29,6 @@ def readme_commands():
     roster, robot1, report = blocks
     launch, mission = [line for line in robot1.splitlines() if line.strip()]
     return roster, launch, mission, report.strip()
-
-
-def free_udp_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def robot1_log(home) -> str:
