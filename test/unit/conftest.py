@@ -18,7 +18,20 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "long: the long part of a sweep (make test-long)")
 
 
+def sweep_cost(item) -> int:
+    """Robot-seeds a sweep item simulates (seeds × robots), 0 for any other test. The
+    longest go first, so that two workers end together instead of one running the
+    longest sweep alone at the end (with BITE_LONG=1 that tail was eight minutes)."""
+    params = getattr(getattr(item, "callspec", None), "params", {})
+    seeds = params.get("seeds")
+    if not isinstance(seeds, range):
+        return 0
+    robots = params.get("n")
+    return len(seeds) * (robots if isinstance(robots, int) else 1)
+
+
 def pytest_collection_modifyitems(config, items):
+    items.sort(key=sweep_cost, reverse=True)        # stable: the rest keep their order
     if os.environ.get("BITE_LONG") == "1":
         return
     long = [item for item in items if item.get_closest_marker("long")]
