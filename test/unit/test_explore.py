@@ -1,12 +1,20 @@
-"""The explorer checks what it says (bite.explore.explorer): on the sample it finds
-nothing within a small bound, and a defect planted in the engine is found, with its
-property named and the steps that lead to it."""
+"""The explorer checks what it says (bite.explore.explorer, bite.explore.properties): on
+the sample it finds nothing within a small bound, and each defect planted in the engine
+(a copy of one of its functions, changed) is found, with its property named and the
+steps that lead to it. A checker that has never failed checks nothing."""
 
+import pytest
+
+from bite.engine.barrierbook import Outcome
+from bite.engine.peers import Peers
+from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
 from bite.engine.teaminput import TeamInput
 from bite.explore.explorer import Bounds, explore
+from bite.explore.properties import liveness
 from bite.explore.world import World
-from helpers import sample_plan
+from bite.plan.model import load_plan
+from helpers import sample_plan, write
 
 
 def started(robots):
@@ -15,10 +23,41 @@ def started(robots):
     return world
 
 
+def isolate(world, robot):
+    world.cuts |= {(a, b) for other in world.team if other != robot
+                   for a, b in ((robot, other), (other, robot))}
+
+
+def robot3_was_apart():
+    """Three robots; robot3 cut off while the others moved on (each part holds the other
+    failed), then heard again, and done with move_to_destination too: it enters the
+    barrier its teammates decided without it, and the parts must merge."""
+    world = started(3)
+    world.run(1)
+    isolate(world, "robot3")
+    world.write("robot1", "AllRobotsReachedDestination")
+    world.run(4)
+    world.cuts.clear()
+    world.write("robot3", "AllRobotsReachedDestination")
+    assert world.engines["robot1"].failed == {"robot3"}
+    return world
+
+
+def props(report):
+    return [v.prop for v in report.violations]
+
+
 def test_the_sample_within_a_small_bound_has_no_violation():
-    report = explore(started(2), Bounds(depth=4, budget=10.0))
-    assert report.violations == []
-    assert report.states > 100 and report.line().endswith(": 0 violations")
+    report = explore(started(2), Bounds(depth=4, budget=30.0))
+    assert report.violations == [], report.violations[0]
+    assert report.states > 500 and report.line().endswith(": 0 violations")
+    assert report.complete and report.continued > 100, "liveness checked at the bound"
+
+
+def test_parts_heard_again_heal_into_one_team_in_every_order_to_a_bound():
+    report = explore(robot3_was_apart(), Bounds(depth=3, budget=60.0))
+    assert report.violations == [], report.violations[0]
+    assert report.complete and report.continued > 100
 
 
 def test_a_barrier_that_counts_one_ready_too_few_is_found(monkeypatch):
@@ -30,20 +69,81 @@ def test_a_barrier_that_counts_one_ready_too_few_is_found(monkeypatch):
         return len(missing) <= 1
     monkeypatch.setattr(Rendezvous, "complete", one_too_few)
     report = explore(started(3), Bounds(depth=6, budget=30.0))
-    assert [v.prop for v in report.violations] == ["agreement"], report.line()
+    assert props(report) == ["agreement"], report.line()
     assert report.violations[0].trace, "the steps that lead to it"
 
 
 def test_an_engine_that_raises_on_some_input_is_found(monkeypatch):
-    original = TeamInput._on_commit
-
     def broken(self, msg):
         raise RuntimeError("planted")
     monkeypatch.setattr(TeamInput, "_on_commit", broken)
     report = explore(started(2), Bounds(depth=6, losses=1, budget=30.0))
-    assert [v.prop for v in report.violations] == ["no exception"], report.line()
+    assert props(report) == ["no exception"], report.line()
     assert "RuntimeError: planted" in report.violations[0].detail
-    assert original is not broken
+
+
+def test_a_commit_adopted_by_a_robot_it_leaves_out_is_found(monkeypatch):
+    def adopts_any(self, msg):
+        # the engine's _on_commit without its test that the COMMIT's team holds this
+        # robot (a robot it leaves out merges instead)
+        outcome = Outcome(tuple(msg.team), tuple(msg.nodes), self._conditions(msg.facts))
+        barrier = self.rendezvous.open
+        if barrier is not None and barrier.ident == msg.barrier:
+            if barrier.outcome is None:
+                self.steps.decide(barrier, outcome)
+        elif msg.barrier not in self.rendezvous.book:
+            self.rendezvous.book.early_commit(msg.barrier, outcome)
+    monkeypatch.setattr(TeamInput, "_on_commit", adopts_any)
+    report = explore(robot3_was_apart(), Bounds(depth=3, budget=60.0))
+    assert props(report) == ["one team"], report.line()
+    assert "robot3 ended method_failed" in report.violations[0].detail
+
+
+def test_a_declaration_that_is_never_withdrawn_is_found(monkeypatch):
+    monkeypatch.setattr(Peers, "readmit", lambda self, member, now: None)
+    report = explore(robot3_was_apart(), Bounds(depth=1, budget=60.0))
+    assert props(report) == ["liveness"], report.line()
+    assert "not halted" in report.violations[0].detail
+
+
+FORK = """
+<data>
+  <nodes>
+    <node nodeName="look"><behaviorName>Look</behaviorName><voteMethod>vote</voteMethod>
+      <termCond>Seen</termCond></node>
+    <node nodeName="left"><behaviorName>Left</behaviorName><preCond>GoLeft</preCond>
+      <termCond>Done</termCond></node>
+    <node nodeName="right"><behaviorName>Right</behaviorName><preCond>GoRight</preCond>
+      <termCond>Done</termCond></node>
+  </nodes>
+  <heirarchicalEdges/>
+  <sequentialEdges>
+    <sequentialEdge from="look" to="left"/>
+    <sequentialEdge from="look" to="right"/>
+  </sequentialEdges>
+</data>
+"""
+
+
+def test_a_vote_that_ignores_the_preconditions_of_its_candidates_is_found(
+        monkeypatch, tmp_path):
+    """After `look`, only `right`'s precondition holds: a vote over every follower takes
+    `left` (the standard vote takes the first it is given)."""
+    world = World(load_plan(write(tmp_path, "plan.xml", FORK)), ["robot1", "robot2"])
+    world.start()
+    world.write("robot2", "GoRight")
+    world.run(1)
+    assert explore(world, Bounds(depth=3, budget=30.0)).violations == []
+    monkeypatch.setattr(PlanStack, "qualifying", lambda self, options, holds: tuple(options))
+    report = explore(world, Bounds(depth=3, budget=30.0))
+    assert props(report) == ["chosen"], report.line()
+    assert "runs left" in report.violations[0].detail
+
+
+def test_the_fair_continuation_of_a_healthy_start_finishes_the_plan_as_one_team():
+    world = started(3)
+    assert liveness(world, 60.0) is None
+    assert world.halted == {}, "the continuation ran on a copy"
 
 
 def test_bite_explore_says_what_it_covered_on_its_last_line(capsys):
@@ -52,3 +152,10 @@ def test_bite_explore_says_what_it_covered_on_its_last_line(capsys):
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("explored ") and last.endswith(": 0 violations"), last
     assert main(["/no/such/plan.xml"]) == 2
+
+
+@pytest.mark.parametrize("bad", [["--robots", "5"], ["--depth", "0"]])
+def test_bite_explore_refuses_bounds_it_cannot_take(bad, capsys):
+    from bite.tools.explore import main
+    assert main(bad) == 2
+    assert "bite_explore:" in capsys.readouterr().out

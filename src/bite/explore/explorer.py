@@ -2,19 +2,19 @@
 
 From each state of a World (bite.explore.world) every choice a real run could make is
 taken in a copy of it: any message in flight delivered next (datagrams: any order), a
-method call answered, a robot's next deadline come (early or late against the others'),
-and, within their budgets, a message lost or a robot killed. States are told apart by
-their digest: every engine's snapshot (bite.engine.snapshot), the messages in flight as
-a multiset, the calls, the dead and the clock; one reached again is not explored again.
-Nothing else cuts the space yet (no symmetry, no partial-order reduction), so what a
-bound leaves uncovered is said (`Report.complete`).
+method call answered, a behaviour finishing its work (writing what its termination
+reads), a robot's next deadline come (early or late against the others'), and, within
+their budgets, a message lost or a robot killed. States are told apart by their digest:
+every engine's snapshot (bite.engine.snapshot), the messages in flight as a multiset,
+the calls, what the robots run, the keys written, the dead and the clock; one reached
+again is not explored again. Nothing else cuts the space yet (no symmetry, no
+partial-order reduction), so what a bound leaves uncovered is said (`Report.complete`).
 
-Checked in every state reached:
-- no exception: any input to any engine that raises is a violation;
-- agreement: two robots that completed the same barrier did so with the same outcome
-  (members counted, candidates, facts), as long as no robot has declared another failed
-  (a declaration lets a part of the team go on without the rest, by design).
-A violation is reported with the steps that led to it, in order.
+Checked (bite.explore.properties): in every state reached, no exception, agreement, the
+stack and the choices; from every state at the depth bound, liveness and one team (its
+fault-free fair continuation, bite.explore.fair, whose steps are among the choices here,
+so the continuation of every state expanded passes through one checked). A violation is
+reported with the steps that led to it, in order.
 """
 from __future__ import annotations
 
@@ -25,9 +25,9 @@ import time
 from dataclasses import dataclass, field
 from typing import Deque, Dict, List, Optional, Set, Tuple
 
+from bite.explore.properties import liveness, safety
+from bite.explore.steps import Step, describe, take
 from bite.explore.world import World
-
-Step = Tuple[str, ...]      # ("deliver", i) ... as the world's methods take them
 
 
 @dataclass(frozen=True)
@@ -37,6 +37,8 @@ class Bounds:
     kills: int = 0             # robots killed, at most, on a path
     budget: float = 60.0       # seconds of exploring
     states: int = 1_000_000    # states kept, at most
+    horizon: float = 120.0     # virtual seconds the fair continuation may take to end
+    liveness: bool = True      # whether to check the states at the depth bound for it
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,7 @@ class Report:
     depth: int = 0
     complete: bool = True      # every state within the depth bound was explored (not cut
                                # short by the time budget or the number of states)
+    continued: int = 0         # states at the depth bound whose continuation was checked
     violations: List[Violation] = field(default_factory=list)
 
     def line(self) -> str:
@@ -81,7 +84,15 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
             break
         node = queue.popleft()
         if len(node.trace) >= bounds.depth:
-            continue        # the depth bound: what lies beyond is not asked for
+            # the depth bound: what lies beyond is not explored, but where it leads is
+            if bounds.liveness:
+                report.continued += 1
+                found = liveness(node.world, bounds.horizon)
+                if found is not None:
+                    report.violations.append(Violation(*found, node.trace))
+                    if first_only:
+                        return report
+            continue
         for step in _choices(node, bounds):
             world = copy.deepcopy(node.world, {id(node.world.plan): node.world.plan})
             said = describe(world, step)
@@ -101,9 +112,9 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
             seen.add(key)
             report.states += 1
             report.depth = max(report.depth, len(trace))
-            broken = agreement(world)
+            broken = safety(world)
             if broken is not None:
-                report.violations.append(Violation("agreement", broken, trace))
+                report.violations.append(Violation(*broken, trace))
                 if first_only:
                     return report
                 continue
@@ -117,6 +128,7 @@ def _choices(node: _Node, bounds: Bounds) -> List[Step]:
     steps: List[Step] = [("answer", str(i)) for i in range(len(world.calls))]
     steps += [("deliver", str(i)) for i in _distinct(world)]
     live = [r for r in world.team if r not in world.dead]
+    steps += [("finish", r) for r in live if world.finishing(r) is not None]
     steps += [("tick", r) for r in live if r not in world.halted]
     if node.losses < bounds.losses:
         steps += [("lose", str(i)) for i in _distinct(world)]
@@ -133,54 +145,10 @@ def _distinct(world: World) -> List[int]:
     return sorted(first.values())
 
 
-def take(world: World, step: Step) -> None:
-    verb, arg = step
-    if verb == "deliver":
-        world.deliver(int(arg))
-    elif verb == "lose":
-        world.lose(int(arg))
-    elif verb == "answer":
-        world.answer(int(arg))
-    elif verb == "tick":
-        world.tick(arg)
-    elif verb == "kill":
-        world.kill(arg)
-    else:
-        raise ValueError(f"unknown step {step}")
-
-
-def describe(world: World, step: Step) -> str:
-    """`step` as a person reads it, in the state before it is taken."""
-    verb, arg = step
-    if verb in ("deliver", "lose"):
-        flight = world.flights[int(arg)]
-        what = f"{flight.msg.kind} {flight.msg.barrier}".rstrip()
-        return f"{verb} {flight.sender}->{flight.receiver} {what}"
-    if verb == "answer":
-        robot, call = world.calls[int(arg)]
-        return f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
-    return f"{verb} {arg}"
-
-
 def state_key(world: World) -> str:
     flights = sorted((f.sender, f.receiver, repr(f.msg)) for f in world.flights)
     parts = ([world.engines[r].digest() for r in world.team], flights,
-             [(r, repr(c)) for r, c in world.calls], sorted(world.dead), round(world.now, 6))
+             [(r, repr(c)) for r, c in world.calls],
+             [sorted(world.running[r]) for r in world.team], sorted(world.written),
+             sorted(world.dead), round(world.now, 6))
     return hashlib.sha256(repr(parts).encode("utf-8")).hexdigest()
-
-
-def agreement(world: World) -> Optional[str]:
-    """Two robots that completed one barrier two ways, while nobody held anyone failed."""
-    if any(world.engines[r].failed for r in world.team):
-        return None
-    books = {r: world.engines[r].rendezvous.book.completed() for r in world.team}
-    for a in world.team:
-        for b in world.team:
-            if a >= b:
-                continue
-            for ident, outcome in books[a].items():
-                other = books[b].get(ident)
-                if other is not None and other != outcome:
-                    return (f"barrier {ident}: {a} decided from {outcome.team} "
-                            f"{outcome.candidates}, {b} from {other.team} {other.candidates}")
-    return None

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
-from typing import Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+from typing import Callable, Dict, FrozenSet, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from bite import protocols
 from bite.engine import Engine
@@ -66,6 +66,10 @@ class World:
         self.halted: Dict[str, Halt] = {}
         self.dead: List[str] = []
         self.cuts: set = set()       # (sender, receiver): what is sent on these is lost
+        self.written: set = set()    # the keys behaviours wrote
+        # each barrier a robot completed, with who held whom failed as it did
+        self.decided: Dict[str, Dict[str, FrozenSet[Tuple[str, str]]]] = \
+            {r: {} for r in team}
         self._methods = dict(self.methods if self.methods is not None else
                              {**protocols.ALLOCATE_METHODS, **protocols.VOTE_METHODS})
         self._clock = itertools.count(1)                   # fact versions, world-wide
@@ -119,6 +123,7 @@ class World:
     def write(self, robot: str, key: str, value: str = "True") -> None:
         """A behaviour of `robot` wrote key := value: its engine takes it, and a FACT
         message goes to each teammate, as its knowledge base sends a condition fact."""
+        self.written.add(key)
         fact = Fact(next(self._clock), robot, key, value)
         self._apply(robot, self.engines[robot].on_fact(fact, self.now))
         others = tuple(m for m in self.team if m != robot)
@@ -126,6 +131,28 @@ class World:
                       seqs=tuple(1 for _ in others), facts=(fact,))
         self.flights.extend(Flight(robot, other, msg) for other in others
                             if other not in self.dead and (robot, other) not in self.cuts)
+
+    def finishing(self, robot: str) -> Optional[Entry]:
+        """The entry whose behaviour `robot` would finish next: the deepest it runs whose
+        termination reads a key nobody has written yet (what a behaviour does when its
+        work is done), or None. Each key is written once in a world: a second behaviour
+        writing what the team knows already would add states and nothing else."""
+        if robot in self.dead or robot in self.halted:
+            return None
+        for entry in reversed(list(self.running[robot].values())):
+            keys = self.plan.nodes[entry.node].termconds
+            if keys and any(k not in self.written for k in keys):
+                return entry
+        return None
+
+    def finish(self, robot: str) -> None:
+        """`robot`'s behaviour of `finishing(robot)` finishes its work: it writes the
+        keys its termination reads."""
+        entry = self.finishing(robot)
+        assert entry is not None, f"{robot} runs nothing it could finish"
+        for key in self.plan.nodes[entry.node].termconds:
+            if key not in self.written:
+                self.write(robot, key)
 
     def end(self, robot: str, node: str, code: int = 1) -> None:
         """`robot`'s behaviour of the running entry of `node` exits with `code`."""
@@ -174,6 +201,11 @@ class World:
 
     # ------------------------------------------------------------- internals
     def _apply(self, robot: str, actions: Iterable[object]) -> None:
+        known = self.decided[robot]
+        for ident in self.engines[robot].rendezvous.book.completed():
+            if ident not in known:
+                known[ident] = frozenset((holder, held) for holder in self.team
+                                         for held in self.engines[holder].failed)
         for action in actions:
             if isinstance(action, Send):
                 self.flights.extend(Flight(robot, other, action.msg) for other in self.team

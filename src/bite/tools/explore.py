@@ -54,6 +54,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not 2 <= args.robots <= 4:
         print("bite_explore: --robots takes 2 to 4 (the states of more do not fit a run)")
         return 2
+    if args.depth < 1 or args.losses < 0 or args.kills < 0 or args.budget <= 0:
+        print("bite_explore: --depth takes 1 or more, --losses and --kills 0 or more, "
+              "--budget a number of seconds above 0")
+        return 2
     try:
         plan = load_plan(*plan_paths(args.plan))
     except (PlanError, OSError) as error:

@@ -1,0 +1,73 @@
+"""The fault-free fair continuation of a World, as steps the explorer also takes: from
+any state, what a healthy run does next. Calls are answered, then messages delivered in
+the order sent, then a behaviour that can finish its work does (in team order), then the
+earliest deadline of any live robot comes. Behaviours finish only while no live robot
+holds a live teammate failed: in a run where a part's behaviours outpace the merge, the
+parts finish apart, as designed (docs/failures.md); the continuation asks whether the
+team heals. Each of these is one of the explorer's own
+choices in that state (bite.explore.explorer), so the continuation of a state it
+expanded passes through a state it reached: checking the continuation from the states it
+did not expand covers the rest."""
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from typing import Callable, Optional, Tuple
+
+from bite.explore.steps import Step, take
+from bite.explore.world import World
+
+STEPS = 20_000      # fair steps at most, whatever the horizon
+
+
+@dataclass
+class FairEnd:
+    world: World                              # where the continuation ended
+    steps: int
+    took: float = 0.0                         # virtual seconds it ran
+    stuck: Tuple[str, ...] = ()               # live robots not halted at the horizon
+    broken: Optional[Tuple[str, str]] = None  # a safety property broken on the way
+
+
+def fair_step(world: World) -> Optional[Step]:
+    """What a fault-free run does next in `world`; None once every live robot has
+    halted and nothing is in flight."""
+    if world.calls:
+        return ("answer", "0")
+    if world.flights:
+        return ("deliver", "0")
+    live = [r for r in world.team if r not in world.dead]
+    if not any(world.engines[r].failed - set(world.dead) for r in live):
+        # behaviours take time: a team that is apart is one again (or has found the
+        # teammate gone) before the next one finishes its work
+        for robot in live:
+            if world.finishing(robot) is not None:
+                return ("finish", robot)
+    waiting = [r for r in live if r not in world.halted]
+    if not waiting:
+        return None
+    return ("tick", min(waiting, key=lambda r: (world.engines[r].next_deadline(), r)))
+
+
+def continue_fairly(start: World, horizon: float,
+                    check: Optional[Callable[[World], Optional[Tuple[str, str]]]] = None
+                    ) -> FairEnd:
+    """The continuation of a copy of `start` for up to `horizon` virtual seconds;
+    `check` (a safety check) is asked after every step."""
+    world = copy.deepcopy(start, {id(start.plan): start.plan})
+    until = world.now + horizon
+    count = 0
+    for count in range(STEPS):
+        step = fair_step(world)
+        if step is None:
+            return FairEnd(world, count)
+        if step[0] == "tick" and world.engines[step[1]].next_deadline() > until:
+            break
+        take(world, step)
+        if check is not None:
+            broken = check(world)
+            if broken is not None:
+                return FairEnd(world, count + 1, broken=broken)
+    live = tuple(r for r in world.team if r not in world.dead and r not in world.halted)
+    return FairEnd(world, count + 1, world.now - start.now,
+                   stuck=live or ("nobody (messages for ever)",))

@@ -1,0 +1,47 @@
+"""The steps of a World the explorer chooses among, as values: a step is a verb and its
+argument (`("deliver", "2")`: the third message in flight arrives), taken by `take` and
+said by `describe` the way a person reads a trace."""
+from __future__ import annotations
+
+from typing import Tuple
+
+from bite.explore.world import World
+
+Step = Tuple[str, str]
+
+VERBS = ("answer", "deliver", "finish", "tick", "lose", "kill")
+
+
+def take(world: World, step: Step) -> None:
+    verb, arg = step
+    if verb == "deliver":
+        world.deliver(int(arg))
+    elif verb == "lose":
+        world.lose(int(arg))
+    elif verb == "answer":
+        world.answer(int(arg))
+    elif verb == "tick":
+        world.tick(arg)
+    elif verb == "finish":
+        world.finish(arg)
+    elif verb == "kill":
+        world.kill(arg)
+    else:
+        raise ValueError(f"unknown step {step}")
+
+
+def describe(world: World, step: Step) -> str:
+    """`step` as a person reads it, in the state before it is taken."""
+    verb, arg = step
+    if verb in ("deliver", "lose"):
+        flight = world.flights[int(arg)]
+        what = f"{flight.msg.kind} {flight.msg.barrier}".rstrip()
+        return f"{verb} {flight.sender}->{flight.receiver} {what}"
+    if verb == "answer":
+        robot, call = world.calls[int(arg)]
+        return f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
+    if verb == "finish":
+        entry = world.finishing(arg)
+        keys = world.plan.nodes[entry.node].termconds if entry else ()
+        return f"finish {arg} {entry.node if entry else '?'} writes {' '.join(keys)}"
+    return f"{verb} {arg}"
