@@ -10,6 +10,7 @@ from common import HERE
 from scenarios import EXCHANGE_VARIANTS
 from probes import FEW_KEY
 from lossy_table import lossy_section, netns_section, sim_vs_ros_section, stalls_section
+from explore_table import explore_section
 
 
 RESULTS_JSON = os.path.join(HERE, "results.json")
@@ -161,7 +162,8 @@ def render(results: dict) -> str:
                          f" | {busy} % | {waited} %"
                          " |")
     lines += cpu_section(results) + few_section(results) + lossy_section(results) + \
-        netns_section(results) + sim_vs_ros_section(results) + stalls_section(results)
+        netns_section(results) + sim_vs_ros_section(results) + stalls_section(results) + \
+        explore_section(results)
     idle = results["idle"]
     lines += ["", "## Idle CPU", "",
               f"One robot monitoring a plan with no changes for {idle.get('seconds')} s: "

@@ -43,6 +43,15 @@ def robot3_was_apart():
     return world
 
 
+def one_ready_too_few(self, barrier, now):
+    """Rendezvous.complete with one READY missing allowed (planted)."""
+    if barrier.outcome is not None:
+        return False
+    missing = [m for m in barrier.members
+               if m not in barrier.readies and self.awaited(m, barrier, now)]
+    return len(missing) <= 1
+
+
 def props(report):
     return [v.prop for v in report.violations]
 
@@ -61,13 +70,7 @@ def test_parts_heard_again_heal_into_one_team_in_every_order_to_a_bound():
 
 
 def test_a_barrier_that_counts_one_ready_too_few_is_found(monkeypatch):
-    def one_too_few(self, barrier, now):
-        if barrier.outcome is not None:
-            return False
-        missing = [m for m in barrier.members
-                   if m not in barrier.readies and self.awaited(m, barrier, now)]
-        return len(missing) <= 1
-    monkeypatch.setattr(Rendezvous, "complete", one_too_few)
+    monkeypatch.setattr(Rendezvous, "complete", one_ready_too_few)
     report = explore(started(3), Bounds(depth=6, budget=30.0))
     assert props(report) == ["agreement"], report.line()
     assert report.violations[0].trace, "the steps that lead to it"
@@ -159,3 +162,39 @@ def test_bite_explore_refuses_bounds_it_cannot_take(bad, capsys):
     from bite.tools.explore import main
     assert main(bad) == 2
     assert "bite_explore:" in capsys.readouterr().out
+
+
+def test_a_counterexample_is_shortened_written_and_replayed_by_bite_sim(
+        monkeypatch, tmp_path, capsys):
+    """The planted READY-too-few: bite_explore writes its trace, shortened; bite_sim
+    --replay runs it as a story and fails while the defect is there, passes once the
+    engine is mended."""
+    from bite.tools.explore import main as explore_main
+    from bite.tools.sim import main as sim_main
+    real = Rendezvous.complete
+
+    monkeypatch.setattr(Rendezvous, "complete", one_ready_too_few)
+    trace = str(tmp_path / "found.trace")
+    assert explore_main(["--robots", "3", "--depth", "3", "--budget", "20",
+                         "--trace", trace]) == 1
+    said = capsys.readouterr().out
+    assert "VIOLATION agreement:" in said and f"bite_sim --replay {trace}" in said
+    text = open(trace).read()
+    assert "property agreement" in text and "robots robot1 robot2 robot3" in text
+    assert sim_main(["--replay", trace]) == 1
+    story = capsys.readouterr().out
+    assert "DECISION move_to_destination" in story
+    assert story.strip().splitlines()[-1] == f"FAILED: {trace} breaks 'agreement'"
+    monkeypatch.setattr(Rendezvous, "complete", real)
+    assert sim_main(["--replay", trace]) == 0
+    assert "no longer breaks 'agreement'" in capsys.readouterr().out
+
+
+def test_a_trace_that_does_not_fit_is_refused_naming_its_line(tmp_path, capsys):
+    from bite.tools.sim import main as sim_main
+    bad = tmp_path / "bad.trace"
+    bad.write_text("plan /no/such/plan.xml\nrobots robot1 robot2\n")
+    assert sim_main(["--replay", str(bad)]) == 2
+    bad.write_text("plan x\nrobots robot1 robot2\nstep deliver\n")
+    assert sim_main(["--replay", str(bad)]) == 2
+    assert "bad.trace:3: a step is 'step VERB ARG | WORDS'" in capsys.readouterr().out

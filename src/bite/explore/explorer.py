@@ -29,6 +29,9 @@ from bite.explore.properties import liveness, safety
 from bite.explore.steps import Step, describe, take
 from bite.explore.world import World
 
+LIVENESS_SHARE = 0.75   # of the budget for exploring when liveness is checked; the rest
+                        # checks the continuations of the states left unexpanded
+
 
 @dataclass(frozen=True)
 class Bounds:
@@ -46,6 +49,7 @@ class Violation:
     prop: str                  # the property's name
     detail: str
     trace: Tuple[str, ...]     # the steps from the start, as a person reads them
+    steps: Tuple[Step, ...] = ()   # ... and as the world takes them
 
 
 @dataclass
@@ -55,54 +59,65 @@ class Report:
     depth: int = 0
     complete: bool = True      # every state within the depth bound was explored (not cut
                                # short by the time budget or the number of states)
-    continued: int = 0         # states at the depth bound whose continuation was checked
+    frontier: int = 0          # states left unexpanded (the depth bound, or the budget)
+    continued: int = 0         # ... of which the continuation was checked
     violations: List[Violation] = field(default_factory=list)
 
     def line(self) -> str:
         return (f"explored {self.states} states ({self.transitions} transitions, depth "
                 f"{self.depth}): {len(self.violations)} violations")
 
+    def covered(self) -> str:
+        """What the bounds left out, in a sentence ("" when nothing)."""
+        said = []
+        if not self.complete:
+            said.append("the budget ended the search before the depth bound")
+        if self.continued < self.frontier:
+            said.append(f"liveness was checked from {self.continued} of the "
+                        f"{self.frontier} states left unexpanded")
+        return "; ".join(said)
+
 
 @dataclass
 class _Node:
     world: World
     trace: Tuple[str, ...]
+    steps: Tuple[Step, ...]
     losses: int
     kills: int
 
 
 def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) -> Report:
-    """Breadth first from `start` (started already) within `bounds`."""
+    """Breadth first from `start` (started already) within `bounds`. With liveness
+    asked for, a quarter of the budget is kept for the states the rest leaves
+    unexpanded (the frontier): their continuations are checked, in breadth-first order,
+    as far as it goes (`Report.continued` of `Report.frontier`)."""
     report = Report()
     began = time.monotonic()
+    explore_until = began + bounds.budget * (LIVENESS_SHARE if bounds.liveness else 1.0)
     seen: Set[str] = {state_key(start)}
-    queue: Deque[_Node] = collections.deque([_Node(start, (), 0, 0)])
+    queue: Deque[_Node] = collections.deque([_Node(start, (), (), 0, 0)])
+    frontier: List[_Node] = []
     report.states = 1
     while queue:
-        if time.monotonic() - began > bounds.budget or len(seen) >= bounds.states:
+        if time.monotonic() > explore_until or len(seen) >= bounds.states:
             report.complete = False
+            frontier.extend(queue)
             break
         node = queue.popleft()
         if len(node.trace) >= bounds.depth:
-            # the depth bound: what lies beyond is not explored, but where it leads is
-            if bounds.liveness:
-                report.continued += 1
-                found = liveness(node.world, bounds.horizon)
-                if found is not None:
-                    report.violations.append(Violation(*found, node.trace))
-                    if first_only:
-                        return report
+            frontier.append(node)  # the depth bound: what lies beyond is not explored
             continue
         for step in _choices(node, bounds):
             world = copy.deepcopy(node.world, {id(node.world.plan): node.world.plan})
             said = describe(world, step)
-            trace = node.trace + (said,)
+            trace, steps = node.trace + (said,), node.steps + (step,)
             report.transitions += 1
             try:
                 take(world, step)
             except Exception as error:  # noqa: BLE001 - any exception is the finding
                 report.violations.append(Violation(
-                    "no exception", f"{type(error).__name__}: {error}", trace))
+                    "no exception", f"{type(error).__name__}: {error}", trace, steps))
                 if first_only:
                     return report
                 continue
@@ -114,18 +129,43 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
             report.depth = max(report.depth, len(trace))
             broken = safety(world)
             if broken is not None:
-                report.violations.append(Violation(*broken, trace))
+                report.violations.append(Violation(*broken, trace, steps))
                 if first_only:
                     return report
                 continue
-            queue.append(_Node(world, trace, node.losses + (step[0] == "lose"),
+            queue.append(_Node(world, trace, steps, node.losses + (step[0] == "lose"),
                                node.kills + (step[0] == "kill")))
+    if bounds.liveness:
+        _continue_frontier(frontier, began + bounds.budget, bounds, report, first_only)
     return report
+
+
+def _continue_frontier(frontier: List[_Node], until: float, bounds: Bounds,
+                       report: Report, first_only: bool) -> None:
+    """Liveness and one team from each state of `frontier`, while time is left."""
+    report.frontier = len(frontier)
+    for node in frontier:
+        if time.monotonic() > until:
+            return
+        report.continued += 1
+        found = liveness(node.world, bounds.horizon)
+        if found is not None:
+            report.violations.append(Violation(*found, node.trace, node.steps))
+            if first_only:
+                return
+
+
+def all_choices(world: World) -> List[Step]:
+    """Every step a real run could take in `world`, losses and deaths unbounded."""
+    return _choices(_Node(world, (), (), 0, 0), Bounds(losses=1, kills=1))
 
 
 def _choices(node: _Node, bounds: Bounds) -> List[Step]:
     world = node.world
-    steps: List[Step] = [("answer", str(i)) for i in range(len(world.calls))]
+    steps: List[Step] = []
+    for index in range(len(world.calls)):
+        steps += [("answer", str(index))] if world.runs_method(index) else \
+            [("answer", f"{index}/{k}") for k in range(world.answers(index))]
     steps += [("deliver", str(i)) for i in _distinct(world)]
     live = [r for r in world.team if r not in world.dead]
     steps += [("finish", r) for r in live if world.finishing(r) is not None]

@@ -33,7 +33,7 @@ def fair_step(world: World) -> Optional[Step]:
     """What a fault-free run does next in `world`; None once every live robot has
     halted and nothing is in flight."""
     if world.calls:
-        return ("answer", "0")
+        return ("answer", "0" if world.runs_method(0) else "0/0")
     if world.flights:
         return ("deliver", "0")
     live = [r for r in world.team if r not in world.dead]

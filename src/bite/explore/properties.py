@@ -129,9 +129,10 @@ def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
     the plan."""
     end: FairEnd = continue_fairly(world, horizon, safety)
     if end.stuck:
-        return "liveness", (f"{', '.join(end.stuck)} not halted after {end.steps} fair "
-                            f"steps, {end.took:.1f} s (the bound: {horizon:g} s, "
-                            f"{STEPS} steps)")
+        who = ", ".join(f"{r} (running {' '.join(end.world.nodes_running(r)) or 'nothing'})"
+                        if r in end.world.running else r for r in end.stuck)
+        return "liveness", (f"{who} not halted after {end.steps} fair steps, "
+                            f"{end.took:.1f} s (the bound: {horizon:g} s, {STEPS} steps)")
     if end.broken is not None:
         return end.broken
     if not world.dead:

@@ -1,10 +1,12 @@
 """The steps of a World the explorer chooses among, as values: a step is a verb and its
-argument (`("deliver", "2")`: the third message in flight arrives), taken by `take` and
+argument (`("deliver", "2")`: the third message in flight arrives; `("answer", "0/3")`:
+the first call gets the fourth answer its contract allows), taken by `take` and
 said by `describe` the way a person reads a trace."""
 from __future__ import annotations
 
 from typing import Tuple
 
+from bite.explore.answers import allowed
 from bite.explore.world import World
 
 Step = Tuple[str, str]
@@ -19,7 +21,8 @@ def take(world: World, step: Step) -> None:
     elif verb == "lose":
         world.lose(int(arg))
     elif verb == "answer":
-        world.answer(int(arg))
+        index, _slash, choice = arg.partition("/")
+        world.answer(int(index), int(choice or 0))
     elif verb == "tick":
         world.tick(arg)
     elif verb == "finish":
@@ -38,8 +41,17 @@ def describe(world: World, step: Step) -> str:
         what = f"{flight.msg.kind} {flight.msg.barrier}".rstrip()
         return f"{verb} {flight.sender}->{flight.receiver} {what}"
     if verb == "answer":
-        robot, call = world.calls[int(arg)]
-        return f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
+        index, slash, choice = arg.partition("/")
+        robot, call = world.calls[int(index)]
+        said = f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
+        options = allowed(call, robot) if slash else []
+        if options:
+            got = options[int(choice)]
+            team = getattr(got, "team", None)
+            said += f" -> {got.node}" + (f" [{','.join(team)}]" if team else "")
+        elif slash:
+            said += " -> (no answer allowed)"
+        return said
     if verb == "finish":
         entry = world.finishing(arg)
         keys = world.plan.nodes[entry.node].termconds if entry else ()

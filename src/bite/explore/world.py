@@ -6,7 +6,8 @@ Nothing happens by itself, so a test can script a case step by step and check th
 actions and state that follow (the rule tables, test/unit/rules/), and an explorer can
 enumerate the choices a real run could make in any state (`choices`). What stands
 around each engine is the least that answers it: the standard Allocate/Vote methods
-(or others by name), behaviours that are only the entries they run (they end, or write
+(or others by name; a method it does not run, a user's own or any under `any_answer`,
+answers each way its contract allows: bite.explore.answers), behaviours that are only the entries they run (they end, or write
 the facts their termination reads, when told), and condition facts sent as the
 knowledge base sends them (to every teammate, in a FACT message; the engine reads the
 condition facts of a FACT itself). `run(seconds)` is the fault-free fair continuation:
@@ -21,6 +22,7 @@ from typing import Callable, Dict, FrozenSet, Iterable, List, Mapping, Optional,
 from bite import protocols
 from bite.engine import Engine
 from bite.engine.config import EngineConfig
+from bite.explore.answers import allowed
 from bite.knowledge.facts import Fact
 from bite.plan.model import Plan
 from bite.team.messages import (FACT, CallAllocate, CallVote, EngineEvent, Entry, Halt,
@@ -52,6 +54,7 @@ class World:
     robots: Sequence[str]
     config: EngineConfig = field(default_factory=EngineConfig)
     methods: Optional[Mapping[str, Callable[..., object]]] = None
+    any_answer: bool = False    # every method answered every way its contract allows
 
     def __post_init__(self) -> None:
         team = tuple(sorted(self.robots))
@@ -91,24 +94,49 @@ class World:
         """The `index`th message in flight never arrives."""
         return self.flights.pop(index)
 
-    def answer(self, index: int = 0) -> None:
-        """The `index`th method call is answered, by its method."""
+    def answers(self, index: int) -> int:
+        """How many answers the `index`th call may get: 1 for a method this world runs,
+        every answer the contract allows for another (bite.explore.answers)."""
+        robot, call = self.calls[index]
+        return 1 if self._runs(call.method) else max(1, len(allowed(call, robot)))
+
+    def answer(self, index: int = 0, choice: int = 0) -> None:
+        """The `index`th method call is answered: by its method, or with the `choice`th
+        answer the contract allows when this world does not run the method."""
         robot, call = self.calls.pop(index)
         if robot in self.dead:
             return
         engine = self.engines[robot]
         assert isinstance(call, (CallAllocate, CallVote))
-        try:
-            got = self._methods[call.method](call.nodes, call.team, robot)
-        except (KeyError, protocols.ProtocolError) as error:
-            self._apply(robot, engine.on_method_error(call.request, str(error), self.now))
-            return
+        if self._runs(call.method):
+            try:
+                got = self._methods[call.method](call.nodes, call.team, robot)
+            except protocols.ProtocolError as error:
+                self._apply(robot, engine.on_method_error(call.request, str(error),
+                                                          self.now))
+                return
+        else:
+            options = allowed(call, robot)
+            if not options:
+                self._apply(robot, engine.on_method_error(
+                    call.request, f"no answer allowed for nodes {list(call.nodes)}",
+                    self.now))
+                return
+            got = options[choice]
         if isinstance(call, CallAllocate):
             actions = engine.on_allocate_answer(call.request, got.node, got.team,
                                                 got.params, self.now)
         else:
             actions = engine.on_vote_answer(call.request, got.node, got.params, self.now)
         self._apply(robot, actions)
+
+    def runs_method(self, index: int) -> bool:
+        """Whether the `index`th call is answered by a method this world runs (else:
+        one of the answers its contract allows, chosen)."""
+        return self._runs(self.calls[index][1].method)
+
+    def _runs(self, method: str) -> bool:
+        return not self.any_answer and method in self._methods
 
     def tick(self, robot: str) -> None:
         """`robot`'s next deadline comes (the world's clock moves on to it if later).

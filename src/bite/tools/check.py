@@ -2,6 +2,8 @@
 
 Exits 1 when there is an error, 0 for a valid plan (warnings are printed but allowed).
 Without a dependencies file argument, a dependencies.xml next to plan.xml is checked too.
+With `--explore [SECONDS]` a valid plan is then run on two robots in every interleaving
+bite_explore reaches in that time (20 s unless told): a violation exits 1.
 """
 from __future__ import annotations
 
@@ -14,6 +16,9 @@ from typing import List, Optional
 
 from bite.plan.model import ERROR, check_plan
 from bite.plan.dot import plan_to_dot
+from bite.tools.explore import main as explore_main
+
+EXPLORE_SECONDS = 20.0
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -22,6 +27,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("dependencies", nargs="?")
     parser.add_argument("--dot", action="store_true", help="print the plan as Graphviz")
     parser.add_argument("--png", metavar="FILE", help="draw the plan into a PNG (Graphviz)")
+    parser.add_argument("--explore", type=float, nargs="?", const=EXPLORE_SECONDS,
+                        default=None, metavar="SECONDS",
+                        help="then run it on two robots in every interleaving reached in "
+                             f"SECONDS ({EXPLORE_SECONDS:g} unless told; bite_explore)")
     args = parser.parse_args(argv)
     deps = args.dependencies
     if deps is None:
@@ -48,4 +57,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not args.dot:
         print(f"{args.plan}: valid, {len(plan.nodes)} nodes, root '{plan.root}'"
               + (f", {len(problems)} warning(s)" if problems else ""))
+    if args.explore is not None:
+        print(f"exploring: bite_explore {args.plan} --robots 2 --budget {args.explore:g}",
+              flush=True)
+        return explore_main([args.plan, "--robots", "2", "--budget", str(args.explore)])
     return 0

@@ -1,31 +1,36 @@
 """`bite_explore`: every interleaving of a plan's run on a few robots, to a bound.
 
     bite_explore [PLAN_OR_PACKAGE] [--robots N] [--depth D] [--losses K] [--kills K]
-                 [--budget SECONDS]
+                 [--budget SECONDS] [--horizon SECONDS] [--methods standard|any]
+                 [--trace FILE]
 
 Runs the real engines (bite.engine, what BITE.py runs) of N robots for the plan (a
 plan.xml, beside its dependencies.xml, or a package folder; bite's own sample without
-one), with the standard Allocate/Vote methods, and explores breadth first every order
-in which their messages can arrive, their calls be answered and their deadlines come,
-and up to K lost messages and K killed robots (bite.explore.explorer says what is
-checked). Prints each violation with the steps that lead to it, and last:
+one), with the standard Allocate/Vote methods (a method the plan names that bite does
+not have, and with `--methods any` every method, answered every way its contract allows:
+bite.explore.answers), and explores breadth first every order
+in which their messages can arrive, their calls be answered, their behaviours finish and
+their deadlines come, and up to K lost messages and K killed robots (bite.explore.explorer
+says what is checked). The first violation is shortened to the fewest steps that still
+break its property and printed (and written to FILE for `bite_sim --replay FILE`); the
+others are counted by property. The last line:
 
     explored S states (T transitions, depth D): V violations
 
-Exits 0 iff V is 0 (2 for a plan it cannot read).
+Exits 0 iff V is 0 (2 for a plan or bounds it cannot take).
 """
 from __future__ import annotations
 
 import argparse
+import collections
 import os
 from typing import List, Optional
 
-from bite.explore.explorer import Bounds, explore
+from bite.explore.explorer import Bounds, Report, explore
+from bite.explore.trace import Trace, shorten
 from bite.explore.world import World
 from bite.plan.model import PlanError, load_plan, package_plan_paths
 from bite.tools.ownfiles import package_dir
-
-HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -37,6 +42,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--losses", type=int, default=0, help="messages lost on a path")
     parser.add_argument("--kills", type=int, default=0, help="robots killed on a path")
     parser.add_argument("--budget", type=float, default=60.0, help="seconds of exploring")
+    parser.add_argument("--horizon", type=float, default=120.0,
+                        help="virtual seconds the team has to finish, fault-free, from "
+                             "a state left unexpanded")
+    parser.add_argument("--methods", choices=("standard", "any"), default="standard",
+                        help="answer Allocate/Vote by bite's standard methods (a plan's "
+                             "own are answered every way the contract allows), or every "
+                             "method every way")
+    parser.add_argument("--trace", default="", metavar="FILE",
+                        help="write the first violation's steps here (bite_sim --replay)")
     return parser
 
 
@@ -49,29 +63,57 @@ def plan_paths(given: str) -> tuple:
     return given, deps if os.path.exists(deps) else None
 
 
+def bounds_problem(args: argparse.Namespace) -> str:
+    if not 2 <= args.robots <= 4:
+        return "--robots takes 2 to 4 (the states of more do not fit a run)"
+    if args.depth < 1 or args.losses < 0 or args.kills < 0:
+        return "--depth takes 1 or more, --losses and --kills 0 or more"
+    if args.budget <= 0 or args.horizon <= 0:
+        return "--budget and --horizon take a number of seconds above 0"
+    return ""
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
-    if not 2 <= args.robots <= 4:
-        print("bite_explore: --robots takes 2 to 4 (the states of more do not fit a run)")
-        return 2
-    if args.depth < 1 or args.losses < 0 or args.kills < 0 or args.budget <= 0:
-        print("bite_explore: --depth takes 1 or more, --losses and --kills 0 or more, "
-              "--budget a number of seconds above 0")
+    problem = bounds_problem(args)
+    if problem:
+        print(f"bite_explore: {problem}")
         return 2
     try:
-        plan = load_plan(*plan_paths(args.plan))
+        paths = plan_paths(args.plan)
+        plan = load_plan(*paths)
     except (PlanError, OSError) as error:
         print(f"bite_explore: {error}")
         return 2
-    world = World(plan, [f"robot{i}" for i in range(1, args.robots + 1)])
-    world.start()
-    report = explore(world, Bounds(depth=args.depth, losses=args.losses, kills=args.kills,
-                                   budget=args.budget), first_only=False)
-    for violation in report.violations:
-        print(f"VIOLATION {violation.prop}: {violation.detail}")
-        for number, step in enumerate(violation.trace, 1):
-            print(f"  {number:3}. {step}")
-    if not report.complete:
-        print("(the budget ended it: states within the depth bound were left unexplored)")
+    start = World(plan, [f"robot{i}" for i in range(1, args.robots + 1)],
+                  any_answer=args.methods == "any")
+    start.start()
+    report = explore(start, Bounds(depth=args.depth, losses=args.losses, kills=args.kills,
+                                   budget=args.budget, horizon=args.horizon),
+                     first_only=False)
+    if report.violations:
+        _tell(start, report, os.path.abspath(paths[0]), args)
+    if report.covered():
+        print(f"(not covered: {report.covered()})")
     print(report.line(), flush=True)
     return 0 if not report.violations else 1
+
+
+def _tell(start: World, report: Report, plan_path: str, args: argparse.Namespace) -> None:
+    """The first violation, shortened, and how many of each property the rest are."""
+    first = report.violations[0]
+    steps = tuple(zip(first.steps, first.trace))
+    short, found = shorten(start, steps, first.prop, args.horizon)
+    prop, detail = found if found is not None else (first.prop, first.detail)
+    print(f"VIOLATION {prop}: {detail}")
+    print(f"  {len(short)} steps from the start (of {len(first.trace)} as found):")
+    for number, (_step, words) in enumerate(short, 1):
+        print(f"  {number:3}. {words}")
+    if args.trace:
+        trace = Trace(plan_path, start.team, prop, detail, short, args.methods)
+        with open(args.trace, "w", encoding="utf-8") as out:
+            out.write(trace.text())
+        print(f"  written to {args.trace}: bite_sim --replay {args.trace}")
+    counts = collections.Counter(v.prop for v in report.violations[1:])
+    for name, count in sorted(counts.items()):
+        print(f"  and {count} more of {name}")

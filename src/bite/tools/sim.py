@@ -11,6 +11,8 @@ for seed N (bite.sim.faults), and exits 0 only when the team finished it as one 
 With `--package-dir DIR` it runs another package's plan.xml with the behaviours its
 src/BehaviorLauncher.py registers (or `--launcher FILE`'s), and exits 0 when every robot
 halted ok: the sample's story is checked only for bite's own sample.
+With `--replay TRACE` it runs a counterexample `bite_explore --trace` wrote, step by step,
+and exits 1 while it still breaks its property (bite.tools.replay).
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ from bite.sim.simulation import NetConfig, Simulation
 from bite.sim.host import BehaviorClasses
 from bite.sim.links import LINUX_RTO_MAX
 from bite.runs.story import attack_rounds, check_sample
+from bite.tools.replay import run_trace
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -72,6 +75,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="with --tcp-loss: retransmissions that wait the least "
                         "timeout before it doubles (6, thin-stream linear timeouts; 0 "
                         "is Linux's default, as rospy leaves it)")
+    parser.add_argument("--replay", default="", metavar="TRACE",
+                        help="run a counterexample bite_explore wrote (--trace) again and "
+                             "print it as a story")
     parser.add_argument("--faults-seed", type=int, default=None, metavar="N",
                         help="partitions and pauses drawn for seed N, as the healing "
                              "tests do (the team must finish as one team)")
@@ -132,8 +138,8 @@ def _launcher(args: argparse.Namespace) -> Tuple[str, bool]:
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
-    if args.mission_seed is not None:
-        return replay(args)
+    if args.replay or args.mission_seed is not None:
+        return run_trace(args.replay) if args.replay else replay(args)
     if args.robots < 2:
         print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
         return 2
