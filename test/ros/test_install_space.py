@@ -122,3 +122,39 @@ def test_catkin_build_installs_a_bite_whose_tools_work(tmp_path_factory, tmp_pat
     made = user(install, f"rosrun bite bite_create_pkg my_mission {tmp_path}", tmp_path)
     assert made.returncode == 0, made.stdout + made.stderr
     assert (tmp_path / "my_mission" / "src" / "BehaviorLauncher.py").exists()
+
+
+def readme_explore_example():
+    """The README's worked bite_explore example: its plan, and its two commands."""
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as handle:
+        after = handle.read().split("<!-- explore-example -->", 1)[1]
+    plan = after.split("```xml\n", 1)[1].split("```", 1)[0]
+    commands = after.split("```bash\n", 1)[1].split("```", 1)[0].strip().splitlines()
+    return plan, commands
+
+
+def test_the_readmes_explore_example_as_typed(install, tmp_path):
+    """Saved as track.xml, the plan's finding is liveness from the start; its trace
+    replays as a story; with the termination the README suggests, both pass."""
+    plan, (explore, replay) = readme_explore_example()
+    assert explore.startswith("rosrun bite bite_explore track.xml") and \
+        replay == "rosrun bite bite_sim --replay track.trace"
+    (tmp_path / "track.xml").write_text(plan)
+    found = user(install, explore, tmp_path)
+    assert found.returncode == 1, found.stdout + found.stderr
+    assert "VIOLATION liveness: robot1 (running track), robot2 (running track) not " \
+           "halted" in found.stdout and "0 steps from the start" in found.stdout
+    shown = user(install, replay, tmp_path)
+    assert shown.returncode == 1, shown.stdout + shown.stderr
+    assert "DECISION track" in shown.stdout
+    assert shown.stdout.strip().endswith("FAILED: track.trace breaks 'liveness'")
+    mended = plan.replace("<preCond>TargetFound</preCond>",
+                          "<preCond>TargetFound</preCond>\n"
+                          "      <termCond>TargetLost</termCond>")
+    (tmp_path / "track.xml").write_text(mended)
+    again = user(install, replay, tmp_path)
+    assert again.returncode == 0 and again.stdout.strip().endswith(
+        "OK: track.trace no longer breaks 'liveness'"), again.stdout + again.stderr
+    clean = user(install, explore.replace(" --trace track.trace", ""), tmp_path)
+    assert clean.returncode == 0 and clean.stdout.strip().endswith(": 0 violations"), \
+        clean.stdout + clean.stderr

@@ -63,6 +63,14 @@ def test_the_sample_within_a_small_bound_has_no_violation():
     assert report.complete and report.continued > 100, "liveness checked at the bound"
 
 
+def test_the_sample_on_three_robots_with_a_loss_and_a_death_has_no_violation():
+    """Every order to depth 3 (about a minute on two cores), and the fault-free
+    continuation to the end of the plan from each state there."""
+    report = explore(started(3), Bounds(depth=3, losses=1, kills=1, budget=240.0))
+    assert report.violations == [], report.violations[0]
+    assert report.states > 1000 and report.continued > 1000, report.covered()
+
+
 def test_parts_heard_again_heal_into_one_team_in_every_order_to_a_bound():
     report = explore(robot3_was_apart(), Bounds(depth=3, budget=60.0))
     assert report.violations == [], report.violations[0]
