@@ -51,7 +51,7 @@ def main(argv: List[str] = None) -> int:
     parser.add_argument("--losses", type=int, default=1)
     parser.add_argument("--kills", type=int, default=1)
     args = parser.parse_args(argv)
-    sys.path.insert(0, HERE)
+    sys.path[:0] = [HERE, os.path.join(ROOT, "src")]
     from results import save_rows
     rows = []
     for robots in args.robots:
