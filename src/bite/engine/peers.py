@@ -24,7 +24,6 @@ from bite.team.stackinfo import StackItem, parse_stack
 
 
 # what a teammate's heartbeat calls for (Peers.after_heartbeat)
-STOPPED, APART, UNSETTLED = "stopped", "apart", "unsettled"
 
 
 class Peers:
@@ -53,7 +52,8 @@ class Peers:
 
     # ------------------------------------------------------------------ views
     def standing(self, member: str) -> Teammate:
-        """A copy of `member`'s record (for tests and digests; nobody changes it here)."""
+        """A copy of `member`'s record: what a test or a digest reads of it. The records
+        themselves change only through this class's transitions below."""
         return replace(self._mates[member])
 
     @property
@@ -136,25 +136,12 @@ class Peers:
             mate.finished()
         elif msg.phase == HALTED_NOT_OK:
             mate.stopped = True
-        mate.declares_me = declares_me = bool(msg.team) and self.robot not in msg.team
-        # after_heartbeat, written out: this runs for every heartbeat of every teammate
-        if mate.stopped:
-            return STOPPED
-        if mate.finish is not RUNNING and (mate.unsettled or declares_me):
-            return APART
-        return UNSETTLED if mate.unsettled else ""
+        mate.declares_me = bool(msg.team) and self.robot not in msg.team
+        return mate.calls_for()
 
     def after_heartbeat(self, member: str) -> str:
-        """What `member`'s heartbeat just read calls for: STOPPED (it halted with an
-        error), APART (it finished apart from this robot: heard again after a
-        readmission, or its heartbeats leave this robot out), UNSETTLED (compare
-        stacks: readmitted or rejoined), or "" (nothing)."""
-        mate = self._mates[member]
-        if mate.stopped:
-            return STOPPED
-        if mate.finish is not RUNNING and (mate.unsettled or mate.declares_me):
-            return APART
-        return UNSETTLED if mate.unsettled else ""
+        """What `member`'s heartbeat just read calls for (Teammate.calls_for)."""
+        return self._mates[member].calls_for()
 
     def missed(self, sender: str) -> bool:
         """Whether a teammate's last heartbeat says it does not hear `sender` but hears

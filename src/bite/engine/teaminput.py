@@ -19,7 +19,8 @@ from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, HALTED_NOT_OK
 from bite.engine.healer import Healer
 from bite.engine.outbox import Outbox
-from bite.engine.peers import APART, STOPPED, UNSETTLED, Peers
+from bite.engine.peers import Peers
+from bite.engine.teammate import APART, STOPPED, UNSETTLED
 from bite.engine.relay import Relay
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous

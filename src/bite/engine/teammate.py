@@ -27,6 +27,9 @@ class Finish(enum.Enum):
 # on the Enum class costs six times a module global's
 RUNNING, HALTED, DEPARTED = Finish.RUNNING, Finish.HALTED, Finish.DEPARTED
 
+# what a teammate's heartbeat calls for (Teammate.calls_for)
+STOPPED, APART, UNSETTLED = "stopped", "apart", "unsettled"
+
 
 @dataclass
 class Teammate:
@@ -45,6 +48,17 @@ class Teammate:
     def halted(self) -> bool:
         """It finished the plan (halted, or departed since)."""
         return self.finish is not RUNNING
+
+    def calls_for(self) -> str:
+        """What this teammate's last heartbeat calls for: STOPPED (it halted with an
+        error), APART (it finished apart from this robot: heard again after a
+        readmission, or its heartbeats leave this robot out), UNSETTLED (compare stacks:
+        readmitted or rejoined), or "" (nothing)."""
+        if self.stopped:
+            return STOPPED
+        if self.finish is not RUNNING and (self.unsettled or self.declares_me):
+            return APART
+        return UNSETTLED if self.unsettled else ""
 
     def finished(self) -> None:
         """Its heartbeat says it halted (ok): still waited for at barriers, it answers
