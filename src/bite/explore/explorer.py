@@ -19,7 +19,6 @@ reported with the steps that led to it, in order.
 from __future__ import annotations
 
 import collections
-import copy
 import hashlib
 import time
 from dataclasses import dataclass, field
@@ -109,7 +108,7 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
             frontier.append(node)  # the depth bound: what lies beyond is not explored
             continue
         for step in _choices(node, bounds):
-            world = copy.deepcopy(node.world, {id(node.world.plan): node.world.plan})
+            world = node.world.copy()
             said = describe(world, step)
             trace, steps = node.trace + (said,), node.steps + (step,)
             report.transitions += 1
@@ -187,7 +186,7 @@ def _distinct(world: World) -> List[int]:
 
 def state_key(world: World) -> str:
     flights = sorted((f.sender, f.receiver, repr(f.msg)) for f in world.flights)
-    parts = ([world.engines[r].digest() for r in world.team], flights,
+    parts = ([world.digest(r) for r in world.team], flights,
              [(r, repr(c)) for r, c in world.calls],
              [sorted(world.running[r]) for r in world.team], sorted(world.written),
              sorted(world.dead), round(world.now, 6))

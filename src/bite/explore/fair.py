@@ -10,7 +10,6 @@ expanded passes through a state it reached: checking the continuation from the s
 did not expand covers the rest."""
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple
 
@@ -54,7 +53,7 @@ def continue_fairly(start: World, horizon: float,
                     ) -> FairEnd:
     """The continuation of a copy of `start` for up to `horizon` virtual seconds;
     `check` (a safety check) is asked after every step."""
-    world = copy.deepcopy(start, {id(start.plan): start.plan})
+    world = start.copy()
     until = world.now + horizon
     count = 0
     for count in range(STEPS):

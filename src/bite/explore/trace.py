@@ -20,7 +20,6 @@ left out, and whatever the shorter list then does is what it means.
 """
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 from typing import Callable, List, Optional, Sequence, Tuple
 
@@ -85,7 +84,7 @@ def replay(start: World, steps: Sequence[Tuple[Step, str]],
     """The steps taken in a copy of `start`, each checked to say what it said, and the
     first safety property broken on the way (or an exception); `each` is told every
     step after it is taken. TraceError when a step does not fit."""
-    world = copy.deepcopy(start, {id(start.plan): start.plan})
+    world = start.copy()
     for number, (step, words) in enumerate(steps, 1):
         try:
             said = describe(world, step)
@@ -129,7 +128,7 @@ def shorten(start: World, steps: Sequence[Tuple[Step, str]], prop: str,
 def _by_words(start: World, words: Sequence[str]) -> List[Tuple[Step, str]]:
     """The steps whose words are `words`, found in turn among the choices of each
     state (one that fits none is left out)."""
-    world = copy.deepcopy(start, {id(start.plan): start.plan})
+    world = start.copy()
     taken: List[Tuple[Step, str]] = []
     for said in words:
         step = next((s for s in all_choices(world) if describe(world, s) == said), None)

@@ -15,7 +15,8 @@ messages delivered in the order sent, calls answered, deadlines met in time orde
 """
 from __future__ import annotations
 
-import itertools
+import io
+import pickle
 from dataclasses import dataclass, field
 from typing import Callable, Dict, FrozenSet, Iterable, List, Mapping, Optional, Sequence, Tuple
 
@@ -75,7 +76,8 @@ class World:
             {r: {} for r in team}
         self._methods = dict(self.methods if self.methods is not None else
                              {**protocols.ALLOCATE_METHODS, **protocols.VOTE_METHODS})
-        self._clock = itertools.count(1)                   # fact versions, world-wide
+        self._versions = 0                                  # fact versions, world-wide
+        self._digests: Dict[str, str] = {}                  # World.digest
 
     # ------------------------------------------------------------- the steps
     def start(self) -> None:
@@ -152,7 +154,8 @@ class World:
         """A behaviour of `robot` wrote key := value: its engine takes it, and a FACT
         message goes to each teammate, as its knowledge base sends a condition fact."""
         self.written.add(key)
-        fact = Fact(next(self._clock), robot, key, value)
+        self._versions += 1
+        fact = Fact(self._versions, robot, key, value)
         self._apply(robot, self.engines[robot].on_fact(fact, self.now))
         others = tuple(m for m in self.team if m != robot)
         msg = TeamMsg(sender=robot, kind=FACT, recipients=others,
@@ -218,6 +221,23 @@ class World:
                     return
                 self.tick(robot)
 
+    # ----------------------------------------------------------- copies, digests
+    def copy(self) -> "World":
+        """An independent copy sharing only the plan (nobody changes a plan). Pickled
+        and read back: several times faster than copy.deepcopy for a world of engines,
+        which was two thirds of an exploration's time."""
+        buffer = io.BytesIO()
+        _PlanKeeper(buffer, self.plan).dump(self)
+        return pickle.loads(buffer.getvalue())
+
+    def digest(self, robot: str) -> str:
+        """`robot`'s engine's digest, kept until that engine is next called (a step
+        changes one engine: the others' digests are not computed again)."""
+        known = self._digests.get(robot)
+        if known is None:
+            known = self._digests[robot] = self.engines[robot].digest()
+        return known
+
     # ----------------------------------------------------------- what is seen
     def events(self, robot: Optional[str] = None, kind: Optional[str] = None
                ) -> List[EngineEvent]:
@@ -229,6 +249,7 @@ class World:
 
     # ------------------------------------------------------------- internals
     def _apply(self, robot: str, actions: Iterable[object]) -> None:
+        self._digests.pop(robot, None)
         known = self.decided[robot]
         for ident in self.engines[robot].rendezvous.book.completed():
             if ident not in known:
@@ -249,3 +270,25 @@ class World:
                 self.happened.append(Happened(self.now, robot, action))
             elif isinstance(action, Halt):
                 self.halted[robot] = action
+
+
+_PLANS: Dict[int, Plan] = {}     # the plans copies share, by id (few: one per world)
+
+
+def _shared_plan(key: int) -> Plan:
+    return _PLANS[key]
+
+
+class _PlanKeeper(pickle.Pickler):
+    """Pickles a world with its plan left out (named, not written). reducer_override is
+    asked of fewer objects than persistent_id (not of strings, numbers or containers)."""
+
+    def __init__(self, out: io.BytesIO, plan: Plan) -> None:
+        super().__init__(out, protocol=pickle.HIGHEST_PROTOCOL)
+        self._plan = plan
+        _PLANS[id(plan)] = plan
+
+    def reducer_override(self, obj: object) -> object:
+        if obj is self._plan:
+            return _shared_plan, (id(obj),)
+        return NotImplemented
