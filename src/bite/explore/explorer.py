@@ -2,11 +2,11 @@
 
 From each state of a World (bite.explore.world) every choice a real run could make is
 taken in a copy of it: any message in flight delivered next (datagrams: any order), a
-method call answered, a behaviour finishing its work (writing what its termination
+method call answered (each way its contract allows, for a method the world does not run), a behaviour finishing its work (writing what its termination
 reads), a robot's next deadline come (early or late against the others'), and, within
-their budgets, a message lost or a robot killed. States are told apart by their digest:
+their budgets, a message lost or duplicated, a robot killed or a dead one started again. States are told apart by their digest:
 every engine's snapshot (bite.engine.snapshot), the messages in flight as a multiset,
-the calls, what the robots run, the keys written, the dead and the clock; one reached
+the calls, what the robots run, the facts written, the dead and the clock; one reached
 again is not explored again. Nothing else cuts the space yet (no symmetry, no
 partial-order reduction), so what a bound leaves uncovered is said (`Report.complete`).
 
@@ -37,6 +37,8 @@ class Bounds:
     depth: int = 30            # steps from the start
     losses: int = 0            # messages lost, at most, on a path
     kills: int = 0             # robots killed, at most, on a path
+    duplicates: int = 0        # messages duplicated, at most, on a path
+    restarts: int = 0          # dead robots started again, at most, on a path
     budget: float = 60.0       # seconds of exploring
     states: int = 1_000_000    # states kept, at most
     horizon: float = 120.0     # virtual seconds the fair continuation may take to end
@@ -82,8 +84,22 @@ class _Node:
     world: World
     trace: Tuple[str, ...]
     steps: Tuple[Step, ...]
-    losses: int
-    kills: int
+    losses: int = 0
+    kills: int = 0
+    duplicates: int = 0
+    restarts: int = 0
+
+    def faults(self) -> Tuple[int, int, int, int]:
+        """The faults taken on the way here: a state reached with more of the budget
+        left is another state (it has more ahead of it)."""
+        return self.losses, self.kills, self.duplicates, self.restarts
+
+    def after(self, world: World, trace: Tuple[str, ...], steps: Tuple[Step, ...],
+              verb: str) -> "_Node":
+        """The node `verb` led to, its faults counted."""
+        return _Node(world, trace, steps, self.losses + (verb == "lose"),
+                     self.kills + (verb == "kill"), self.duplicates + (verb == "duplicate"),
+                     self.restarts + (verb == "restart"))
 
 
 def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) -> Report:
@@ -94,8 +110,8 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
     report = Report()
     began = time.monotonic()
     explore_until = began + bounds.budget * (LIVENESS_SHARE if bounds.liveness else 1.0)
-    seen: Set[str] = {state_key(start)}
-    queue: Deque[_Node] = collections.deque([_Node(start, (), (), 0, 0)])
+    seen: Set[str] = {state_key(start, (0, 0, 0, 0))}
+    queue: Deque[_Node] = collections.deque([_Node(start, (), ())])
     frontier: List[_Node] = []
     report.states = 1
     while queue:
@@ -120,7 +136,8 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
                 if first_only:
                     return report
                 continue
-            key = state_key(world)
+            following = node.after(world, trace, steps, step[0])
+            key = state_key(world, following.faults())
             if key in seen:
                 continue
             seen.add(key)
@@ -132,8 +149,7 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
                 if first_only:
                     return report
                 continue
-            queue.append(_Node(world, trace, steps, node.losses + (step[0] == "lose"),
-                               node.kills + (step[0] == "kill")))
+            queue.append(following)
     if bounds.liveness:
         _continue_frontier(frontier, began + bounds.budget, bounds, report, first_only)
     return report
@@ -156,7 +172,7 @@ def _continue_frontier(frontier: List[_Node], until: float, bounds: Bounds,
 
 def all_choices(world: World) -> List[Step]:
     """Every step a real run could take in `world`, losses and deaths unbounded."""
-    return _choices(_Node(world, (), (), 0, 0), Bounds(losses=1, kills=1))
+    return _choices(_Node(world, (), ()), Bounds(losses=1, kills=1, duplicates=1, restarts=1))
 
 
 def _choices(node: _Node, bounds: Bounds) -> List[Step]:
@@ -171,8 +187,12 @@ def _choices(node: _Node, bounds: Bounds) -> List[Step]:
     steps += [("tick", r) for r in live if r not in world.halted]
     if node.losses < bounds.losses:
         steps += [("lose", str(i)) for i in _distinct(world)]
+    if node.duplicates < bounds.duplicates:
+        steps += [("duplicate", str(i)) for i in _distinct(world)]
     if node.kills < bounds.kills and len(live) > 1:
         steps += [("kill", r) for r in live]
+    if node.restarts < bounds.restarts:
+        steps += [("restart", r) for r in world.dead]
     return steps
 
 
@@ -184,10 +204,14 @@ def _distinct(world: World) -> List[int]:
     return sorted(first.values())
 
 
-def state_key(world: World) -> str:
+def state_key(world: World, faults: Tuple[int, ...]) -> str:
+    """What tells two states apart: every engine's digest, the messages in flight (a
+    multiset), the calls, what the robots run, the facts written, the dead, the clock,
+    and the faults taken on the way."""
     flights = sorted((f.sender, f.receiver, repr(f.msg)) for f in world.flights)
     parts = ([world.digest(r) for r in world.team], flights,
              [(r, repr(c)) for r, c in world.calls],
-             [sorted(world.running[r]) for r in world.team], sorted(world.written),
-             sorted(world.dead), round(world.now, 6))
+             [sorted(world.running[r]) for r in world.team],
+             [(f.clock, f.origin, f.key) for f in world.facts],
+             sorted(world.dead), round(world.now, 6), faults)
     return hashlib.sha256(repr(parts).encode("utf-8")).hexdigest()

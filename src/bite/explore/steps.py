@@ -11,7 +11,7 @@ from bite.explore.world import World
 
 Step = Tuple[str, str]
 
-VERBS = ("answer", "deliver", "finish", "tick", "lose", "kill")
+VERBS = ("answer", "deliver", "finish", "tick", "lose", "duplicate", "kill", "restart")
 
 
 def take(world: World, step: Step) -> None:
@@ -27,8 +27,12 @@ def take(world: World, step: Step) -> None:
         world.tick(arg)
     elif verb == "finish":
         world.finish(arg)
+    elif verb == "duplicate":
+        world.duplicate(int(arg))
     elif verb == "kill":
         world.kill(arg)
+    elif verb == "restart":
+        world.restart(arg)
     else:
         raise ValueError(f"unknown step {step}")
 
@@ -36,7 +40,7 @@ def take(world: World, step: Step) -> None:
 def describe(world: World, step: Step) -> str:
     """`step` as a person reads it, in the state before it is taken."""
     verb, arg = step
-    if verb in ("deliver", "lose"):
+    if verb in ("deliver", "lose", "duplicate"):
         flight = world.flights[int(arg)]
         what = f"{flight.msg.kind} {flight.msg.barrier}".rstrip()
         return f"{verb} {flight.sender}->{flight.receiver} {what}"

@@ -1,6 +1,7 @@
 """A few real engines (bite.engine.Engine, what BITE.py runs) on a network whose every
-step is chosen by the caller: deliver this message, lose that one, answer a method call,
-let a robot's next deadline come, end a behaviour, write a fact, kill a robot.
+step is chosen by the caller: deliver this message, lose or duplicate that one, answer a
+method call, let a robot's next deadline come, end a behaviour, write a fact, kill a robot
+or start it again.
 
 Nothing happens by itself, so a test can script a case step by step and check the
 actions and state that follow (the rule tables, test/unit/rules/), and an explorer can
@@ -70,7 +71,8 @@ class World:
         self.halted: Dict[str, Halt] = {}
         self.dead: List[str] = []
         self.cuts: set = set()       # (sender, receiver): what is sent on these is lost
-        self.written: set = set()    # the keys behaviours wrote
+        self.written: set = set()    # (robot, key): the keys behaviours wrote
+        self.facts: List[Fact] = []  # ... and the facts they wrote, in order
         # each barrier a robot completed, with who held whom failed as it did
         self.decided: Dict[str, Dict[str, FrozenSet[Tuple[str, str]]]] = \
             {r: {} for r in team}
@@ -153,9 +155,10 @@ class World:
     def write(self, robot: str, key: str, value: str = "True") -> None:
         """A behaviour of `robot` wrote key := value: its engine takes it, and a FACT
         message goes to each teammate, as its knowledge base sends a condition fact."""
-        self.written.add(key)
+        self.written.add((robot, key))
         self._versions += 1
         fact = Fact(self._versions, robot, key, value)
+        self.facts.append(fact)
         self._apply(robot, self.engines[robot].on_fact(fact, self.now))
         others = tuple(m for m in self.team if m != robot)
         msg = TeamMsg(sender=robot, kind=FACT, recipients=others,
@@ -165,14 +168,14 @@ class World:
 
     def finishing(self, robot: str) -> Optional[Entry]:
         """The entry whose behaviour `robot` would finish next: the deepest it runs whose
-        termination reads a key nobody has written yet (what a behaviour does when its
-        work is done), or None. Each key is written once in a world: a second behaviour
-        writing what the team knows already would add states and nothing else."""
+        termination reads a key that does not hold for `robot` and that it has not
+        written itself (what a behaviour does when its work is done), or None. A robot
+        writes a key once: writing it again adds states and nothing else; a key a
+        teammate wrote that never reached it (the teammate died first) it writes too."""
         if robot in self.dead or robot in self.halted:
             return None
         for entry in reversed(list(self.running[robot].values())):
-            keys = self.plan.nodes[entry.node].termconds
-            if keys and any(k not in self.written for k in keys):
+            if self._unmet(robot, self.plan.nodes[entry.node].termconds):
                 return entry
         return None
 
@@ -181,9 +184,12 @@ class World:
         keys its termination reads."""
         entry = self.finishing(robot)
         assert entry is not None, f"{robot} runs nothing it could finish"
-        for key in self.plan.nodes[entry.node].termconds:
-            if key not in self.written:
-                self.write(robot, key)
+        for key in self._unmet(robot, self.plan.nodes[entry.node].termconds):
+            self.write(robot, key)
+
+    def _unmet(self, robot: str, keys: Sequence[str]) -> List[str]:
+        holds = self.engines[robot].facts.holds
+        return [k for k in keys if (robot, k) not in self.written and not holds(k)]
 
     def end(self, robot: str, node: str, code: int = 1) -> None:
         """`robot`'s behaviour of the running entry of `node` exits with `code`."""
@@ -191,6 +197,25 @@ class World:
         del self.running[robot][entry.ident]
         self._apply(robot, self.engines[robot].on_behavior_exit(entry.ident, code,
                                                                 self.now))
+
+    def duplicate(self, index: int = 0) -> None:
+        """The `index`th message in flight will arrive twice."""
+        self.flights.append(self.flights[index])
+
+    def restart(self, robot: str) -> None:
+        """Dead `robot`'s main node is started again (a new incarnation, rejoining the
+        team where it is, as roslaunch's respawn does); its knowledge base, which lived
+        on, gives it the condition facts written so far."""
+        self.dead.remove(robot)
+        old = self.engines[robot]
+        engine = self.engines[robot] = Engine(robot, self.plan, self.team, self.config,
+                                              incarnation=old.incarnation + 1)
+        self.running[robot] = {}
+        self.halted.pop(robot, None)
+        self.decided[robot] = {}
+        self._apply(robot, engine.start(self.now, rejoin=True))
+        for fact in self.facts:
+            self._apply(robot, engine.on_fact(fact, self.now))
 
     def kill(self, robot: str) -> None:
         """`robot` dies: what it sent and what was on its way to it are gone."""

@@ -1,8 +1,8 @@
 """`bite_explore`: every interleaving of a plan's run on a few robots, to a bound.
 
     bite_explore [PLAN_OR_PACKAGE] [--robots N] [--depth D] [--losses K] [--kills K]
-                 [--budget SECONDS] [--horizon SECONDS] [--methods standard|any]
-                 [--trace FILE]
+                 [--duplicates K] [--restarts K] [--budget SECONDS] [--horizon SECONDS]
+                 [--methods standard|any] [--trace FILE]
 
 Runs the real engines (bite.engine, what BITE.py runs) of N robots for the plan (a
 plan.xml, beside its dependencies.xml, or a package folder; bite's own sample without
@@ -10,7 +10,8 @@ one), with the standard Allocate/Vote methods (a method the plan names that bite
 not have, and with `--methods any` every method, answered every way its contract allows:
 bite.explore.answers), and explores breadth first every order
 in which their messages can arrive, their calls be answered, their behaviours finish and
-their deadlines come, and up to K lost messages and K killed robots (bite.explore.explorer
+their deadlines come, and up to K lost (or duplicated) messages and K killed (or restarted) robots
+(bite.explore.explorer
 says what is checked). The first violation is shortened to the fewest steps that still
 break its property and printed (and written to FILE for `bite_sim --replay FILE`); the
 others are counted by property. The last line:
@@ -41,6 +42,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--depth", type=int, default=30, help="steps from the start")
     parser.add_argument("--losses", type=int, default=0, help="messages lost on a path")
     parser.add_argument("--kills", type=int, default=0, help="robots killed on a path")
+    parser.add_argument("--duplicates", type=int, default=0,
+                        help="messages duplicated on a path")
+    parser.add_argument("--restarts", type=int, default=0,
+                        help="dead robots started again on a path")
     parser.add_argument("--budget", type=float, default=60.0, help="seconds of exploring")
     parser.add_argument("--horizon", type=float, default=120.0,
                         help="virtual seconds the team has to finish, fault-free, from "
@@ -66,8 +71,8 @@ def plan_paths(given: str) -> tuple:
 def bounds_problem(args: argparse.Namespace) -> str:
     if not 2 <= args.robots <= 4:
         return "--robots takes 2 to 4 (the states of more do not fit a run)"
-    if args.depth < 1 or args.losses < 0 or args.kills < 0:
-        return "--depth takes 1 or more, --losses and --kills 0 or more"
+    if args.depth < 1 or min(args.losses, args.kills, args.duplicates, args.restarts) < 0:
+        return "--depth takes 1 or more, --losses, --kills, --duplicates, --restarts 0 or more"
     if args.budget <= 0 or args.horizon <= 0:
         return "--budget and --horizon take a number of seconds above 0"
     return ""
@@ -89,6 +94,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                   any_answer=args.methods == "any")
     start.start()
     report = explore(start, Bounds(depth=args.depth, losses=args.losses, kills=args.kills,
+                                   duplicates=args.duplicates, restarts=args.restarts,
                                    budget=args.budget, horizon=args.horizon),
                      first_only=False)
     if report.violations:
