@@ -77,6 +77,26 @@ def test_parts_heard_again_heal_into_one_team_in_every_order_to_a_bound():
     assert report.complete and report.continued > 100
 
 
+def test_duplicated_messages_change_nothing_to_a_bound():
+    report = explore(started(2), Bounds(depth=4, duplicates=1, budget=60.0))
+    assert report.violations == [], report.violations[0]
+    assert report.states > 1000
+
+
+def test_a_robot_started_again_rejoins_and_the_team_ends_as_one_in_every_order():
+    """robot2 died and was declared; each order in which it starts again and its first
+    messages come ends with the team one again (its restart is one of the choices)."""
+    world = started(2)
+    world.run(1)
+    world.kill("robot2")
+    world.run(4)
+    assert world.engines["robot1"].failed == {"robot2"}
+    report = explore(world, Bounds(depth=3, restarts=1, budget=60.0))
+    assert report.violations == [], report.violations[0]
+    restarted = explore(world, Bounds(depth=1, restarts=1, liveness=False))
+    assert restarted.states == explore(world, Bounds(depth=1, liveness=False)).states + 1
+
+
 def test_a_barrier_that_counts_one_ready_too_few_is_found(monkeypatch):
     monkeypatch.setattr(Rendezvous, "complete", one_ready_too_few)
     report = explore(started(3), Bounds(depth=6, budget=30.0))

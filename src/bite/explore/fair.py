@@ -1,17 +1,20 @@
 """The fault-free fair continuation of a World, as steps the explorer also takes: from
 any state, what a healthy run does next. Calls are answered, then messages delivered in
 the order sent, then a behaviour that can finish its work does (in team order), then the
-earliest deadline of any live robot comes. Behaviours finish only while no live robot
-holds a live teammate failed: in a run where a part's behaviours outpace the merge, the
-parts finish apart, as designed (docs/failures.md); the continuation asks whether the
-team heals. Each of these is one of the explorer's own
+earliest deadline of any live robot comes. Behaviours finish only while the team is
+settled (`settled`: nobody held failed, restarted and waiting to be taken back, or at a
+merge): in a run where a part's behaviours outpace the merge, the parts finish apart, as
+designed (docs/failures.md); the continuation asks whether the team heals. Each of these is one of the explorer's own
 choices in that state (bite.explore.explorer), so the continuation of a state it
 expanded passes through a state it reached: checking the continuation from the states it
 did not expand covers the rest."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Optional, Tuple
+from typing import Callable, List, Optional, Tuple
+
+from bite.engine import JOINING
+from bite.team.barriernames import parse_merge
 
 from bite.explore.steps import Step, take
 from bite.explore.world import World
@@ -36,7 +39,7 @@ def fair_step(world: World) -> Optional[Step]:
     if world.flights:
         return ("deliver", "0")
     live = [r for r in world.team if r not in world.dead]
-    if not any(world.engines[r].failed - set(world.dead) for r in live):
+    if settled(world, live):
         # behaviours take time: a team that is apart is one again (or has found the
         # teammate gone) before the next one finishes its work
         for robot in live:
@@ -46,6 +49,19 @@ def fair_step(world: World) -> Optional[Step]:
     if not waiting:
         return None
     return ("tick", min(waiting, key=lambda r: (world.engines[r].next_deadline(), r)))
+
+
+def settled(world: World, live: List[str]) -> bool:
+    """Whether the team is one: no live robot holds a live teammate failed, waits to be
+    taken back (JOINING, restarted) or waits at a merge."""
+    for robot in live:
+        engine = world.engines[robot]
+        barrier = engine.rendezvous.open
+        if engine.failed - set(world.dead) or engine.phase == JOINING or (
+                barrier is not None and barrier.outcome is None and
+                parse_merge(barrier.ident) is not None):
+            return False
+    return True
 
 
 def continue_fairly(start: World, horizon: float,
