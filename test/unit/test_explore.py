@@ -226,3 +226,15 @@ def test_a_trace_that_does_not_fit_is_refused_naming_its_line(tmp_path, capsys):
     bad.write_text("plan x\nrobots robot1 robot2\nstep deliver\n")
     assert sim_main(["--replay", str(bad)]) == 2
     assert "bad.trace:3: a step is 'step VERB ARG | WORDS'" in capsys.readouterr().out
+
+
+def test_in_order_each_link_delivers_only_its_first_message():
+    from bite.explore.explorer import all_choices
+    world = started(3)
+    links = {(f.sender, f.receiver) for f in world.flights}
+    assert len(world.flights) > len(links), "some link has more than one in flight"
+    first = [s for s in all_choices(world, in_order=True) if s[0] == "deliver"]
+    anyhow = [s for s in all_choices(world) if s[0] == "deliver"]
+    assert len(first) == len(links) < len(anyhow)
+    report = explore(world, Bounds(depth=4, in_order=True, budget=60.0))
+    assert report.violations == [], report.violations[0]

@@ -1,7 +1,8 @@
 """Every interleaving, to a bound: the states a few real engines can reach, breadth first.
 
 From each state of a World (bite.explore.world) every choice a real run could make is
-taken in a copy of it: any message in flight delivered next (datagrams: any order), a
+taken in a copy of it: any message in flight delivered next (datagrams: any order; with
+`in_order`, as the topic's TCP links deliver, the first of each link), a
 method call answered (each way its contract allows, for a method the world does not run), a behaviour finishing its work (writing what its termination
 reads), a robot's next deadline come (early or late against the others'), and, within
 their budgets, a message lost or duplicated, a robot killed or a dead one started again. States are told apart by their digest:
@@ -39,6 +40,7 @@ class Bounds:
     kills: int = 0             # robots killed, at most, on a path
     duplicates: int = 0        # messages duplicated, at most, on a path
     restarts: int = 0          # dead robots started again, at most, on a path
+    in_order: bool = False     # each link delivers in the order sent (the topic, TCP)
     budget: float = 60.0       # seconds of exploring
     states: int = 1_000_000    # states kept, at most
     horizon: float = 120.0     # virtual seconds the fair continuation may take to end
@@ -110,7 +112,7 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
     report = Report()
     began = time.monotonic()
     explore_until = began + bounds.budget * (LIVENESS_SHARE if bounds.liveness else 1.0)
-    seen: Set[str] = {state_key(start, (0, 0, 0, 0))}
+    seen: Set[str] = {state_key(start, (0, 0, 0, 0), bounds.in_order)}
     queue: Deque[_Node] = collections.deque([_Node(start, (), ())])
     frontier: List[_Node] = []
     report.states = 1
@@ -137,7 +139,7 @@ def explore(start: World, bounds: Bounds = Bounds(), first_only: bool = True) ->
                     return report
                 continue
             following = node.after(world, trace, steps, step[0])
-            key = state_key(world, following.faults())
+            key = state_key(world, following.faults(), bounds.in_order)
             if key in seen:
                 continue
             seen.add(key)
@@ -170,9 +172,10 @@ def _continue_frontier(frontier: List[_Node], until: float, bounds: Bounds,
                 return
 
 
-def all_choices(world: World) -> List[Step]:
-    """Every step a real run could take in `world`, losses and deaths unbounded."""
-    return _choices(_Node(world, (), ()), Bounds(losses=1, kills=1, duplicates=1, restarts=1))
+def all_choices(world: World, in_order: bool = False) -> List[Step]:
+    """Every step a real run could take in `world`, faults unbounded."""
+    return _choices(_Node(world, (), ()), Bounds(losses=1, kills=1, duplicates=1, restarts=1,
+                                                 in_order=in_order))
 
 
 def _choices(node: _Node, bounds: Bounds) -> List[Step]:
@@ -181,7 +184,8 @@ def _choices(node: _Node, bounds: Bounds) -> List[Step]:
     for index in range(len(world.calls)):
         steps += [("answer", str(index))] if world.runs_method(index) else \
             [("answer", f"{index}/{k}") for k in range(world.answers(index))]
-    steps += [("deliver", str(i)) for i in _distinct(world)]
+    steps += [("deliver", str(i)) for i in (_heads(world) if bounds.in_order
+                                            else _distinct(world))]
     live = [r for r in world.team if r not in world.dead]
     steps += [("finish", r) for r in live if world.finishing(r) is not None]
     steps += [("tick", r) for r in live if r not in world.halted]
@@ -204,11 +208,22 @@ def _distinct(world: World) -> List[int]:
     return sorted(first.values())
 
 
-def state_key(world: World, faults: Tuple[int, ...]) -> str:
+def _heads(world: World) -> List[int]:
+    """The first message in flight on each link (sender, receiver): what can arrive
+    next where each link keeps the order it was sent in."""
+    first: Dict[Tuple[str, str], int] = {}
+    for index, flight in enumerate(world.flights):
+        first.setdefault((flight.sender, flight.receiver), index)
+    return sorted(first.values())
+
+
+def state_key(world: World, faults: Tuple[int, ...], in_order: bool = False) -> str:
     """What tells two states apart: every engine's digest, the messages in flight (a
     multiset), the calls, what the robots run, the facts written, the dead, the clock,
-    and the faults taken on the way."""
-    flights = sorted((f.sender, f.receiver, repr(f.msg)) for f in world.flights)
+    and the faults taken on the way. In order, the messages of one link stay in the
+    order they were sent (a sort by link alone, which keeps it)."""
+    flights = [(f.sender, f.receiver, repr(f.msg)) for f in world.flights]
+    flights.sort(key=(lambda f: f[:2]) if in_order else None)
     parts = ([world.digest(r) for r in world.team], flights,
              [(r, repr(c)) for r, c in world.calls],
              [sorted(world.running[r]) for r in world.team],

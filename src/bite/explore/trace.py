@@ -106,10 +106,12 @@ def replay(start: World, steps: Sequence[Tuple[Step, str]],
 
 
 def shorten(start: World, steps: Sequence[Tuple[Step, str]], prop: str,
-            horizon: float) -> Tuple[Tuple[Tuple[Step, str], ...], Found]:
+            horizon: float, in_order: bool = False
+            ) -> Tuple[Tuple[Tuple[Step, str], ...], Found]:
     """The fewest of `steps` (each left out in turn, again until none can be) after
-    which `prop` is still broken, and what it says then."""
-    kept = list(_by_words(start, [w for _s, w in steps]))
+    which `prop` is still broken, and what it says then (`in_order`: only deliveries
+    each link's order allows)."""
+    kept = list(_by_words(start, [w for _s, w in steps], in_order))
     found = _breaks(start, kept, prop, horizon)
     if found is None:          # the trace as found did not break it: keep it whole
         return tuple(steps), None
@@ -117,7 +119,8 @@ def shorten(start: World, steps: Sequence[Tuple[Step, str]], prop: str,
     while shrunk:
         shrunk = False
         for index in range(len(kept)):
-            trial = _by_words(start, [w for _s, w in kept[:index] + kept[index + 1:]])
+            trial = _by_words(start, [w for _s, w in kept[:index] + kept[index + 1:]],
+                              in_order)
             got = _breaks(start, trial, prop, horizon)
             if got is not None:
                 kept, found, shrunk = trial, got, True
@@ -125,13 +128,15 @@ def shorten(start: World, steps: Sequence[Tuple[Step, str]], prop: str,
     return tuple(kept), found
 
 
-def _by_words(start: World, words: Sequence[str]) -> List[Tuple[Step, str]]:
+def _by_words(start: World, words: Sequence[str],
+              in_order: bool = False) -> List[Tuple[Step, str]]:
     """The steps whose words are `words`, found in turn among the choices of each
     state (one that fits none is left out)."""
     world = start.copy()
     taken: List[Tuple[Step, str]] = []
     for said in words:
-        step = next((s for s in all_choices(world) if describe(world, s) == said), None)
+        step = next((s for s in all_choices(world, in_order)
+                     if describe(world, s) == said), None)
         if step is None:
             continue
         try:

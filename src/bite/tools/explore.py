@@ -2,7 +2,7 @@
 
     bite_explore [PLAN_OR_PACKAGE] [--robots N] [--depth D] [--losses K] [--kills K]
                  [--duplicates K] [--restarts K] [--budget SECONDS] [--horizon SECONDS]
-                 [--methods standard|any] [--trace FILE]
+                 [--transport udp|topic] [--methods standard|any] [--trace FILE]
 
 Runs the real engines (bite.engine, what BITE.py runs) of N robots for the plan (a
 plan.xml, beside its dependencies.xml, or a package folder; bite's own sample without
@@ -50,6 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--horizon", type=float, default=120.0,
                         help="virtual seconds the team has to finish, fault-free, from "
                              "a state left unexpanded")
+    parser.add_argument("--transport", choices=("udp", "topic"), default="udp",
+                        help="udp: messages arrive in any order; topic: each link in the "
+                             "order sent (TCP)")
     parser.add_argument("--methods", choices=("standard", "any"), default="standard",
                         help="answer Allocate/Vote by bite's standard methods (a plan's "
                              "own are answered every way the contract allows), or every "
@@ -95,7 +98,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     start.start()
     report = explore(start, Bounds(depth=args.depth, losses=args.losses, kills=args.kills,
                                    duplicates=args.duplicates, restarts=args.restarts,
-                                   budget=args.budget, horizon=args.horizon),
+                                   budget=args.budget, horizon=args.horizon,
+                                   in_order=args.transport == "topic"),
                      first_only=False)
     if report.violations:
         _tell(start, report, os.path.abspath(paths[0]), args)
@@ -109,7 +113,8 @@ def _tell(start: World, report: Report, plan_path: str, args: argparse.Namespace
     """The first violation, shortened, and how many of each property the rest are."""
     first = report.violations[0]
     steps = tuple(zip(first.steps, first.trace))
-    short, found = shorten(start, steps, first.prop, args.horizon)
+    short, found = shorten(start, steps, first.prop, args.horizon,
+                           args.transport == "topic")
     prop, detail = found if found is not None else (first.prop, first.detail)
     print(f"VIOLATION {prop}: {detail}")
     print(f"  {len(short)} steps from the start (of {len(first.trace)} as found):")
