@@ -23,7 +23,7 @@ import collections
 import hashlib
 import time
 from dataclasses import dataclass, field
-from typing import Deque, Dict, List, Optional, Set, Tuple
+from typing import Deque, Dict, List, Set, Tuple
 
 from bite.explore.properties import liveness, safety
 from bite.explore.steps import Step, describe, take
