@@ -14,6 +14,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from typing import List
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -37,10 +38,12 @@ def one(robots: int, losses: int, kills: int, budget: float) -> dict:
         "    frontier=r.frontier, continued=r.continued, violations=len(r.violations),\n"
         "    complete=r.complete, line=r.line(), covered=r.covered(),\n"
         "    peak_mib=round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024))))\n")
+    began = time.monotonic()
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)
     row = json.loads(done.stdout.strip().splitlines()[-1])
-    row.update(robots=robots, losses=losses, kills=kills, budget=budget)
+    row.update(robots=robots, losses=losses, kills=kills, budget=budget,
+               took=round(time.monotonic() - began, 1))
     return row
 
 

@@ -11,13 +11,14 @@ def explore_section(results: dict) -> List[str]:
         return []
     lines = ["", "## Every interleaving to a bound (bench/explore.py: bite_explore on the "
                  "sample)", "",
-             "| robots | losses | kills | budget | states | transitions | depth reached | "
+             "| robots | losses | kills | budget | took | states | transitions | depth reached | "
              "left unexpanded | liveness checked from | violations | peak memory |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row in sorted(rows, key=lambda r: (r["robots"], r["losses"], r["kills"],
                                           r["budget"])):
         lines.append(
             f"| {row['robots']} | {row['losses']} | {row['kills']} | {row['budget']:g} s | "
+            f"{row.get('took', row['budget']):g} s | "
             f"{row['states']:,} | {row['transitions']:,} | {row['depth']} | "
             f"{row['frontier']:,} | {row['continued']:,} | {row['violations']} | "
             f"{row['peak_mib']:,} MiB |")
