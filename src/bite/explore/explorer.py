@@ -4,7 +4,8 @@ From each state of a World (bite.explore.world) every choice a real run could ma
 taken in a copy of it: any message in flight delivered next (datagrams: any order; with
 `in_order`, as the topic's TCP links deliver, the first of each link), a
 method call answered (each way its contract allows, for a method the world does not run), a behaviour finishing its work (writing what its termination
-reads), a robot's next deadline come (early or late against the others'), and, within
+reads), a robot's next deadline come (early or late against the others'), in a world that
+runs the knowledge bases a behaviour telling what it found, and, within
 their budgets, a message lost or duplicated, a robot killed or a dead one started again. States are told apart by their digest:
 every engine's snapshot (bite.engine.snapshot), the messages in flight as a multiset,
 the calls, what the robots run, the facts written, the dead and the clock; one reached
@@ -188,6 +189,7 @@ def _choices(node: _Node, bounds: Bounds) -> List[Step]:
                                             else _distinct(world))]
     live = [r for r in world.team if r not in world.dead]
     steps += [("finish", r) for r in live if world.finishing(r) is not None]
+    steps += [("tell", r) for r in live if world.telling(r) is not None]
     steps += [("tick", r) for r in live if r not in world.halted]
     if node.losses < bounds.losses:
         steps += [("lose", str(i)) for i in _distinct(world)]

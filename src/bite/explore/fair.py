@@ -43,12 +43,25 @@ def fair_step(world: World) -> Optional[Step]:
         # behaviours take time: a team that is apart is one again (or has found the
         # teammate gone) before the next one finishes its work
         for robot in live:
+            if world.knowing and not announced(world, robot):
+                continue        # its teammates' knowledge bases have not heard yet
+            if world.telling(robot) is not None:
+                return ("tell", robot)
             if world.finishing(robot) is not None:
                 return ("finish", robot)
     waiting = [r for r in live if r not in world.halted]
     if not waiting:
         return None
-    return ("tick", min(waiting, key=lambda r: (world.engines[r].next_deadline(), r)))
+    return ("tick", min(waiting, key=lambda r: (world.deadline(r), r)))
+
+
+def announced(world: World, robot: str) -> bool:
+    """Whether the knowledge base of each live teammate has heard (from heartbeats) of
+    every entry `robot` runs: in the fair continuation of a world that runs them, a
+    behaviour takes longer than that before it tells or finishes."""
+    return all(ident in world.knowing[other].kb.peer_entries.get(robot, {})
+               for other in world.team if other != robot and other not in world.dead
+               for ident in world.running[robot])
 
 
 def settled(world: World, live: List[str]) -> bool:
@@ -76,7 +89,7 @@ def continue_fairly(start: World, horizon: float,
         step = fair_step(world)
         if step is None:
             return FairEnd(world, count)
-        if step[0] == "tick" and world.engines[step[1]].next_deadline() > until:
+        if step[0] == "tick" and world.deadline(step[1]) > until:
             break
         take(world, step)
         if check is not None:
@@ -86,3 +99,26 @@ def continue_fairly(start: World, horizon: float,
     live = tuple(r for r in world.team if r not in world.dead and r not in world.halted)
     return FairEnd(world, count + 1, world.now - start.now,
                    stuck=live or ("nobody (messages for ever)",))
+
+
+SETTLE = 10.0       # virtual seconds the knowledge bases run on after the team halted
+
+
+def settle_knowledge(world: World, seconds: float = SETTLE) -> None:
+    """The knowledge bases of the live robots run on alone for `seconds` (the main
+    nodes halted; KnowledgeBase.py's nodes do not stop with them): what is in flight is
+    delivered, in order, and each knowledge base's deadlines come (its digests, the
+    NACKs and ACKs they call for), so what a lost message left out is asked for again.
+    Ten digest periods: a version lost once is back within two."""
+    until = world.now + seconds
+    for _count in range(STEPS):
+        if world.flights:
+            world.deliver(0)
+            continue
+        live = [r for r in world.team if r not in world.dead and r in world.knowing]
+        if not live:
+            return
+        robot = min(live, key=lambda r: (world.knowing[r].kb.next_deadline(), r))
+        if world.knowing[robot].kb.next_deadline() > until:
+            return
+        world.tick_knowledge(robot)

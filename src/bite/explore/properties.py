@@ -4,7 +4,9 @@ in a sentence, or None; the explorer names the property beside the steps that le
 
 The safety properties look at one state. Liveness looks at the run that follows one: the
 fault-free fair continuation (bite.explore.fair), which must end with every live robot
-halted within a bound of virtual time, and, when no robot died, as one team.
+halted within a bound of virtual time, and, when no robot died, as one team; in a
+world that runs the knowledge bases, with each fact version in every teammate's once
+they have settled ("knowledge").
 """
 from __future__ import annotations
 
@@ -13,7 +15,8 @@ from typing import Callable, Dict, FrozenSet, List, Optional, Set, Tuple
 from bite.engine import HALTED
 from bite.knowledge.facts import TRUE
 from bite.team.barriernames import ROOT, parse_merge
-from bite.explore.fair import STEPS, FairEnd, continue_fairly
+from bite.explore.fair import STEPS, FairEnd, continue_fairly, settle_knowledge
+from bite.explore.knowing import missing
 from bite.explore.world import World
 
 Property = Callable[[World], Optional[str]]
@@ -110,7 +113,38 @@ def chosen(world: World) -> Optional[str]:
     return None
 
 
-SAFETY: Dict[str, Property] = {"agreement": agreement, "stack": stack, "chosen": chosen}
+def handed_once(world: World) -> Optional[str]:
+    """No behaviour is handed one fact version twice by its knowledge base (a world
+    that runs them: bite.explore.knowing)."""
+    return next((k.twice for k in world.knowing.values() if k.twice), None)
+
+
+def reached(world: World) -> Optional[str]:
+    """Each fact version a behaviour wrote is in the knowledge base of every teammate
+    that must have it (a condition's: all of them; another key's: those it is owed to,
+    bite.explore.knowing.owe), when both are alive and neither holds the other failed
+    (asked of a world whose knowledge bases have settled:
+    bite.explore.fair.settle_knowledge)."""
+    conditions = world.plan.condition_keys()
+    for fact in world.facts:
+        writer = fact.origin
+        if writer in world.dead:
+            continue
+        for robot in world.team:
+            if robot == writer or robot in world.dead or \
+                    robot in world.engines[writer].failed or \
+                    writer in world.engines[robot].failed or \
+                    (fact.key not in conditions and
+                     fact.ident not in world.knowing[robot].owed):
+                continue
+            lacks = missing(world.knowing[robot], fact)
+            if lacks is not None:
+                return lacks
+    return None
+
+
+SAFETY: Dict[str, Property] = {"agreement": agreement, "stack": stack, "chosen": chosen,
+                               "knowledge once": handed_once}
 
 
 def safety(world: World) -> Optional[Tuple[str, str]]:
@@ -126,7 +160,8 @@ def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
     """From `world` (left as it was), the fault-free fair continuation ends within
     `horizon` virtual seconds with every live robot halted ("liveness"), and, if no robot
     died, with nobody holding a teammate failed ("one team"), every robot having finished
-    the plan."""
+    the plan; and, the knowledge bases settled, each fact version written in each live
+    teammate's ("knowledge")."""
     end: FairEnd = continue_fairly(world, horizon, safety)
     if end.stuck:
         who = ", ".join(f"{r} (running {' '.join(end.world.nodes_running(r)) or 'nothing'})"
@@ -135,6 +170,11 @@ def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
                             f"{end.took:.1f} s (the bound: {horizon:g} s, {STEPS} steps)")
     if end.broken is not None:
         return end.broken
+    if world.knowing:
+        settle_knowledge(end.world)
+        lacks = reached(end.world)
+        if lacks is not None:
+            return "knowledge", lacks
     if not world.dead:
         apart = _apart(end.world)
         if apart:

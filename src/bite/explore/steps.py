@@ -11,7 +11,8 @@ from bite.explore.world import World
 
 Step = Tuple[str, str]
 
-VERBS = ("answer", "deliver", "finish", "tick", "lose", "duplicate", "kill", "restart")
+VERBS = ("answer", "deliver", "finish", "tell", "tick", "lose", "duplicate", "kill",
+         "restart")
 
 
 def take(world: World, step: Step) -> None:
@@ -27,6 +28,8 @@ def take(world: World, step: Step) -> None:
         world.tick(arg)
     elif verb == "finish":
         world.finish(arg)
+    elif verb == "tell":
+        world.tell(arg)
     elif verb == "duplicate":
         world.duplicate(int(arg))
     elif verb == "kill":
@@ -60,4 +63,8 @@ def describe(world: World, step: Step) -> str:
         entry = world.finishing(arg)
         keys = world.plan.nodes[entry.node].termconds if entry else ()
         return f"finish {arg} {entry.node if entry else '?'} writes {' '.join(keys)}"
+    if verb == "tell":
+        entry = world.telling(arg)
+        keys = world.plan.dependency_keys(entry.node) if entry else ()
+        return f"tell {arg} {entry.node if entry else '?'} writes {' '.join(keys)}"
     return f"{verb} {arg}"

@@ -8,6 +8,7 @@ A trace file:
     plan /path/to/plan.xml
     robots robot1 robot2 robot3
     methods standard
+    knowledge off
     property one team
     step deliver 3 | deliver robot3->robot1 READY next:a3e66a1dc337
     step tick robot1 | tick robot1
@@ -43,18 +44,20 @@ class Trace:
     detail: str
     steps: Tuple[Tuple[Step, str], ...]    # each step and its words
     methods: str = "standard"        # or "any": every answer the contract allows
+    knowledge: bool = False          # the robots ran their knowledge bases
 
     def text(self) -> str:
         lines = [f"# bite_explore: {self.prop}: {self.detail}", f"plan {self.plan}",
                  f"robots {' '.join(self.robots)}", f"methods {self.methods}",
-                 f"property {self.prop}"]
+                 f"knowledge {'on' if self.knowledge else 'off'}", f"property {self.prop}"]
         lines += [f"step {verb} {arg} | {words}" for (verb, arg), words in self.steps]
         return "\n".join(lines) + "\n"
 
 
 def parse(text: str, name: str = "trace") -> Trace:
     """A trace file's text; TraceError naming the line that is wrong."""
-    fields = {"plan": "", "robots": "", "property": "", "methods": "standard"}
+    fields = {"plan": "", "robots": "", "property": "", "methods": "standard",
+              "knowledge": "off"}
     steps: List[Tuple[Step, str]] = []
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip() or line.startswith("#"):
@@ -70,13 +73,15 @@ def parse(text: str, name: str = "trace") -> Trace:
             fields[head] = rest.strip()
         else:
             raise TraceError(f"{name}:{number}: unknown line '{head}' (plan, robots, "
-                             "methods, property, step)")
+                             "methods, knowledge, property, step)")
     if not fields["plan"] or len(fields["robots"].split()) < 2:
         raise TraceError(f"{name}: a trace names its plan and two or more robots")
     if fields["methods"] not in ("standard", "any"):
         raise TraceError(f"{name}: methods is 'standard' or 'any'")
+    if fields["knowledge"] not in ("on", "off"):
+        raise TraceError(f"{name}: knowledge is 'on' or 'off'")
     return Trace(fields["plan"], tuple(fields["robots"].split()), fields["property"], "",
-                 tuple(steps), fields["methods"])
+                 tuple(steps), fields["methods"], fields["knowledge"] == "on")
 
 
 def replay(start: World, steps: Sequence[Tuple[Step, str]],

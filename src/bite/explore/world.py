@@ -11,7 +11,8 @@ around each engine is the least that answers it: the standard Allocate/Vote meth
 answers each way its contract allows: bite.explore.answers), behaviours that are only the entries they run (they end, or write
 the facts their termination reads, when told), and condition facts sent as the
 knowledge base sends them (to every teammate, in a FACT message; the engine reads the
-condition facts of a FACT itself). `run(seconds)` is the fault-free fair continuation:
+condition facts of a FACT itself), or, with `knowledge`, each robot's real knowledge
+base (bite.explore.knowing), its own messages and deadlines among the world's. `run(seconds)` is the fault-free fair continuation:
 messages delivered in the order sent, calls answered, deadlines met in time order.
 """
 from __future__ import annotations
@@ -24,11 +25,15 @@ from typing import Callable, Dict, FrozenSet, Iterable, List, Mapping, Optional,
 from bite import protocols
 from bite.engine import Engine
 from bite.engine.config import EngineConfig
+from bite.engine.snapshot import digest as digest_of
 from bite.explore.answers import allowed
+from bite.explore.knowing import Knowing, owe
+from bite.knowledge.base import Deliver, ToEngine
 from bite.knowledge.facts import Fact
+from bite.knowledge.stackfeed import status_view
 from bite.plan.model import Plan
 from bite.team.messages import (FACT, CallAllocate, CallVote, EngineEvent, Entry, Halt,
-                                Send, StartEntry, StopEntry, TeamMsg)
+                                Inform, Send, StartEntry, StopEntry, TeamMsg)
 
 LATENCY = 0.001     # seconds a delivered message took, in `run`
 MOMENT = 1e-6       # how long after its deadline a robot's tick comes
@@ -57,6 +62,7 @@ class World:
     config: EngineConfig = field(default_factory=EngineConfig)
     methods: Optional[Mapping[str, Callable[..., object]]] = None
     any_answer: bool = False    # every method answered every way its contract allows
+    knowledge: bool = False     # each robot runs its knowledge base (bite.explore.knowing)
 
     def __post_init__(self) -> None:
         team = tuple(sorted(self.robots))
@@ -79,6 +85,8 @@ class World:
         self._methods = dict(self.methods if self.methods is not None else
                              {**protocols.ALLOCATE_METHODS, **protocols.VOTE_METHODS})
         self._versions = 0                                  # fact versions, world-wide
+        self.knowing: Dict[str, Knowing] = (
+            {r: Knowing(r, self.plan, team) for r in team} if self.knowledge else {})
         self._digests: Dict[str, str] = {}                  # World.digest
 
     # ------------------------------------------------------------- the steps
@@ -91,6 +99,9 @@ class World:
         flight = self.flights.pop(index)
         if flight.receiver in self.dead:
             return
+        knowing = self.knowing.get(flight.receiver)
+        if knowing is not None and knowing.feed.wants(flight.msg, self.now):
+            self._apply(flight.receiver, knowing.kb.on_message(flight.msg, self.now))
         self._apply(flight.receiver,
                     self.engines[flight.receiver].on_message(flight.msg, self.now))
 
@@ -149,13 +160,38 @@ class World:
         find nothing to do and name the same deadline again. BITE.py and the simulation
         never tick at that instant exactly; a world that did would tick for ever."""
         engine = self.engines[robot]
-        self.now = max(self.now, engine.next_deadline() + MOMENT)
+        self.now = max(self.now, self.deadline(robot) + MOMENT)
         self._apply(robot, engine.on_tick(self.now))
+        knowing = self.knowing.get(robot)
+        if knowing is not None:
+            self._apply(robot, knowing.kb.on_tick(self.now))
+
+    def deadline(self, robot: str) -> float:
+        """When `robot` next has something to do by itself: its engine's next deadline,
+        or its knowledge base's if sooner."""
+        due = self.engines[robot].next_deadline()
+        knowing = self.knowing.get(robot)
+        return due if knowing is None else min(due, knowing.kb.next_deadline())
+
+    def tick_knowledge(self, robot: str) -> None:
+        """`robot`'s knowledge base alone is ticked at its next deadline (its main node
+        has halted, and the knowledge base's node runs on)."""
+        kb = self.knowing[robot].kb
+        self.now = max(self.now, kb.next_deadline() + MOMENT)
+        self._apply(robot, kb.on_tick(self.now))
 
     def write(self, robot: str, key: str, value: str = "True") -> None:
         """A behaviour of `robot` wrote key := value: its engine takes it, and a FACT
         message goes to each teammate, as its knowledge base sends a condition fact."""
         self.written.add((robot, key))
+        knowing = self.knowing.get(robot)
+        if knowing is not None:
+            actions = knowing.kb.local_update(key, value, self.now)
+            fact = knowing.kb.store.believed(key)
+            knowing.made[fact.ident] = self.now
+            self.facts.append(fact)
+            self._apply(robot, actions)
+            return
         self._versions += 1
         fact = Fact(self._versions, robot, key, value)
         self.facts.append(fact)
@@ -187,6 +223,30 @@ class World:
         for key in self._unmet(robot, self.plan.nodes[entry.node].termconds):
             self.write(robot, key)
 
+    def telling(self, robot: str) -> Optional[Entry]:
+        """In a world that runs the knowledge bases, the entry whose behaviour `robot`
+        would tell its teammates something next: the deepest it runs that depends on a
+        key that is not a condition (dependencies.xml: what teammates running it want
+        to hear) and that `robot` has not written (a behaviour says what it found once).
+        """
+        if not self.knowing or robot in self.dead or robot in self.halted:
+            return None
+        conditions = self.plan.condition_keys()
+        for entry in reversed(list(self.running[robot].values())):
+            if any(k not in conditions and (robot, k) not in self.written
+                   for k in self.plan.dependency_keys(entry.node)):
+                return entry
+        return None
+
+    def tell(self, robot: str) -> None:
+        """`robot`'s behaviour of `telling(robot)` writes the keys it depends on."""
+        entry = self.telling(robot)
+        assert entry is not None, f"{robot} runs nothing that has news"
+        conditions = self.plan.condition_keys()
+        for key in self.plan.dependency_keys(entry.node):
+            if key not in conditions and (robot, key) not in self.written:
+                self.write(robot, key)
+
     def _unmet(self, robot: str, keys: Sequence[str]) -> List[str]:
         holds = self.engines[robot].facts.holds
         return [k for k in keys if (robot, k) not in self.written and not holds(k)]
@@ -214,7 +274,12 @@ class World:
         self.halted.pop(robot, None)
         self.decided[robot] = {}
         self._apply(robot, engine.start(self.now, rejoin=True))
-        for fact in self.facts:
+        knowing = self.knowing.get(robot)
+        if knowing is not None:
+            knowing.main_node_restarted()
+        facts = self.facts if knowing is None else \
+            knowing.kb.store.believed_facts(self.plan.condition_keys())
+        for fact in facts:
             self._apply(robot, engine.on_fact(fact, self.now))
 
     def kill(self, robot: str) -> None:
@@ -240,8 +305,8 @@ class World:
                 live = [r for r in self.team if r not in self.dead]
                 if all(r in self.halted for r in live):
                     return
-                robot = min(live, key=lambda r: (self.engines[r].next_deadline(), r))
-                if self.engines[robot].next_deadline() > until:
+                robot = min(live, key=lambda r: (self.deadline(r), r))
+                if self.deadline(robot) > until:
                     self.now = max(self.now, until)
                     return
                 self.tick(robot)
@@ -260,7 +325,10 @@ class World:
         changes one engine: the others' digests are not computed again)."""
         known = self._digests.get(robot)
         if known is None:
-            known = self._digests[robot] = self.engines[robot].digest()
+            known = self.engines[robot].digest()
+            if robot in self.knowing:
+                known += digest_of(self.knowing[robot])
+            self._digests[robot] = known
         return known
 
     # ----------------------------------------------------------- what is seen
@@ -289,12 +357,29 @@ class World:
                 self.calls.append((robot, action))
             elif isinstance(action, StartEntry):
                 self.running[robot][action.entry.ident] = action.entry
+                if robot in self.knowing:
+                    self.knowing[robot].started[action.entry.ident] = self.now
             elif isinstance(action, StopEntry):
                 self.running[robot].pop(action.entry.ident, None)
+                if robot in self.knowing:
+                    self.knowing[robot].stopped(action.entry.ident)
             elif isinstance(action, EngineEvent):
                 self.happened.append(Happened(self.now, robot, action))
             elif isinstance(action, Halt):
                 self.halted[robot] = action
+            elif isinstance(action, ToEngine):
+                self._apply(robot, self.engines[robot].on_fact(action.fact, self.now))
+            elif isinstance(action, Inform) and robot in self.knowing:
+                self._apply(robot, self.knowing[robot].kb.on_inform(action.facts, self.now))
+            elif isinstance(action, Deliver):
+                self.knowing[robot].hand(action)
+        knowing = self.knowing.get(robot)
+        if knowing is not None:
+            news = knowing.stacks.news(status_view(self.engines[robot]))
+            if news is not None:
+                self._apply(robot, knowing.kb.on_local_stack(news.items, self.now,
+                                                             news.failed))
+            owe(self.plan, self.facts, self.knowing, self.running, self.dead)
 
 
 _PLANS: Dict[int, Plan] = {}     # the plans copies share, by id (few: one per world)

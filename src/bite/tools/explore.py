@@ -2,7 +2,8 @@
 
     bite_explore [PLAN_OR_PACKAGE] [--robots N] [--depth D] [--losses K] [--kills K]
                  [--duplicates K] [--restarts K] [--budget SECONDS] [--horizon SECONDS]
-                 [--transport udp|topic] [--methods standard|any] [--trace FILE]
+                 [--transport udp|topic] [--methods standard|any] [--knowledge]
+                 [--trace FILE]
 
 Runs the real engines (bite.engine, what BITE.py runs) of N robots for the plan (a
 plan.xml, beside its dependencies.xml, or a package folder; bite's own sample without
@@ -12,7 +13,10 @@ bite.explore.answers), and explores breadth first every order
 in which their messages can arrive, their calls be answered, their behaviours finish and
 their deadlines come, and up to K lost (or duplicated) messages and K killed (or restarted) robots
 (bite.explore.explorer
-says what is checked). The first violation is shortened to the fewest steps that still
+says what is checked). With `--knowledge` each robot runs its knowledge base too (the
+real one, bite.knowledge.base), its behaviours also tell what they find (the keys
+dependencies.xml names), and the knowledge properties are checked: each version comes
+to every teammate's knowledge base that must have it, and to each behaviour once. The first violation is shortened to the fewest steps that still
 break its property and printed (and written to FILE for `bite_sim --replay FILE`); the
 others are counted by property. The last line:
 
@@ -57,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="answer Allocate/Vote by bite's standard methods (a plan's "
                              "own are answered every way the contract allows), or every "
                              "method every way")
+    parser.add_argument("--knowledge", action="store_true",
+                        help="run each robot's knowledge base as well, and check that "
+                             "every fact version reaches who needs it, once")
     parser.add_argument("--trace", default="", metavar="FILE",
                         help="write the first violation's steps here (bite_sim --replay)")
     return parser
@@ -94,7 +101,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"bite_explore: {error}")
         return 2
     start = World(plan, [f"robot{i}" for i in range(1, args.robots + 1)],
-                  any_answer=args.methods == "any")
+                  any_answer=args.methods == "any", knowledge=args.knowledge)
     start.start()
     report = explore(start, Bounds(depth=args.depth, losses=args.losses, kills=args.kills,
                                    duplicates=args.duplicates, restarts=args.restarts,
@@ -121,7 +128,8 @@ def _tell(start: World, report: Report, plan_path: str, args: argparse.Namespace
     for number, (_step, words) in enumerate(short, 1):
         print(f"  {number:3}. {words}")
     if args.trace:
-        trace = Trace(plan_path, start.team, prop, detail, short, args.methods)
+        trace = Trace(plan_path, start.team, prop, detail, short, args.methods,
+                      args.knowledge)
         with open(args.trace, "w", encoding="utf-8") as out:
             out.write(trace.text())
         print(f"  written to {args.trace}: bite_sim --replay {args.trace}")

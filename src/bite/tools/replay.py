@@ -40,7 +40,8 @@ def run_trace(path: str) -> int:
     except (OSError, TraceError, PlanError) as error:
         print(f"bite_sim: {error}")
         return 2
-    start = World(plan, list(trace.robots), any_answer=trace.methods == "any")
+    start = World(plan, list(trace.robots), any_answer=trace.methods == "any",
+                  knowledge=trace.knowledge)
     start.start()
     shown: List[int] = [0]
 
@@ -80,7 +81,7 @@ def _continue(world: World, show: Callable[[World, str], None]) -> None:
     for _count in range(STEPS):
         step = fair_step(world)
         if step is None or (step[0] == "tick" and
-                            world.engines[step[1]].next_deadline() > until):
+                            world.deadline(step[1]) > until):
             return
         words = describe(world, step)
         take(world, step)
