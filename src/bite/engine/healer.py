@@ -2,8 +2,8 @@
 
 It decides repairs and merges and returns them as intents, which the coordinator carries
 out (bite.engine.coordinator): Repair (re-allocate the level where a failed member ran a
-child alone, without it), Merge (stop what runs above an entry and expand it again with
-everyone), RootMerge (the parts share no entry: choose the root chain's node again). It
+child alone, without it), ExpandAgain (stop what runs above an entry and expand it again with
+everyone), VoteRootAgain (the parts share no entry: choose the root chain's node again). It
 owns what that takes: the merge generation each entry has reached (generations only go
 up, so two parts that counted merges apart meet at the higher), the repairs made, and
 when to merge back after being left out again and again (bite.engine.mergebackoff).
@@ -40,7 +40,7 @@ class Repair:
 
 
 @dataclass(frozen=True)
-class Merge:
+class ExpandAgain:
     """Expand `stack[index]` again, generation `generation`, with `others` too."""
 
     index: int
@@ -49,14 +49,14 @@ class Merge:
 
 
 @dataclass(frozen=True)
-class RootMerge:
+class VoteRootAgain:
     """Choose the root chain's node again, generation `generation`, with `others`."""
 
     generation: int
     others: Tuple[str, ...]
 
 
-Intent = Union[Repair, Merge, RootMerge]
+Intent = Union[Repair, ExpandAgain, VoteRootAgain]
 
 
 class Healer:
@@ -158,7 +158,7 @@ class Healer:
                     (open_barrier is not None and open_barrier.ident == known):
                 return False, None
             # it decides at a barrier this robot never came to, with nothing below it
-            return True, RootMerge(self.next_generation(ROOT), ())
+            return True, VoteRootAgain(self.next_generation(ROOT), ())
         return True, self._split_level(member, {item.ident: item for item in items},
                                        items[0].team)
 
@@ -170,19 +170,19 @@ class Healer:
             item = theirs.get(entry.ident)
             if item is None:
                 # not even the bottom: merge at the root
-                return RootMerge(self.next_generation(ROOT), bottom) if index == 0 else None
+                return VoteRootAgain(self.next_generation(ROOT), bottom) if index == 0 else None
             if set(entry.team) != set(item.team) and \
                     (member not in entry.team or self.robot not in item.team):
-                return Merge(index, self.next_generation(entry.ident), item.team)
+                return ExpandAgain(index, self.next_generation(entry.ident), item.team)
             above = entries[index + 1] if index + 1 < len(entries) else None
             answer = self.answers.mine(above.origin) if above is not None else None
             if answer is not None and above.ident not in theirs and \
                     member in entry.team and member not in answer.asked:
                 # the level's last decision was taken without it
-                return Merge(index, self.next_generation(entry.ident), item.team)
+                return ExpandAgain(index, self.next_generation(entry.ident), item.team)
         return None
 
-    def take_back(self, member: str) -> Optional[Merge]:
+    def take_back(self, member: str) -> Optional[ExpandAgain]:
         """`member` started again and remembers nothing: merge with it at the deepest
         entry it ran with us (the bottom one if it was left out of all)."""
         entries = self.stack.entries
@@ -190,7 +190,7 @@ class Healer:
             return None
         self.peers.merged_back(member)
         index = max((i for i, e in enumerate(entries) if member in e.team), default=0)
-        return Merge(index, self.next_generation(entries[index].ident), (member,))
+        return ExpandAgain(index, self.next_generation(entries[index].ident), (member,))
 
     def join_merge(self, barrier: str, team: Sequence[str], phase: str
                    ) -> Optional[Intent]:
@@ -204,14 +204,14 @@ class Healer:
         if merge.entry == ROOT:
             if merge.generation < self.next_generation(ROOT) or named_elsewhere:
                 return None
-            return RootMerge(merge.generation, tuple(team))
+            return VoteRootAgain(merge.generation, tuple(team))
         if phase == JOINING:
             self._adopt_stack(merge.entry)
         index = self.stack.index_of(merge.entry)
         if index is None or merge.generation < self.next_generation(merge.entry) or \
                 named_elsewhere:
             return None
-        return Merge(index, merge.generation, tuple(team))
+        return ExpandAgain(index, merge.generation, tuple(team))
 
     def _adopt_stack(self, ident: str) -> None:
         for items in self.peers.stacks():
@@ -248,5 +248,5 @@ class Healer:
     def _merge_back(self, team: Tuple[str, ...]) -> Intent:
         top = self.stack.top()
         if top is None:
-            return RootMerge(self.next_generation(ROOT), team)
-        return Merge(len(self.stack.entries) - 1, self.next_generation(top.ident), team)
+            return VoteRootAgain(self.next_generation(ROOT), team)
+        return ExpandAgain(len(self.stack.entries) - 1, self.next_generation(top.ident), team)

@@ -16,6 +16,7 @@ from bite.engine.barrierbook import BarrierBook, first_answerers
 from bite.engine.barrier import Barrier
 from bite.engine.config import EngineConfig
 from bite.engine.peers import Peers
+from bite.team.barriernames import parse_merge
 from bite.team.messages import COMMIT, TeamMsg
 
 LATE = "late"              # a barrier decided already: answer with its COMMIT
@@ -179,8 +180,8 @@ class Rendezvous:
         barrier = self.undecided()
         if barrier is None or not barrier.merge or not barrier.ident.startswith(prefix):
             return False, ()
-        waiting_at = barrier.ident[len(prefix):]
-        if waiting_at.isdigit() and int(waiting_at) < generation:
+        waiting = parse_merge(barrier.ident)
+        if waiting is not None and waiting.generation < generation:
             return False, ()
         wider = tuple(sorted(set(barrier.members) | set(members)))
         if wider == barrier.members:

@@ -23,7 +23,7 @@ from bite.engine.disagreement import described
 from bite.engine.barrier import Barrier, count, ending_at_once, kind_of_barrier
 from bite.engine.config import (EXPANDING, HALTED, IDLE, JOINING, MONITORING, VOTING,
                                 EngineConfig)
-from bite.engine.healer import Healer, Intent, Merge, Repair, RootMerge
+from bite.engine.healer import ExpandAgain, Healer, Intent, Repair, VoteRootAgain
 from bite.engine.heartbeats import Heartbeats
 from bite.engine.outbox import Outbox
 from bite.engine.peers import Peers
@@ -293,9 +293,9 @@ class Transitions:
         """What the Healer decided (None: nothing)."""
         if isinstance(intent, Repair):
             self.start_repair(intent)
-        elif isinstance(intent, Merge):
+        elif isinstance(intent, ExpandAgain):
             self.start_merge(intent)
-        elif isinstance(intent, RootMerge):
+        elif isinstance(intent, VoteRootAgain):
             self.start_root_merge(intent)
 
     def start_repair(self, repair: Repair) -> None:
@@ -311,7 +311,7 @@ class Transitions:
                         entry.params)
         self.enter_barrier(EXPAND, subject, self.stack.children(entry.node), survivors)
 
-    def start_merge(self, merge: Merge) -> None:
+    def start_merge(self, merge: ExpandAgain) -> None:
         """Merge at `stack[index]`: stop what runs above it, and expand it again with
         the members both sides count (a member this robot has as failed stays in when
         the merge's starter names it), under a barrier every member names alike."""
@@ -333,7 +333,7 @@ class Transitions:
         self.enter_barrier(EXPAND, subject, self.stack.children(entry.node), members,
                            merge=True)
 
-    def start_root_merge(self, merge: RootMerge) -> None:
+    def start_root_merge(self, merge: VoteRootAgain) -> None:
         """The two sides share no entry: stop everything, and vote together on the root
         chain's node to go on with, as after a terminated root entry."""
         peers = self.peers
