@@ -35,9 +35,10 @@ def first_answerers(sender: str, team: Tuple[str, ...],
                     count: int = ANSWERERS) -> Tuple[str, ...]:
     """The members of `team` that answer `sender`'s late READY at once: the `count` that
     follow it in name order, round the team. The others answer only if it comes again
-    (those answers did not reach it). Every teammate answering made 31 COMMITs of each
-    late READY at 32 robots, each read by the whole team: 45 COMMITs a second on the
-    team topic for about one READY (bench scale 32, 2026-12-17)."""
+    (those answers did not reach it). Bounded so that a late READY costs the team a
+    few COMMITs, not one from every teammate, each read by the whole team: with all
+    answering, a 32-robot team's channel carried dozens of COMMITs a second for one
+    late READY (bench/PROFILE.md)."""
     ring = sorted(m for m in set(team) if m != sender)
     start = next((i for i, m in enumerate(ring) if m > sender), 0)
     return tuple((ring[start:] + ring[:start])[:count])

@@ -1,10 +1,10 @@
 """Sending on what a teammate does not hear: the Relay.
 
-Each robot's messages reach each teammate over a connection of their own (rospy: one TCP
-connection per publisher and subscriber), and across a lossy link each stalls on its own,
-for seconds, and at a 30 % loss each way for minutes (the simulation at 51 % per try,
-seed 2: robot4 had not heard robot1 for 210 s and robot3 not robot2 for 168 s, while
-robot3 heard robot1 and robot4 heard robot3). Vouching (bite.engine.liveness) keeps such a
+Each robot's messages reach each teammate over a link of their own (rospy: one TCP
+connection per publisher and subscriber; over datagrams, each pair's own losses), and
+across a lossy link one pair may not hear each other for a long time while each hears a
+third robot that hears both (a TCP connection stalls on its own, for seconds, and at a
+30 % loss each way for minutes; bench/PROFILE.md has the runs that showed it). Vouching (bite.engine.liveness) keeps such a
 teammate from being declared failed, but a barrier still waits for its READY, which does
 not come: the team stood still, or went on in parts. The team as a whole stays
 connected, so a robot that hears a READY or a COMMIT sends a copy on (`via` itself) when

@@ -158,11 +158,11 @@ class Rendezvous:
 
         Retransmissions are for READYs lost on the way (a lossy link, a connection not
         yet made). A barrier that waits long waits for a slow or failing teammate,
-        which more READYs do not hasten: at a fixed retry period a 32-robot team whose
-        members all wait sends each of them five READYs a second, every one read by
-        every robot, and the cores that would let the slow teammate catch up read
-        them instead (bench scale 32, 2026-12-17). A heartbeat period bounds the extra
-        wait a lost READY costs, as a lost heartbeat costs its news."""
+        which more READYs do not hasten: at a fixed retry period every waiting member
+        of a large team sends several READYs a second, every one read by every robot,
+        on the cores the slow teammate needs to catch up (bench/PROFILE.md, scale 32).
+        A heartbeat period bounds the extra wait a lost READY costs, as a lost
+        heartbeat costs its news."""
         if merge_due is not None and merge_due[1] == barrier.ident:
             return merge_due[0]
         cap = max(self.config.retry_period, self.config.heartbeat_period)
