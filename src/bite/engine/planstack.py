@@ -21,6 +21,7 @@ from bite.engine.outbox import Outbox
 from bite.team.messages import Entry, Halt, StartEntry, StopEntry
 from bite.plan.model import Plan
 from bite.team.stackinfo import StackItem
+from bite.team.eventkinds import FAILURE, START, STOP
 
 Holds = Callable[[str], bool]
 
@@ -137,14 +138,14 @@ class PlanStack:
                 self.running[entry.ident] = entry
                 self._started[entry.ident] = now
                 self.out.put(StartEntry(entry, self.behavior(entry.node)))
-                self.out.event("START", entry)
+                self.out.event(START, entry)
 
     def stop(self, entry: Entry, reason: str) -> None:
         if self.running.pop(entry.ident, None) is None:
             return
         self._started.pop(entry.ident, None)
         self.out.put(StopEntry(entry, self.behavior(entry.node), reason))
-        self.out.event("STOP", entry, reason)
+        self.out.event(STOP, entry, reason)
 
     def stop_all(self, reason: str) -> None:
         """Stop every running behaviour (in the order they started) and empty the stack."""
@@ -179,7 +180,7 @@ class PlanStack:
             return None
         entry, behavior, tries = verdict.entry, verdict.behavior, verdict.tries
         if verdict.what == RETURNED:
-            self.out.event("FAILURE", entry, "behaviour returned by itself; the entry stays "
+            self.out.event(FAILURE, entry, "behaviour returned by itself; the entry stays "
                            "on the stack until its termination conditions hold",
                            causes.BEHAVIOUR_RETURNED)
             return None
@@ -188,13 +189,13 @@ class PlanStack:
                    f"(exit {code})" + (f": {error}" if error else ""))
         log = f" (log: {crash.log})" if crash and crash.log else ""
         if verdict.what == RESTART:
-            self.out.event("FAILURE", entry, f"{crashed}; restart {tries} of "
+            self.out.event(FAILURE, entry, f"{crashed}; restart {tries} of "
                            f"{config.max_restarts}{log}", causes.BEHAVIOUR_CRASHED,
                            error=error)
             self.out.put(StartEntry(entry, behavior))
             return None
         halts = config.on_gave_up == "halt"
-        self.out.event("FAILURE", entry, f"{crashed}; gave up after {tries} restarts"
+        self.out.event(FAILURE, entry, f"{crashed}; gave up after {tries} restarts"
                        f"{' (the robot halts)' if halts else ''}{log}",
                        causes.BEHAVIOUR_GAVE_UP, error=error)
         if not halts:

@@ -28,6 +28,7 @@ from bite.engine.transitions import Transitions
 from bite.knowledge.facts import Fact, KnowledgeStore
 from bite.engine.liveness import DIVERGED
 from bite.team.messages import COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, Inform, TeamMsg
+from bite.team.eventkinds import READMIT
 
 
 class TeamInput:
@@ -70,7 +71,7 @@ class TeamInput:
             if not self._from_failed(msg, restarted):
                 return
         elif restarted and msg.kind == HEARTBEAT:
-            self.out.event("READMIT", None, f"robot '{msg.sender}' started again "
+            self.out.event(READMIT, None, f"robot '{msg.sender}' started again "
                            f"(incarnation {msg.incarnation}): it rejoins", causes.RESTARTED,
                            team=(msg.sender,))
             self.peers.rejoining(msg.sender)

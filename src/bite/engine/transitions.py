@@ -32,6 +32,7 @@ from bite.engine.rendezvous import Rendezvous
 from bite.knowledge.facts import KnowledgeStore
 from bite.team.messages import READY, CallAllocate, CallVote, Entry, Halt, Inform, TeamMsg
 from bite.plan.model import Plan
+from bite.team.eventkinds import DECISION, DISAGREEMENT, FAILURE, HALT, MERGE, READMIT
 
 
 class Transitions:
@@ -183,12 +184,12 @@ class Transitions:
     def _no_candidates(self, barrier: Barrier) -> None:
         """No child qualifies: the entry runs as a leaf. No follower: line 42 or Halt."""
         if barrier.kind == EXPAND:
-            self.out.event("DECISION", barrier.subject, f"{barrier.ident}: no child's "
+            self.out.event(DECISION, barrier.subject, f"{barrier.ident}: no child's "
                            "preconditions hold; the entry runs without children",
                            causes.NO_CHILD, barrier.ident)
             self.settle()
             return
-        self.out.event("DECISION", barrier.subject, f"{barrier.ident}: no follower's "
+        self.out.event(DECISION, barrier.subject, f"{barrier.ident}: no follower's "
                        "preconditions hold", causes.NO_FOLLOWER, barrier.ident)
         if self.stack.entries:
             self.settle()
@@ -212,7 +213,7 @@ class Transitions:
     def decided(self, barrier: Barrier, entry: Entry) -> None:
         """This robot's answer at `barrier` is `entry`: push it (goto 4), then compare
         the answer with those teammates already announced for the same barrier."""
-        self.out.event("DECISION", entry, barrier.ident, barrier=barrier.ident)
+        self.out.event(DECISION, entry, barrier.ident, barrier=barrier.ident)
         self.rendezvous.close()
         asked = barrier.outcome.team if barrier.outcome else entry.team
         mine = Answer(barrier.ident, entry.ident, entry.node, entry.team, asked)
@@ -224,7 +225,7 @@ class Transitions:
     def method_failed(self, message: str) -> None:
         """A method gave no usable answer: report it and halt this robot (non-zero)."""
         barrier = self.rendezvous.open
-        self.out.event("FAILURE", self.stack.top(), message, causes.METHOD_FAILED,
+        self.out.event(FAILURE, self.stack.top(), message, causes.METHOD_FAILED,
                        barrier.ident if barrier is not None else "", team=self.team)
         self.halt(Halt(False, message, causes.METHOD_FAILED))
 
@@ -233,7 +234,7 @@ class Transitions:
         self.rendezvous.close()
         self.phase = HALTED
         self.beats.halted(halt.ok)
-        self.out.event("HALT", None, halt.reason, halt.cause, team=self.team)
+        self.out.event(HALT, None, halt.reason, halt.cause, team=self.team)
         self.heartbeat()
         self.out.put(halt)
 
@@ -245,7 +246,7 @@ class Transitions:
         index = self.stack.index_of(mine.ident)
         params = self.stack.entries[index].params if index is not None else ""
         entry, detail, cause = described(self.robot, mine, peer, theirs, params)
-        self.out.event("DISAGREEMENT", entry, detail, cause, mine.barrier, peer=peer)
+        self.out.event(DISAGREEMENT, entry, detail, cause, mine.barrier, peer=peer)
         if peer in mine.team:
             self._leave_out(mine.ident, peer)
 
@@ -271,7 +272,7 @@ class Transitions:
         barrier = self.rendezvous.open
         if barrier is not None:
             barrier.fail(member)
-        self.out.event("FAILURE", None, detail, cause,
+        self.out.event(FAILURE, None, detail, cause,
                        barrier.ident if barrier is not None else "", team=(member,))
         self.beats.at_once(self.now)
         repair = self.healer.on_failure(member, self.phase == MONITORING)
@@ -284,7 +285,7 @@ class Transitions:
         Its later failures are judged afresh."""
         self.peers.readmit(member, self.now)
         self.healer.forget(member)
-        self.out.event("READMIT", None,
+        self.out.event(READMIT, None,
                        f"robot '{member}' is heard again (incarnation {incarnation}) and "
                        "hears this robot: readmitted", causes.HEARD_AGAIN, team=(member,))
         self.beats.at_once(self.now)
@@ -327,7 +328,7 @@ class Transitions:
         subject = Entry(merge_subject(entry.ident, merge.generation), entry.node, members,
                         entry.params)
         barrier = barrier_name(EXPAND, subject.ident)
-        self.out.event("MERGE", kept, f"{barrier}: the team expands '{entry.node}' again "
+        self.out.event(MERGE, kept, f"{barrier}: the team expands '{entry.node}' again "
                        f"as one, with {list(members)}", causes.MERGE_ENTRY, barrier)
         self.phase = EXPANDING
         self.enter_barrier(EXPAND, subject, self.stack.children(entry.node), members,
@@ -346,7 +347,7 @@ class Transitions:
         self.stack.pop_from(0, "merging the team at the root")
         subject = Entry(merge_subject(ROOT, merge.generation), self.plan.root, members)
         barrier = barrier_name(NEXT, subject.ident)
-        self.out.event("MERGE", None, f"{barrier}: the team chooses the root's node again "
+        self.out.event(MERGE, None, f"{barrier}: the team chooses the root's node again "
                        f"as one, with {list(members)}", causes.MERGE_ROOT, barrier,
                        team=members, node=self.plan.root)
         self.phase = VOTING
@@ -380,7 +381,7 @@ class Transitions:
         barrier = self.rendezvous.undecided()
         if not gone and barrier is not None and peer in barrier.readies:
             return
-        self.out.event("MERGE", None, f"robot '{peer}' and half the team or more finished "
+        self.out.event(MERGE, None, f"robot '{peer}' and half the team or more finished "
                        "the plan while this robot was apart: so does it",
                        causes.FINISHED_APART, team=self.team)
         self.halt(Halt(True, "plan finished", causes.PLAN_FINISHED))

@@ -19,6 +19,7 @@ from bite.knowledge.facts import TRUE
 from bite.missions.generate import STEP, Mission, NodeSpec
 from bite.missions.reference import ReferenceRun, Run, run_reference
 from bite.sim.simulation import NetConfig, Simulation, TraceLine
+from bite.team.eventkinds import DISAGREEMENT, FAILURE, START
 
 # Three networks the property tests run every mission on: clean but jittery; lossy,
 # duplicating and reordering; slow and reordering.
@@ -75,7 +76,7 @@ def simulate(mission: Mission, net_seed: int, net: NetConfig,
     sim.write(robots[0], mission.initial)
     until = reference.end + 5.0 + STEP * reference.decisions
     finished = sim.run(until=until)
-    runs = {r: [(t.node, t.team, t.params) for t in sim.lines(r, "START")] for r in robots}
+    runs = {r: [(t.node, t.team, t.params) for t in sim.lines(r, START)] for r in robots}
     halted = {r: sim.robots[r].halted is not None and sim.robots[r].halted.ok
               for r in robots}
     return SimRun(sim, runs, halted, finished)
@@ -93,7 +94,7 @@ def differences(mission: Mission, net_seed: int, net: NetConfig) -> List[str]:
         if got.halted[robot] != reference.halted[robot]:
             problems.append(f"{robot} halted ok: {got.halted[robot]}, in the reference: "
                             f"{reference.halted[robot]}")
-    for kind in ("FAILURE", "DISAGREEMENT"):
+    for kind in (FAILURE, DISAGREEMENT):
         problems += [f"{line.robot}: {kind} {line.detail}" for line in got.events(kind)]
     return problems
 
@@ -103,7 +104,7 @@ def disagreement_problems(got: SimRun, traitor: str) -> List[str]:
     answers differently: every robot involved reports the disagreement, each report
     names the traitor and is answered by one from the robot it names, nobody is taken
     for failed, and the robots that halted halted ok."""
-    reports = got.events("DISAGREEMENT")
+    reports = got.events(DISAGREEMENT)
     problems = []
     if not reports:
         problems.append("nobody reported a DISAGREEMENT")
@@ -116,7 +117,7 @@ def disagreement_problems(got: SimRun, traitor: str) -> List[str]:
                    r.barrier == line.barrier for r in reports):
             problems.append(f"{line.robot} reported a disagreement with {line.peer} at "
                             f"{line.barrier}, {line.peer} did not")
-    problems += [f"{line.robot}: FAILURE {line.detail}" for line in got.events("FAILURE")]
+    problems += [f"{line.robot}: FAILURE {line.detail}" for line in got.events(FAILURE)]
     problems += [f"{r} halted not ok: {got.sim.robots[r].halted}" for r in got.sim.robots
                  if got.sim.robots[r].halted is not None and not got.halted[r]]
     return problems

@@ -13,6 +13,7 @@ from typing import Deque, Dict, List, Sequence, Tuple
 
 from bite.team import causes
 from bite.team.eventkinds import MASTER_NEWS, TEAM_NEWS
+from bite.team.eventkinds import DECISION
 
 
 @dataclass
@@ -48,7 +49,7 @@ class TeamView:
     def event(self, stamp: float, robot: str, kind: str, node: str, team: Sequence[str],
               params: str, detail: str, cause: str = "") -> None:
         at = stamp - self.start
-        if kind == "DECISION":
+        if kind == DECISION:
             what = f"{node}[{','.join(team)}]" + (f"({params})" if params else "")
             if cause in causes.NO_NEW_ENTRY:
                 what = detail.split(": ", 1)[-1]

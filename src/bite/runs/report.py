@@ -20,7 +20,8 @@ from typing import Dict, List, Optional, Tuple
 
 from bite.runs.bagtrace import BagEvent, BagRun, merged, read_bag
 from bite.team.barriernames import NEXT, kind_of
-from bite.team.eventkinds import DECISION, HALT, TEAM_NEWS
+from bite.team.eventkinds import (DECISION, DISAGREEMENT, FAILURE, HALT, MERGE, READMIT, START,
+                                  STOP, TEAM_NEWS)
 
 PALETTE = ["#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1",
            "#ff9da7", "#9c755f", "#86bcb6", "#d37295", "#a0cbe8"]
@@ -52,13 +53,13 @@ def bars_of(events: List[BagEvent]) -> List[Bar]:
     bars = []
     for e in events:
         key = (e.robot, e.entry)
-        if e.kind == "START":
+        if e.kind == START:
             level = len(depth[e.robot])
             depth[e.robot].append(e.entry)
             bar = Bar(e.robot, e.node, e.params, e.entry, e.team, e.stamp, None, level)
             open_bars[key] = bar
             bars.append(bar)
-        elif e.kind == "STOP" and key in open_bars:
+        elif e.kind == STOP and key in open_bars:
             open_bars.pop(key).stop = e.stamp
             if e.entry in depth[e.robot]:
                 depth[e.robot].remove(e.entry)
@@ -75,7 +76,7 @@ def agreement_spreads(events: List[BagEvent]) -> List[float]:
     """Per vote barrier: from the first to the last robot's DECISION."""
     times: Dict[str, List[float]] = defaultdict(list)
     for e in events:
-        if e.kind == "DECISION" and kind_of(barrier_of(e)) == NEXT:
+        if e.kind == DECISION and kind_of(barrier_of(e)) == NEXT:
             times[barrier_of(e)].append(e.stamp)
     return [max(t) - min(t) for t in times.values() if len(t) > 1]
 
@@ -132,12 +133,12 @@ def _marks(run: BagRun, robot: str, cy: float, scale: _Scale) -> List[str]:
         cx = scale.x(e.stamp)
         tip = html.escape(f"{robot} {e.kind} {e.node} [{', '.join(e.team)}] "
                           f"{e.params} {e.detail}")
-        if e.kind == "DECISION":
+        if e.kind == DECISION:
             out.append(f'<path d="M{cx:.1f},{cy - 5} l4,7 l-8,0 z" fill="#333">'
                        f'<title>{tip}</title></path>')
         elif e.kind in TEAM_NEWS:
-            mark, fill = {"FAILURE": ("✕", "#d00"), "DISAGREEMENT": ("≠", "#c60"),
-                          "READMIT": ("↺", "#080"), "MERGE": ("⋈", "#080")}[e.kind]
+            mark, fill = {FAILURE: ("✕", "#d00"), DISAGREEMENT: ("≠", "#c60"),
+                          READMIT: ("↺", "#080"), MERGE: ("⋈", "#080")}[e.kind]
             out.append(f'<text x="{cx:.1f}" y="{cy + 3}" fill="{fill}" font-size="13" '
                        f'text-anchor="middle">{mark}<title>{tip}</title></text>')
         else:
@@ -211,7 +212,7 @@ def render(run: BagRun, title: str) -> str:
     robots = run.robots()
     for bar in bars_of(run.events):
         colour(bar.node)
-    decisions = [e for e in run.events if e.kind == "DECISION"]
+    decisions = [e for e in run.events if e.kind == DECISION]
     votes = {barrier_of(e) for e in decisions if kind_of(barrier_of(e)) == NEXT}
     spreads = agreement_spreads(run.events)
     kinds, drops = _message_counts(run)

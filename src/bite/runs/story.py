@@ -11,6 +11,7 @@ from typing import Dict, Iterable, List, Sequence, Set, Tuple
 
 from bite.team import causes
 from bite.team.barriernames import NEXT, kind_of
+from bite.team.eventkinds import DECISION, HALT, START, STOP
 
 Triple = Tuple[str, Tuple[str, ...], str]
 
@@ -37,7 +38,7 @@ def sample_starts(robot: str, team: Sequence[str], rounds: int = 2) -> List[Trip
 
 def starts_of(events: Iterable[object], robot: str) -> List[Triple]:
     return [(e.node, tuple(e.team), e.params) for e in events
-            if e.robot == robot and e.kind == "START"]
+            if e.robot == robot and e.kind == START]
 
 
 def check_sample(events: Sequence[object], team: Sequence[str]) -> List[str]:
@@ -49,10 +50,10 @@ def check_sample(events: Sequence[object], team: Sequence[str]) -> List[str]:
         if got != want:
             problems.append(f"{robot}: started {_show(got)}, expected {_show(want)}")
         kinds = [e.kind for e in events if e.robot == robot]
-        if "HALT" not in kinds:
+        if HALT not in kinds:
             problems.append(f"{robot}: never halted")
-        elif kinds[-1] != "HALT" and any(k == "START" for k in
-                                         kinds[kinds.index("HALT"):]):
+        elif kinds[-1] != HALT and any(k == START for k in
+                                         kinds[kinds.index(HALT):]):
             problems.append(f"{robot}: started something after HALT")
     problems.extend(check_agreement(events))
     problems.extend(check_balanced(events))
@@ -60,7 +61,7 @@ def check_sample(events: Sequence[object], team: Sequence[str]) -> List[str]:
 
 
 def attack_rounds(events: Iterable[object], robot: str) -> int:
-    return sum(1 for e in events if e.robot == robot and e.kind == "START"
+    return sum(1 for e in events if e.robot == robot and e.kind == START
                and e.node == "attack")
 
 
@@ -70,7 +71,7 @@ def check_agreement(events: Iterable[object]) -> List[str]:
     child qualifies" is unanimous."""
     decided: Dict[str, Dict[str, object]] = defaultdict(dict)
     for e in events:
-        if e.kind != "DECISION" or not e.barrier:
+        if e.kind != DECISION or not e.barrier:
             continue
         barrier = e.barrier
         none = e.cause in causes.NO_NEW_ENTRY
@@ -102,11 +103,11 @@ def check_balanced(events: Iterable[object]) -> List[str]:
     for e in events:
         key = (e.node, e.params)
         entry = getattr(e, "entry", "") or key
-        if e.kind == "START":
+        if e.kind == START:
             running[e.robot].add(entry)
-        elif e.kind == "STOP":
+        elif e.kind == STOP:
             running[e.robot].discard(entry)
-        elif e.kind == "HALT" and running[e.robot]:
+        elif e.kind == HALT and running[e.robot]:
             problems.append(f"{e.robot}: halted with {sorted(map(str, running[e.robot]))} "
                             "still running")
     return problems

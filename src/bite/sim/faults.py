@@ -18,6 +18,7 @@ from typing import List, Sequence, Tuple
 
 from bite.sim.simulation import Simulation
 from bite.runs.story import check_agreement
+from bite.team.eventkinds import DECISION, MERGE
 
 KINDS = ("two-way", "one-way", "pause", "restart")
 SETTLE = 5.0   # seconds after the last fault ends from which decisions must agree
@@ -99,13 +100,13 @@ def healed_problems(sim: Simulation, faults: Sequence[Fault],
     ended = max(f.end for f in faults)
     # a robot that finished because half the team or more had while it was apart (a MERGE
     # event without a node) ends with them, not with a decision of its own
-    joined = {t.robot for t in sim.trace if t.kind == "MERGE" and not t.node}
+    joined = {t.robot for t in sim.trace if t.kind == MERGE and not t.node}
     late = tuple(sorted(name for name, robot in sim.robots.items()
                         if robot.halted is not None and robot.halted_at > ended + timeout
                         and name not in joined))
     last = {}
     for line in sim.trace:
-        if line.kind == "DECISION" and line.robot in late:
+        if line.kind == DECISION and line.robot in late:
             last[line.robot] = (line.barrier, line.team)
     if late and (len(set(last.values())) != 1 or
                  not set(late) <= set(next(iter(last.values()))[1])):

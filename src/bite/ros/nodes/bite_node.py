@@ -49,7 +49,7 @@ from bite.ros.process.spawner import Spawner
 from bite.ros.nodes.steplog import StepLog
 from bite.ros.link.team_links import TeamLinks
 from bite.team.eventkinds import (DECISION, DETAIL_SHOWN, DISAGREEMENT, ENTRY_KINDS, FAILURE,
-                                  MASTER_LOST, STOP)
+                                  MASTER_BACK, MASTER_LOST, STOP)
 
 POLL = 0.5          # how often behaviour processes are checked for exits
 COUNTERS_PERIOD = 2.0
@@ -246,7 +246,7 @@ class BiteNode:
                 while self.spawner.killed:
                     entry, why = self.spawner.killed.pop(0)
                     self._publish_event(EngineEvent(
-                        "FAILURE", entry.node, self.behaviors.get(entry.node, ""), entry.team,
+                        FAILURE, entry.node, self.behaviors.get(entry.node, ""), entry.team,
                         entry.params, entry.ident, f"behaviour {why}; its process was killed",
                         causes.BEHAVIOUR_KILLED))
             if self._master_lost_at is not None and self.halt is None and \
@@ -336,7 +336,7 @@ class BiteNode:
         if not up:
             self._master_lost_at = when
             self._publish_event(EngineEvent(
-                "MASTER_LOST", team=(self.settings.robot,),
+                MASTER_LOST, team=(self.settings.robot,),
                 detail=f"the ROS master at {uri} does not answer; what is connected goes "
                        f"on, behaviour starts wait; the robot halts if it is not back "
                        f"within {self.settings.master_timeout:g} s"))
@@ -357,7 +357,7 @@ class BiteNode:
             detail = (f"a new ROS master answers at {uri}: registered {count} topics and "
                       f"services and {len(self._params)} parameter trees again")
         self._master_lost_at = None
-        self._publish_event(EngineEvent("MASTER_BACK", team=(self.settings.robot,),
+        self._publish_event(EngineEvent(MASTER_BACK, team=(self.settings.robot,),
                                         detail=detail))
         held, self._held_starts = self._held_starts, []
         for action in held:

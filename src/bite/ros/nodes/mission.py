@@ -27,6 +27,7 @@ from bite.ros.link.reregister import keep_registered
 from bite.ros.link.sockets import tune_this_process
 from bite.runs.story import check_agreement, check_sample
 from bite.team.eventkinds import DETAIL_SHOWN
+from bite.team.eventkinds import DECISION, FAILURE, HALT, MERGE, READMIT
 
 STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
@@ -54,11 +55,11 @@ class Mission:
         with self.lock:
             self.events.append(msg)
             self.last_event = time.time()
-            if msg.kind == "HALT":
+            if msg.kind == HALT:
                 self.halted[msg.robot] = msg.cause == causes.PLAN_FINISHED
-            elif msg.kind == "FAILURE" and msg.cause in causes.DECLARED_FAILED and msg.team:
+            elif msg.kind == FAILURE and msg.cause in causes.DECLARED_FAILED and msg.team:
                 self.failed.add(msg.team[0])
-            elif msg.kind == "READMIT" and msg.team:
+            elif msg.kind == READMIT and msg.team:
                 self.failed.discard(msg.team[0])   # heard again: waited for again
             if not self.quiet:
                 self._print(msg)
@@ -146,7 +147,7 @@ class Mission:
 
     def _print(self, msg: Event) -> None:
         at = time.time() - self.start
-        if msg.kind == "DECISION":
+        if msg.kind == DECISION:
             what = f"{msg.node} [{','.join(msg.team)}]" + (f" ({msg.params})" if msg.params
                                                            else "")
             if msg.cause in causes.NO_NEW_ENTRY:
@@ -189,7 +190,7 @@ def judged(mission: Mission, sample: bool) -> Tuple[bool, bool, List[str]]:
     ok = mission.done.is_set() and all(mission.halted.get(r, False) for r in robots
                                        if r not in mission.failed | mission.gone)
     ok = ok and len(mission.gone) < len(robots)
-    healed = any(e.kind in ("READMIT", "MERGE") for e in mission.events)
+    healed = any(e.kind in (READMIT, MERGE) for e in mission.events)
     # a robot that never came up is not a robot that died: the mission did not run as
     # launched (on a lossy link, its roslaunch could not reach the master)
     never = [f"{r}: its BITE node never came up (nothing connected within {STARTUP:.0f} s)"
@@ -207,7 +208,7 @@ def gave_up_lines(events: List[Event]) -> List[str]:
     user debugging a mission looks for first (bite.behaviors.crashnote)."""
     return [f"{e.robot} behaviour {e.behavior} of '{e.node}': " +
             (e.error or "no exception reported (killed, or it exited with an error code)")
-            for e in events if e.kind == "FAILURE" and e.cause == causes.BEHAVIOUR_GAVE_UP]
+            for e in events if e.kind == FAILURE and e.cause == causes.BEHAVIOUR_GAVE_UP]
 
 
 def from_launch_dir(path: str) -> str:
