@@ -238,3 +238,18 @@ def test_in_order_each_link_delivers_only_its_first_message():
     assert len(first) == len(links) < len(anyhow)
     report = explore(world, Bounds(depth=4, in_order=True, budget=60.0))
     assert report.violations == [], report.violations[0]
+
+
+def test_two_calls_of_one_robot_are_told_apart_in_a_trace():
+    """robot1, alone, votes after move_to_destination and again after initialize before
+    either vote is answered: a trace names which call each answer is for (shortening
+    finds steps by their words; two alike led it to the other call)."""
+    from bite.explore.steps import describe
+    world = started(2)
+    world.run(1)
+    world.kill("robot2")
+    world.run(4)
+    world.finish("robot1")
+    world.finish("robot1")
+    said = [describe(world, ("answer", str(i))) for i in range(len(world.calls))]
+    assert len(said) == 2 and len(set(said)) == 2, said

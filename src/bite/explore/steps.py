@@ -50,7 +50,8 @@ def describe(world: World, step: Step) -> str:
     if verb == "answer":
         index, slash, choice = arg.partition("/")
         robot, call = world.calls[int(index)]
-        said = f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
+        said = (f"answer {robot} {type(call).__name__} {getattr(call, 'method', '')}"
+                f" #{getattr(call, 'request', '')}")    # two calls of one robot differ
         options = allowed(call, robot) if slash else []
         if options:
             got = options[int(choice)]
