@@ -253,3 +253,24 @@ def test_two_calls_of_one_robot_are_told_apart_in_a_trace():
     world.finish("robot1")
     said = [describe(world, ("answer", str(i))) for i in range(len(world.calls))]
     assert len(said) == 2 and len(set(said)) == 2, said
+
+
+def test_a_robot_started_again_after_its_teammate_halted_finishes_apart_unblamed():
+    """robot2 died and was declared; robot1 finishes the plan alone and halts, and only
+    then robot2 starts again: nobody is left to take it back, it finishes the plan by
+    itself, and "one team" does not hold robot1's last view (robot2 failed) against
+    the team. Once robot1 heard robot2's new start before halting, it would."""
+    from bite.explore.fair import continue_fairly
+    from bite.explore.steps import take
+    world = started(2)
+    world.run(1)
+    world.kill("robot2")
+    world.run(4)
+    for step in (("finish", "robot1"), ("finish", "robot1"), ("answer", "1"),
+                 ("answer", "1"), ("finish", "robot1"), ("restart", "robot2")):
+        take(world, step)
+    assert "robot1" in world.halted and world.unheard == {("robot1", "robot2")}
+    end = continue_fairly(world, 120.0)
+    assert end.world.engines["robot1"].failed == {"robot2"}
+    assert all(h.ok for h in end.world.halted.values())
+    assert liveness(world, 120.0) is None

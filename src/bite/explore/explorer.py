@@ -230,5 +230,5 @@ def state_key(world: World, faults: Tuple[int, ...], in_order: bool = False) -> 
              [(r, repr(c)) for r, c in world.calls],
              [sorted(world.running[r]) for r in world.team],
              [(f.clock, f.origin, f.key) for f in world.facts],
-             sorted(world.dead), round(world.now, 6), faults)
+             sorted(world.dead), sorted(world.unheard), round(world.now, 6), faults)
     return hashlib.sha256(repr(parts).encode("utf-8")).hexdigest()

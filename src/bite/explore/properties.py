@@ -160,7 +160,9 @@ def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
     """From `world` (left as it was), the fault-free fair continuation ends within
     `horizon` virtual seconds with every live robot halted ("liveness"), and, if no robot
     died, with nobody holding a teammate failed ("one team"), every robot having finished
-    the plan; and, the knowledge bases settled, each fact version written in each live
+    the plan (a robot started again is not held to it by, nor holds it of, a teammate
+    that halted before anything of its new start reached it: nobody was there to take
+    it back, and it finishes apart, as designed); and, the knowledge bases settled, each fact version written in each live
     teammate's ("knowledge")."""
     end: FairEnd = continue_fairly(world, horizon, safety)
     if end.stuck:
@@ -188,8 +190,10 @@ def _apart(world: World) -> str:
     said: List[str] = []
     for robot in world.team:
         engine = world.engines[robot]
-        if engine.failed:
-            said.append(f"{robot} ended holding {sorted(engine.failed)} failed")
+        held = sorted(m for m in engine.failed if (robot, m) not in world.unheard
+                      and (m, robot) not in world.unheard)
+        if held:
+            said.append(f"{robot} ended holding {held} failed")
         halt = world.halted.get(robot)
         if engine.phase != HALTED or halt is None or not halt.ok:
             said.append(f"{robot} ended {halt.cause if halt else engine.phase}")

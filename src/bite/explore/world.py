@@ -76,6 +76,9 @@ class World:
         self.happened: List[Happened] = []
         self.halted: Dict[str, Halt] = {}
         self.dead: List[str] = []
+        # (a, b): robot b started again, and a had halted before anything of b's new
+        # start reached it (so a could not take b back; bite.explore.properties)
+        self.unheard: set = set()
         self.cuts: set = set()       # (sender, receiver): what is sent on these is lost
         self.written: set = set()    # (robot, key): the keys behaviours wrote
         self.facts: List[Fact] = []  # ... and the facts they wrote, in order
@@ -99,6 +102,8 @@ class World:
         flight = self.flights.pop(index)
         if flight.receiver in self.dead:
             return
+        if flight.receiver not in self.halted:
+            self.unheard.discard((flight.receiver, flight.sender))
         knowing = self.knowing.get(flight.receiver)
         if knowing is not None and knowing.feed.wants(flight.msg, self.now):
             self._apply(flight.receiver, knowing.kb.on_message(flight.msg, self.now))
@@ -267,6 +272,7 @@ class World:
         team where it is, as roslaunch's respawn does); its knowledge base, which lived
         on, gives it the condition facts written so far."""
         self.dead.remove(robot)
+        self.unheard |= {(r, robot) for r in self.team if r != robot}
         old = self.engines[robot]
         engine = self.engines[robot] = Engine(robot, self.plan, self.team, self.config,
                                               incarnation=old.incarnation + 1)
