@@ -43,7 +43,8 @@ def one(robots: int, losses: int, kills: int, budget: float) -> dict:
                           check=True)
     row = json.loads(done.stdout.strip().splitlines()[-1])
     row.update(robots=robots, losses=losses, kills=kills, budget=budget,
-               took=round(time.monotonic() - began, 1))
+               took=round(time.monotonic() - began, 1),
+               measured=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()))
     return row
 
 

@@ -28,4 +28,7 @@ def explore_section(results: dict) -> List[str]:
                   "(the fault-free run to the end of the plan) from the states left "
                   "unexpanded, as far as it goes. What each row checked: "
                   "docs/guarantees.md."]
+    when = sorted({row["measured"] for row in rows if row.get("measured")})
+    if when:
+        lines += ["", "Measured " + "; ".join(when) + "."]
     return lines
