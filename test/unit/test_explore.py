@@ -274,3 +274,47 @@ def test_a_robot_started_again_after_its_teammate_halted_finishes_apart_unblamed
     assert end.world.engines["robot1"].failed == {"robot2"}
     assert all(h.ok for h in end.world.halted.values())
     assert liveness(world, 120.0) is None
+
+
+def test_a_robot_started_again_is_taken_back_at_the_root_when_the_entry_ended_first():
+    """bite_explore --restarts 1's finding (depth 7 from robot2 dead and declared):
+    robot1 hears robot2's new start while it runs attack and merges there, but attack
+    ends before robot2 could join (it had no stack of robot1's to take), and robot1
+    votes at the root, a vote robot2, JOINING, cannot join. It was declared diverged
+    after 4 s and the two finished apart; now robot1 takes it back with a merge of the
+    root, and the team ends as one."""
+    from bite.explore.fair import continue_fairly
+    from bite.explore.steps import take
+    world = started(2)
+    world.run(1)
+    world.kill("robot2")
+    world.run(4)
+    for step in (("finish", "robot1"), ("finish", "robot1"), ("answer", "1"),
+                 ("answer", "1"), ("restart", "robot2"), ("deliver", "0"),
+                 ("finish", "robot1")):
+        take(world, step)
+    assert world.engines["robot2"].phase == "JOINING" and not world.unheard
+    assert liveness(world, 120.0) is None
+    end = continue_fairly(world, 120.0)
+    merges = [e.barrier for e in end.world.events(kind="MERGE")]
+    assert any(b.startswith("next:root.") for b in merges), merges
+
+
+def test_a_robot_started_again_before_its_entry_ran_is_taken_back_at_the_root():
+    """bite_explore --restarts 1 on three robots, from 50 steps into the fair run (the
+    team expanding attack): robot2 dies and starts again, and its teammates merge with it
+    at attack, which no heartbeat shows (heartbeats tell the entries that run, and
+    attack did not run yet), so robot2 cannot take a stack there. It was declared
+    diverged, started the plan at the root alone 10 s later and decided attack's vote
+    without the others (agreement broken); now its teammates take it back at the root."""
+    from bite.explore.fair import fair_step
+    from bite.explore.steps import take
+    world = started(3)
+    for _count in range(50):
+        take(world, fair_step(world))
+    for step in (("deliver", "1"), ("tick", "robot1"), ("kill", "robot2"),
+                 ("restart", "robot2")):
+        take(world, step)
+    assert [e.node for e in world.engines["robot1"].stack] == ["attack"]
+    assert world.nodes_running("robot1") == []
+    assert liveness(world, 120.0) is None

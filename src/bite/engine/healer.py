@@ -192,6 +192,14 @@ class Healer:
         index = max((i for i, e in enumerate(entries) if member in e.team), default=0)
         return ExpandAgain(index, self.next_generation(entries[index].ident), (member,))
 
+    def take_back_at_root(self, member: str) -> VoteRootAgain:
+        """`member` started again and could not join the barrier this robot waits at
+        (a vote at the root that is not a merge, or a merge at an entry it has no stack
+        to take for): vote at the root again with it, as a merge of the root, which a
+        restarted robot joins without a stack to take."""
+        self.peers.merged_back(member)
+        return VoteRootAgain(self.next_generation(ROOT), (member,))
+
     def join_merge(self, barrier: str, team: Sequence[str], phase: str
                    ) -> Optional[Intent]:
         """`barrier` is a merge of an entry on this robot's stack, newer than any it

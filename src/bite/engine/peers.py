@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Container, Dict, FrozenSet, Iterator, List, Optional, Sequence, Tuple
 
-from bite.engine.config import HALTED, HALTED_NOT_OK
+from bite.engine.config import HALTED, HALTED_NOT_OK, JOINING
 from bite.engine.liveness import Liveness
 from bite.engine.teammate import DEPARTED, RUNNING, Teammate
 from bite.team.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
@@ -86,6 +86,11 @@ class Peers:
         mate = self._mates.get(member)
         return mate is not None and mate.unsettled
 
+    def is_joining(self, member: str) -> bool:
+        """Its last heartbeat says it started again and waits to be taken back."""
+        mate = self._mates.get(member)
+        return mate is not None and mate.joining
+
     def is_restarted(self, member: str) -> bool:
         mate = self._mates.get(member)
         return mate is not None and mate.restarted
@@ -137,6 +142,7 @@ class Peers:
         elif msg.phase == HALTED_NOT_OK:
             mate.stopped = True
         mate.declares_me = bool(msg.team) and self.robot not in msg.team
+        mate.joining = msg.phase == JOINING
         return mate.calls_for()
 
     def after_heartbeat(self, member: str) -> str:

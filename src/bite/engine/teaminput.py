@@ -248,6 +248,14 @@ class TeamInput:
             for member, elsewhere, timeout in peers.diverged(
                     waiting, barrier.ident, barrier.entered, self.rendezvous.book,
                     steps.now):
+                if peers.is_joining(member) and not (barrier.merge and barrier.at_root):
+                    # started again, it waits to be taken back and could not join this
+                    # barrier (a vote at the root that is not a merge, or a merge at an
+                    # entry whose stack no heartbeat showed it: entries not running
+                    # yet are not in heartbeats): take it back at the root, where a
+                    # restarted robot joins without a stack to take
+                    steps.carry_out(self.healer.take_back_at_root(member))
+                    return
                 steps.declare_failed(
                     member, f"robot '{member}' is heard but has been at barrier "
                             f"'{elsewhere or 'none'}', not '{barrier.ident}', for "

@@ -43,6 +43,7 @@ class Teammate:
     repair_pending: bool = False   # failed while this robot decided: repaired later
     readmitted_at: Optional[float] = None
     incarnation: int = 0           # the start of its node last heard (0: none said)
+    joining: bool = False          # its last heartbeat: started again, not taken back yet
 
     @property
     def halted(self) -> bool:
