@@ -5,7 +5,6 @@ steps that lead to it. A checker that has never failed checks nothing."""
 
 import pytest
 
-from bite.engine.barrierbook import Outcome
 from bite.engine.peers import Peers
 from bite.engine.planstack import PlanStack
 from bite.engine.rendezvous import Rendezvous
@@ -115,15 +114,9 @@ def test_an_engine_that_raises_on_some_input_is_found(monkeypatch):
 
 def test_a_commit_adopted_by_a_robot_it_leaves_out_is_found(monkeypatch):
     def adopts_any(self, msg):
-        # the engine's _on_commit without its test that the COMMIT's team holds this
+        # the engine's _on_commit without its tests that the COMMIT's team holds this
         # robot (a robot it leaves out merges instead)
-        outcome = Outcome(tuple(msg.team), tuple(msg.nodes), self._conditions(msg.facts))
-        barrier = self.rendezvous.open
-        if barrier is not None and barrier.ident == msg.barrier:
-            if barrier.outcome is None:
-                self.steps.decide(barrier, outcome)
-        elif msg.barrier not in self.rendezvous.book:
-            self.rendezvous.book.early_commit(msg.barrier, outcome)
+        self._adopt_commit(msg)
     monkeypatch.setattr(TeamInput, "_on_commit", adopts_any)
     report = explore(robot3_was_apart(), Bounds(depth=3, budget=60.0))
     assert props(report) == ["one team"], report.line()

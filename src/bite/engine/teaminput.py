@@ -193,6 +193,11 @@ class TeamInput:
         if not msg.team or self.robot not in msg.team:
             self.out.dropped("bad_commit")
             return
+        self._adopt_commit(msg)
+
+    def _adopt_commit(self, msg: TeamMsg) -> None:
+        """A COMMIT whose team holds this robot: decide the open barrier it is for by
+        it, or keep it for a barrier this robot has not come to yet."""
         outcome = Outcome(tuple(msg.team), tuple(msg.nodes), self._conditions(msg.facts))
         barrier = self.rendezvous.open
         if barrier is not None and barrier.ident == msg.barrier:

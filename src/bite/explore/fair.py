@@ -16,7 +16,7 @@ from typing import Callable, List, Optional, Tuple
 from bite.engine import JOINING
 from bite.team.barriernames import parse_merge
 
-from bite.explore.steps import Step, take
+from bite.explore.steps import Step, describe, take
 from bite.explore.world import World
 
 STEPS = 20_000      # fair steps at most, whatever the horizon
@@ -78,10 +78,11 @@ def settled(world: World, live: List[str]) -> bool:
 
 
 def continue_fairly(start: World, horizon: float,
-                    check: Optional[Callable[[World], Optional[Tuple[str, str]]]] = None
-                    ) -> FairEnd:
+                    check: Optional[Callable[[World], Optional[Tuple[str, str]]]] = None,
+                    each: Optional[Callable[[World, str], None]] = None) -> FairEnd:
     """The continuation of a copy of `start` for up to `horizon` virtual seconds;
-    `check` (a safety check) is asked after every step."""
+    `check` (a safety check) is asked after every step, and `each` told each step
+    taken, in words (bite_sim --replay shows them)."""
     world = start.copy()
     until = world.now + horizon
     count = 0
@@ -91,7 +92,10 @@ def continue_fairly(start: World, horizon: float,
             return FairEnd(world, count)
         if step[0] == "tick" and world.deadline(step[1]) > until:
             break
+        words = describe(world, step) if each is not None else ""
         take(world, step)
+        if each is not None:
+            each(world, words)
         if check is not None:
             broken = check(world)
             if broken is not None:

@@ -156,7 +156,9 @@ def safety(world: World) -> Optional[Tuple[str, str]]:
     return None
 
 
-def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
+def liveness(world: World, horizon: float,
+             each: Optional[Callable[[World, str], None]] = None
+             ) -> Optional[Tuple[str, str]]:
     """From `world` (left as it was), the fault-free fair continuation ends within
     `horizon` virtual seconds with every live robot halted ("liveness"), and, if no robot
     died, with nobody holding a teammate failed ("one team"), every robot having finished
@@ -164,7 +166,7 @@ def liveness(world: World, horizon: float) -> Optional[Tuple[str, str]]:
     that halted before anything of its new start reached it: nobody was there to take
     it back, and it finishes apart, as designed); and, the knowledge bases settled, each fact version written in each live
     teammate's ("knowledge")."""
-    end: FairEnd = continue_fairly(world, horizon, safety)
+    end: FairEnd = continue_fairly(world, horizon, safety, each)
     if end.stuck:
         who = ", ".join(f"{r} (running {' '.join(end.world.nodes_running(r)) or 'nothing'})"
                         if r in end.world.running else r for r in end.stuck)

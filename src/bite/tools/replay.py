@@ -11,11 +11,9 @@ be read or does not fit the plan and engine.
 from __future__ import annotations
 
 import os
-from typing import Callable, List
+from typing import List
 
-from bite.explore.fair import STEPS, fair_step
-from bite.explore.properties import liveness, safety
-from bite.explore.steps import describe, take
+from bite.explore.properties import liveness
 from bite.explore.trace import TraceError, parse, replay
 from bite.explore.world import Happened, World
 from bite.plan.model import PlanError, load_plan
@@ -64,8 +62,7 @@ def run_trace(path: str) -> int:
         return 2
     if found is None:
         print("--- the fault-free continuation (steps that publish nothing not shown)")
-        found = liveness(world, HORIZON)     # the verdict, on a copy: the same steps
-        _continue(world, lambda w, words: show(w, words, always=False))
+        found = liveness(world, HORIZON, lambda w, words: show(w, words, always=False))
     if found is None:
         print(f"OK: {path} no longer breaks '{trace.prop}'")
         return 0
@@ -73,18 +70,3 @@ def run_trace(path: str) -> int:
     print(f"FAILED: {path} breaks '{found[0]}'")
     return 1
 
-
-def _continue(world: World, show: Callable[[World, str], None]) -> None:
-    """The fair continuation in `world` itself, shown as it goes, up to the horizon or
-    the first safety property it breaks."""
-    until = world.now + HORIZON
-    for _count in range(STEPS):
-        step = fair_step(world)
-        if step is None or (step[0] == "tick" and
-                            world.deadline(step[1]) > until):
-            return
-        words = describe(world, step)
-        take(world, step)
-        show(world, words)
-        if safety(world) is not None:
-            return
