@@ -61,12 +61,16 @@ def main_decisions(args: argparse.Namespace) -> int:
     results = load_results()
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n in args.robots:
-        scenario = Scenario("<launch/>", free_port())
-        time.sleep(2.0)
-        floor = scenario.probe("probe-exchange", str(n), str(args.transitions), "--rounds")
-        scenario.close()
-        print("exchange", json.dumps(floor), flush=True)
-        replace_rows(results["exchange"], floor, ("robots", "rounds", "cheapest"))
+        # the floor over the topic, and with --transport udp the same over datagrams
+        for transport in sorted({"topic", args.transport}, reverse=True):
+            scenario = Scenario("<launch/>", free_port())
+            time.sleep(2.0)
+            floor = scenario.probe("probe-exchange", str(n), str(args.transitions),
+                                   *exchange_flags(True, False, transport=transport))
+            scenario.close()
+            print("exchange", json.dumps(floor), flush=True)
+            replace_rows(results["exchange"], floor,
+                         ("robots", "rounds", "cheapest", "transport"))
         figures = run_team(n, args.prestart, args.observed, args.transitions, args.pause,
                            args.transport)
         p50 = (figures.get("decision_latency_ms") or {}).get("p50")
@@ -197,7 +201,8 @@ def main() -> int:
     dec.add_argument("--observed", type=int, default=10)
     dec.add_argument("--pause", type=float, default=0.5)
     dec.add_argument("--transport", choices=("topic", "udp"), default="topic",
-                     help="the team channel of the team's run (the floor is the topic's)")
+                     help="the team channel of the team's run; udp also measures the "
+                     "floor over datagrams, beside the topic's")
     mem = sub.add_parser("memory", help="the memory scenarios alone; updates the files")
     mem.add_argument("robots", type=int, nargs="*", default=[3, 8])
     mem.add_argument("--prestart", type=int, nargs="+", default=list(MEMORY_PRESTARTS))
@@ -211,6 +216,8 @@ def main() -> int:
                        help="transitions, before the measured ones, during which the probe "
                        "also reads the team topic (message counts, READY stamps)")
     one.add_argument("--pause", type=float, default=0.5)
+    one.add_argument("--transport", choices=("topic", "udp"), default="topic",
+                     help="the team channel")
     one_idle = sub.add_parser("idle", help="the idle scenario alone; updates the files")
     one_idle.add_argument("--seconds", type=float, default=30.0)
     scale = sub.add_parser("scale", help="the sample at these team sizes; updates the files")
@@ -231,6 +238,8 @@ def main() -> int:
     one_exchange.add_argument("--kb-process", action="store_true",
                               help="with --rounds: each knowledge base a process of its "
                                    "own (robot.launch knowledge:=false), not in the peer's")
+    one_exchange.add_argument("--transport", choices=("topic", "udp"), default="topic",
+                              help="the team's messages on the team topic or as datagrams")
     one_exchange.add_argument("--work", default="",
                               help="what each peer's receiving thread also does with each "
                                    "team message: convert (BITE.py's conversion and "
@@ -242,6 +251,7 @@ def main() -> int:
     exchange.add_argument("--cheapest", action="store_true")
     exchange.add_argument("--kb-process", action="store_true")
     exchange.add_argument("--work", default="")
+    exchange.add_argument("--transport", default="topic")
     team = sub.add_parser("probe-team")
     team.add_argument("robots", type=int)
     team.add_argument("observed", type=int)
@@ -266,7 +276,8 @@ def main() -> int:
         return main_decisions(args)
     if args.command == "team":
         print(json.dumps(run_team(args.robots, args.prestart, args.observed,
-                                  args.transitions, args.pause), indent=1))
+                                  args.transitions, args.pause, args.transport),
+                         indent=1))
     elif args.command == "idle":
         return main_idle(args)
     elif args.command == "scale":
@@ -279,12 +290,14 @@ def main() -> int:
         print(json.dumps(scenario.probe("probe-exchange", str(args.robots),
                                         str(args.count),
                                         *exchange_flags(args.rounds, args.cheapest,
-                                                        args.kb_process, args.work)),
+                                                        args.kb_process, args.work,
+                                                        args.transport)),
                          indent=1))
         scenario.close()
     elif args.command == "probe-exchange":
         print(json.dumps(probe_exchange(args.robots, args.count, args.rounds,
-                                        args.cheapest, args.kb_process, args.work)))
+                                        args.cheapest, args.kb_process, args.work,
+                                        args.transport)))
     elif args.command == "probe-few":
         print(json.dumps(probe_few(args.robots, args.updates)))
     elif args.command == "few":

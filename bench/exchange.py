@@ -194,14 +194,64 @@ def per_message_work(work: str, robot: str, n: int) -> Optional[Callable[[object
     raise SystemExit(f"unknown --work {work!r}: convert or spin:MICROSECONDS")
 
 
+class _Datagrams:
+    """The floor's team channel over UDP (bench.py decisions --transport udp): each
+    peer's socket, read by the peer's own loop, as BITE.py's main thread reads its own
+    (bite.ros.nodes.inbox), and each message sent to each other peer as one datagram
+    in bite.team.datagrams' frame, as BITE.py sends it."""
+
+    def __init__(self, robot: str, ports: Dict[str, int]) -> None:
+        import socket
+        self._socket_module = socket
+        self.robot = robot
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", ports[robot]))
+        self.others = [("127.0.0.1", p) for r, p in sorted(ports.items()) if r != robot]
+        self.number = 0
+
+    def publish(self, msg: object) -> None:
+        for part in _datagrams_of(msg, self.number):
+            for address in self.others:
+                self.sock.sendto(part, address)
+        self.number += 1
+
+    def receive(self, timeout: float) -> Optional[object]:
+        import select
+        from bite.msg import TeamMessage
+        from bite.team.datagrams import HEADER
+        if not select.select([self.sock], [], [], timeout)[0]:
+            return None
+        frame = self.sock.recv(65535)
+        msg = TeamMessage()
+        msg.deserialize(frame[HEADER.size:])   # the floor's messages fit one frame
+        return msg
+
+
+def _datagrams_of(msg: object, number: int) -> List[bytes]:
+    import io
+    from bite.team.datagrams import frames
+    buffer = io.BytesIO()
+    msg.serialize(buffer)  # type: ignore[attr-defined]
+    return frames(number, buffer.getvalue())
+
+
+def _ports_argument(text: str) -> Dict[str, int]:
+    """`robot1=7001,robot2=7002` (or `-`: the team topic)."""
+    if text == "-":
+        return {}
+    return {name: int(port) for name, port in (item.split("=") for item in text.split(","))}
+
+
 def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
-             cheapest: bool = False, kb_process: bool = False, work: str = "") -> int:
+             cheapest: bool = False, kb_process: bool = False, work: str = "",
+             ports: Optional[Dict[str, int]] = None) -> int:
     """READY to all on each fact; when all READYs are in, vote; then mark the time.
     With `rounds`, also the rest of a decision's messages to the robot's own processes.
     With `cheapest`, READY to robot1 only, which sends COMMIT to all once it has all, and
     no queue for the team's messages either. With `work`, each team message also costs
     the receiving thread that work (per_message_work): what a known piece of BITE's
-    per-message work costs a decision in place."""
+    per-message work costs a decision in place. With `ports` (every robot's UDP port)
+    the team's messages go as datagrams (_Datagrams), not on the team topic."""
     import rospy
     from bite.msg import TeamMessage
     from bite.srv import Vote
@@ -218,7 +268,11 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
             extra_work(msg)
         inbox.put(msg)
 
-    rospy.Subscriber(TOPIC, TeamMessage, take, queue_size=1000, tcp_nodelay=True)
+    udp = _Datagrams(robot, ports) if ports else None
+    if udp is None:
+        rospy.Subscriber(TOPIC, TeamMessage, take, queue_size=1000, tcp_nodelay=True)
+    else:
+        pub = udp  # type: ignore[assignment]
     name = _robot_topic(robot, "vote")
     rospy.wait_for_service(name)
     vote = rospy.ServiceProxy(name, Vote, persistent=True)
@@ -245,11 +299,18 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
         if extra is not None:
             extra.on_decided(team)
 
+    if udp is not None:
+        rospy.set_param(f"/bench/exchange/ready/{robot}", True)
     while not rospy.is_shutdown():
-        try:
-            msg = inbox.get(timeout=0.5)
-        except queue.Empty:
-            continue
+        if udp is not None:
+            msg = udp.receive(0.5)
+            if msg is None:
+                continue
+        else:
+            try:
+                msg = inbox.get(timeout=0.5)
+            except queue.Empty:
+                continue
         if msg.sender == robot:
             continue
         barrier = msg.barrier
@@ -271,10 +332,28 @@ def run_peer(robot: str, n: int, marks: str, rounds: bool = False,
     return 0
 
 
+def _free_udp_ports(robots: List[str]) -> Dict[str, int]:
+    import socket
+    held = []
+    for _robot in robots:
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.bind(("127.0.0.1", 0))
+        held.append(sock)
+    ports = {r: s.getsockname()[1] for r, s in zip(robots, held)}
+    for sock in held:
+        sock.close()
+    return ports
+
+
 def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
-          cheapest: bool = False, kb_process: bool = False, work: str = "") -> dict:
+          cheapest: bool = False, kb_process: bool = False, work: str = "",
+          transport: str = "topic") -> dict:
+    """`transport` udp: the team's messages as datagrams (not with `cheapest`)."""
+    import socket
     import rospy
     from bite.msg import Event, TeamMessage
+    if transport == "udp" and cheapest:
+        raise SystemExit("bench/exchange: --cheapest is a floor of the team topic only")
     handle, marks = tempfile.mkstemp(prefix="bite-bench-exchange-", suffix=".txt")
     os.close(handle)
     me = os.path.abspath(__file__)
@@ -283,8 +362,11 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
     if rounds:
         commands += [["kb", r] for r in robots if kb_process]
         commands += [["behavior", r, str(i)] for r in robots for i in (0, 1)]
+    ports = _free_udp_ports(robots) if transport == "udp" else {}
+    ports_text = ",".join(f"{r}={p}" for r, p in ports.items()) or "-"
     commands += [["peer", r, str(n), marks, "rounds" if rounds else "-",
-                  "cheapest" if cheapest else "-", "kb" if kb_process else "-", work or "-"]
+                  "cheapest" if cheapest else "-", "kb" if kb_process else "-", work or "-",
+                  ports_text]
                  for r in robots]
     procs = [subprocess.Popen([sys.executable, me] + c) for c in commands]
     try:
@@ -293,16 +375,31 @@ def probe(n: int, count: int, pause: float = 0.3, rounds: bool = False,
         events = rospy.Subscriber(EVENTS, Event, lambda m: None, queue_size=1000) \
             if rounds else None
         deadline = time.time() + 120
-        while time.time() < deadline and (pub.get_num_connections() < n or (
+
+        def connected() -> bool:
+            if ports:
+                ready = rospy.get_param("/bench/exchange/ready", {})
+                return all(ready.get(r) for r in robots)
+            return pub.get_num_connections() >= n
+
+        while time.time() < deadline and (not connected() or (
                 events is not None and events.get_num_connections() < n)):
             time.sleep(0.05)
         time.sleep(2.0)                      # the peers' own connections to each other
         sent: Dict[str, float] = {}
+        driver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         for i in range(count + 2):
             barrier = f"round:{i}"          # a BITE barrier's shape, kind:subject
             sent[barrier] = time.time()
-            pub.publish(_message("FACT", "driver", barrier, []))
+            fact = _message("FACT", "driver", barrier, [])
+            if ports:
+                for part in _datagrams_of(fact, i):
+                    for port in ports.values():
+                        driver.sendto(part, ("127.0.0.1", port))
+            else:
+                pub.publish(fact)
             time.sleep(pause)
+        driver.close()
         time.sleep(1.0)
     finally:
         for proc in procs:
@@ -329,7 +426,8 @@ def main() -> int:
         return run_peer(sys.argv[2], int(sys.argv[3]), sys.argv[4],
                         sys.argv[5] == "rounds", sys.argv[6] == "cheapest",
                         sys.argv[7] == "kb",
-                        "" if sys.argv[8] == "-" else sys.argv[8])
+                        "" if sys.argv[8] == "-" else sys.argv[8],
+                        _ports_argument(sys.argv[9]))
     if command == "kb":
         return run_kb(sys.argv[2])
     if command == "behavior":

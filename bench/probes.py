@@ -44,20 +44,22 @@ def probe_floor(samples: int) -> dict:
 
 def probe_exchange(n: int, count: int, rounds: bool = False,
                    cheapest: bool = False, kb_process: bool = False,
-                   work: str = "") -> dict:
+                   work: str = "", transport: str = "topic") -> dict:
     """The decision's message exchange alone (bench/exchange.py) for n robots; with
     `rounds`, the messages of the rest of the architecture too (`kb_process`: with the
     knowledge base a process of its own, not in the main node's); `cheapest`: with the
     cheapest barrier (READYs to one member, its COMMIT to all) instead of BITE's, and
     every message written without a queue; `work`: what each peer's receiving thread
-    also does with each team message (exchange.per_message_work)."""
+    also does with each team message (exchange.per_message_work); `transport` udp: the
+    team's messages as datagrams."""
     sys.path.insert(0, HERE)
     import exchange
     sampler = BusySampler.of_this_scenario()
     got = exchange.probe(n, count, rounds=rounds, cheapest=cheapest, kb_process=kb_process,
-                         work=work)
+                         work=work, transport=transport)
     sampler.stop()
     return {"robots": n, "rounds": rounds, "cheapest": cheapest,
+            **({"transport": transport} if transport != "topic" else {}),
             **({"kb_process": True} if kb_process else {}),
             **({"work": work} if work else {}),
             "latency_ms": summary(got["samples"]),

@@ -56,15 +56,17 @@ def scale_runs(row: dict) -> Tuple[int, int]:
     return row.get("completed_runs", int(row["completed"])), row.get("runs", 1)
 
 def exchange_figure(results: dict, n: int, rounds: bool, cheapest: bool,
-                    figure: str) -> dict:
+                    figure: str, transport: str = "topic") -> dict:
     """One figure of one exchange floor variant ({} if it was not measured)."""
     return next((e.get(figure) or {} for e in results.get("exchange", [])
                  if e.get("robots") == n and bool(e.get("rounds")) == rounds and
-                 bool(e.get("cheapest")) == cheapest), {})
+                 bool(e.get("cheapest")) == cheapest and
+                 e.get("transport", "topic") == transport), {})
 
-def exchange_latency(results: dict, n: int, rounds: bool, cheapest: bool) -> dict:
+def exchange_latency(results: dict, n: int, rounds: bool, cheapest: bool,
+                     transport: str = "topic") -> dict:
     """The latency summary of one exchange floor variant ({} if it was not measured)."""
-    return exchange_figure(results, n, rounds, cheapest, "latency_ms")
+    return exchange_figure(results, n, rounds, cheapest, "latency_ms", transport)
 
 def render(results: dict) -> str:
     """RESULTS.md from results.json."""
@@ -119,6 +121,20 @@ def render(results: dict) -> str:
                 cells.append(str(round(lat["p50"] / one_hop, 1)
                                  if one_hop and lat.get("p50") else "n/a"))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    udp = [e for e in results.get("exchange", []) if e.get("transport") == "udp"]
+    if udp:
+        lines += ["", "The whole architecture with the team's messages as datagrams "
+                  "(`bench.py decisions --transport udp`): each peer's UDP socket read by "
+                  "its own main loop, each message sent to each other peer in BITE's "
+                  "frame; the rest as above. Measured in the same run as the topic's "
+                  "floor of its size and the team over datagrams.", "",
+                  "| robots | whole architecture over datagrams | CPU / decision (p50) | "
+                  "the topic's, same run |", "|---|---|---|---|"]
+        for e in sorted(udp, key=lambda e: e["robots"]):
+            topic = exchange_latency(results, e["robots"], True, False).get("p50")
+            lines.append(f"| {e['robots']} | {fmt(e.get('latency_ms') or {})} | "
+                         f"{(e.get('cpu_per_decision') or {}).get('total_ms_p50')} ms | "
+                         f"p50 {topic} ms |")
     lines += ["", "## Team transitions (bench/plans/toggle.xml)", "",
               "Measured with nobody else on the team topic. The probe reads the team "
               "topic (message counts, READY send stamps) only during the observed "
@@ -286,9 +302,12 @@ def goals(results: dict) -> List[str]:
         floor = exchange_latency(results, t.get("robots"), True, False).get("p50")
         if t.get("prestart") and p50 is not None and floor:
             bound = 1.5 if t["robots"] >= 8 else 1.3
+            udp = exchange_latency(results, t["robots"], True, False, "udp").get("p50") \
+                if t.get("transport") == "udp" else None
+            beside = f" (the floor over datagrams: {udp} ms)" if udp else ""
             out.append(f"Decision latency p50 within {bound}x the whole-architecture floor, "
                        f"{robots_cell(t)} robots (pre-started {t['prestart']}): {p50} ms = "
-                       f"{round(p50 / floor, 2)}x the floor's {floor} ms, "
+                       f"{round(p50 / floor, 2)}x the floor's {floor} ms{beside}, "
                        f"{verdict(p50 <= bound * floor)}")
     for t in results["team"]:
         mine = (t.get("cpu_per_decision") or {}).get("total_ms_p50")

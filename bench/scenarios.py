@@ -18,10 +18,11 @@ FIXTURES = '\n    <arg name="package" value="bite_fixtures"/>'
 EXCHANGE_VARIANTS = ((False, False), (True, False), (False, True), (True, True))
 
 def exchange_flags(rounds: bool, cheapest: bool, kb_process: bool = False,
-                   work: str = "") -> List[str]:
+                   work: str = "", transport: str = "topic") -> List[str]:
     """The probe-exchange options of one variant."""
     return ["--rounds"] * rounds + ["--cheapest"] * cheapest + \
-        ["--kb-process"] * kb_process + (["--work", work] if work else [])
+        ["--kb-process"] * kb_process + (["--work", work] if work else []) + \
+        (["--transport", transport] if transport != "topic" else [])
 
 def run_few(n: int, updates: int, pause: float) -> dict:
     """bench/plans/few.xml on n robots on a private master, measured by probe-few."""
