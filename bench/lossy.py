@@ -33,7 +33,7 @@ import os
 import random
 import sys
 import time
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 # --src TREE: measure another tree's bite (a worktree of an earlier commit), as
@@ -45,6 +45,7 @@ from bite.team import causes  # noqa: E402
 from bite.sim.faults import Fault  # noqa: E402
 from bite.plan.model import load_plan, package_plan_paths  # noqa: E402
 from bite.sim.links import NetConfig  # noqa: E402
+from bite.sim.master import MasterLink  # noqa: E402
 from bite.sim.simulation import Simulation  # noqa: E402
 from bite.tools.ownfiles import package_dir, program  # noqa: E402
 from bite.tools.sim import BehaviorClasses  # noqa: E402
@@ -57,15 +58,20 @@ OUTCOMES = ("one team", "apart", "two parts", "halted", "churn")
 
 
 def run_once(robots: int, seed: int, loss: float, silence: float, kind: str = "lossy",
-             net: Optional[NetConfig] = None) -> Dict[str, object]:
+             net: Optional[NetConfig] = None, time_scale: float = 1.0,
+             master: Optional[Callable[[Sequence[str]], MasterLink]] = None
+             ) -> Dict[str, object]:
     """One simulated run: its outcome and figures. `kind`: the link between the hosts
     under TCP (`lossy`) or carrying datagrams (`dropping`); `net`: the network otherwise
-    (NetConfig's defaults: TCP as bite sets it on Linux 6.15+)."""
+    (NetConfig's defaults: TCP as bite sets it on Linux 6.15+); `master`: the ROS master
+    on host a, made for host b's robots (bite.sim.master), or none in the way."""
     plan = load_plan(*package_plan_paths(package_dir()))
     names = [f"robot{i}" for i in range(1, robots + 1)]
     behaviors = BehaviorClasses(program("BehaviorLauncher.py"))
-    sim = Simulation(plan, names, seed=seed, behaviors=behaviors, net=net or NetConfig())
     host_a, host_b = names[:robots // 2], names[robots // 2:]
+    sim = Simulation(plan, names, seed=seed, behaviors=behaviors, net=net or NetConfig(),
+                     time_scale=time_scale,
+                     master=master(host_b) if master is not None else None)
     if loss:
         Fault(kind, tuple(host_a), 0.0, LIMIT, loss).apply(sim)
     if silence:

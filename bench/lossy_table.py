@@ -139,13 +139,17 @@ def sim_vs_ros_section(results: dict) -> List[str]:
              "(`--seeds` seeds): udp as datagrams each lost with the row's loss; topic as "
              "TCP whose tries are lost with 1 - (1 - p)^2 (a segment and its "
              "acknowledgement), the retransmission timeout capped at 1 s or, cap off, "
-             "Linux's 120 s. The simulation has no master: with one master on host a, "
-             "ROS's host b registers, launches behaviours and reads parameters across the "
-             "link, which the simulation does not model. 'one team' as a share of runs; "
-             "time over the same seed's clean run, at the median.", "",
+             "Linux's 120 s. With one master on host a, host b's robots start late and "
+             "so does each behaviour they start, by the calls they make to the master "
+             "across the link (bite.sim.master: each a TCP connection of its own, resent "
+             "as Linux resends; calls fitted to the udp row of one master at 30 %, "
+             "'calls': a main node's, a behaviour start's); with a master per host none. "
+             "At test_netns's time scale 3, and a run not ended within its 240 s counts "
+             "as no end, as on ROS. 'one team' as a share of runs; time over the same "
+             "seed's clean run, at the median of the runs that ended.", "",
              "| channel | masters | cap | loss | ROS runs | ROS one team | sim one team | "
-             "ROS over clean | sim over clean | sim / ROS | measured |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "ROS over clean | sim over clean | sim / ROS | calls | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ros, sim = r.get("ros_over_clean"), r.get("sim_over_clean")
         ratio = f"{sim / ros:.2f}" if ros and sim else "n/a"
@@ -154,6 +158,7 @@ def sim_vs_ros_section(results: dict) -> List[str]:
             f"{r['rto_cap']} | {r['loss']} % | {r['ros_runs']} | "
             f"{_share(r['ros_one_team'])} | {_share(r['sim_one_team'])} | "
             f"{_times(ros) if ros else 'n/a'} | {_times(sim) if sim else 'n/a'} | {ratio} | "
+            f"{', '.join(map(str, r['master_calls'])) if r.get('master_calls') else '-'} | "
             f"{r['date']} |")
     return lines
 

@@ -12,21 +12,26 @@ How a ROS row becomes a simulated one:
   since a segment and its acknowledgement each cross the link once; with the cap the
   retransmission timeout stops at 1 s, without it (`--rto-cap off`) at Linux's 120 s,
   both with the thin-stream linear timeouts bite sets on every kernel.
-What the simulation leaves out, and where the two differ for it: the master. With one
-master on host a, host b's robots register, launch each behaviour and read parameters
-over TCP across the link; the simulation starts every robot at once and launches
-behaviours without a master. With a master per host nothing but datagrams crosses.
+- one master (on host a): host b's main nodes start late and each behaviour they start
+  runs late by the calls they make to the master across the link (bite.sim.master: each
+  call a TCP connection of its own, resent as Linux resends, capped as the row says);
+  `--start-calls` and `--spawn-calls` say how many, fitted to the ROS rows. With a
+  master per host nothing but datagrams crosses, and no master is in the way.
+- the time scale: test_netns runs the sample at time scale 3, and so does this, since
+  the link's stalls and timeouts are seconds of the wall clock either way; a simulated
+  run that has not ended within test_netns's 240 s counts as no end, as a ROS run would.
 
 `python3 bench/sim_vs_ros.py --seeds 20` writes results.json's "sim_vs_ros" and RESULTS.md.
 """
 from __future__ import annotations
 
 import argparse
+import functools
 import multiprocessing
 import os
 import sys
 import time
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
@@ -35,9 +40,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 from lossy import pct, run_once  # noqa: E402
 from lossy_table import netns_over_clean  # noqa: E402
 from bite.sim.links import LINUX_RTO_MAX, NetConfig  # noqa: E402
+from bite.sim.master import MasterLink  # noqa: E402
 
 ROBOTS = 4
+TIME_SCALE = 3.0                        # test_netns's (its launch's time_scale argument)
+NETNS_LIMIT = 240.0                     # s test_netns waits for a mission's end
 Shape = Tuple[str, str, int, int]      # transport, rto_cap, masters, loss (percent)
+Calls = Tuple[int, int]                # a main node's calls to the master, a behaviour's
 
 
 def simulated(shape: Shape) -> Tuple[str, float, NetConfig]:
@@ -49,23 +58,42 @@ def simulated(shape: Shape) -> Tuple[str, float, NetConfig]:
     return "lossy", 1 - (1 - p) ** 2, NetConfig(rto_max=1.0 if cap == "on" else LINUX_RTO_MAX)
 
 
-def _job(job: Tuple[Shape, int]) -> Tuple[Shape, int, Dict[str, object]]:
-    shape, seed = job
+def master_of(shape: Shape, calls: Calls) -> Optional[Callable[[Sequence[str]], MasterLink]]:
+    """One master on host a: what host b's robots go through to reach it."""
+    _transport, cap, masters, percent = shape
+    if masters != 1 or not percent:
+        return None
+    return functools.partial(_master, percent / 100.0, 1.0 if cap == "on" else LINUX_RTO_MAX,
+                             calls)
+
+
+def _master(loss: float, rto_max: float, calls: Calls, far: Sequence[str]) -> MasterLink:
+    return MasterLink(frozenset(far), loss, calls[0], calls[1], rto_max)
+
+
+def _job(job: Tuple[Shape, int, Calls]) -> Tuple[Shape, int, Dict[str, object]]:
+    shape, seed, calls = job
     kind, loss, net = simulated(shape)
-    return shape, seed, run_once(ROBOTS, seed, loss, 0.0, kind, net)
+    return shape, seed, run_once(ROBOTS, seed, loss, 0.0, kind, net, TIME_SCALE,
+                                 master_of(shape, calls))
 
 
-def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict]) -> List[dict]:
-    jobs = [(shape, seed) for shape in shapes for seed in range(1, seeds + 1)]
-    clean_jobs = [(("udp", "on", 1, 0), seed) for seed in range(1, seeds + 1)]
+def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict],
+             calls: Calls = (MasterLink.start_calls, MasterLink.spawn_calls)) -> List[dict]:
+    jobs = [(shape, seed, calls) for shape in shapes for seed in range(1, seeds + 1)]
+    clean_jobs = [(("udp", "on", 1, 0), seed, calls) for seed in range(1, seeds + 1)]
     with multiprocessing.Pool(min(2, os.cpu_count() or 1)) as pool:
         done = pool.map(_job, jobs + clean_jobs)
     clean = {seed: run["time"] for shape, seed, run in done if shape == ("udp", "on", 1, 0)}
     rows = []
     for shape in shapes:
-        runs = [run for s, _seed, run in done if s == shape]
+        # judged as test_netns judges a ROS run: one that has not ended by its limit
+        # has no end (slow or stuck), and no time
+        runs = [run if run["time"] <= NETNS_LIMIT else {**run, "outcome": "no end"}
+                for s, _seed, run in done if s == shape]
         ratios = [run["time"] / clean[seed] for s, seed, run in done
-                  if s == shape and run["outcome"] != "churn" and clean.get(seed)]
+                  if s == shape and run["outcome"] != "churn" and
+                  run["time"] <= NETNS_LIMIT and clean.get(seed)]
         them = ros[shape]
         rows.append({"transport": shape[0], "rto_cap": shape[1], "masters": shape[2],
                      "loss": shape[3], "seeds": seeds,
@@ -76,6 +104,7 @@ def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict]) -> List[di
                      "ros_one_team": them.get("one_team", round(them["one team"] *
                                                                them["runs"])) / them["runs"],
                      "ros_over_clean": them.get("over_clean"),
+                     **({"master_calls": list(calls)} if shape[2] == 1 else {}),
                      "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())})
     return rows
 
@@ -84,8 +113,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--no-save", action="store_true")
+    parser.add_argument("--start-calls", type=int, default=MasterLink.start_calls,
+                        help="a main node's calls to the master before it starts")
+    parser.add_argument("--spawn-calls", type=int, default=MasterLink.spawn_calls,
+                        help="a behaviour start's calls to the master")
+    parser.add_argument("--only", default="", help="only the rows of this channel and "
+                        "masters, e.g. udp:1 (with --no-save: to fit the calls)")
     args = parser.parse_args(argv)
-    from results import load_results, save_results
+    from results import load_results, replace_rows, save_results
     results = load_results()
     ros: Dict[Shape, dict] = {}
     for row in results.get("netns_lossy", []):
@@ -95,12 +130,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     for row in ros.values():                # over clean where the ROS row lacks it
         if row.get("over_clean") is None:
             row["over_clean"] = netns_over_clean(row, list(ros.values()))
-    shapes = sorted(s for s in ros if s[3] > 0)
-    rows = rows_for(shapes, args.seeds, ros)
+    shapes = sorted(s for s in ros if s[3] > 0 and (
+        not args.only or f"{s[0]}:{s[2]}" == args.only))
+    rows = rows_for(shapes, args.seeds, ros, (args.start_calls, args.spawn_calls))
     for row in rows:
         print(row, flush=True)
     if not args.no_save:
-        results["sim_vs_ros"] = rows
+        kept = results.setdefault("sim_vs_ros", [])
+        for row in rows:
+            replace_rows(kept, row, ("transport", "rto_cap", "masters", "loss"))
         save_results(results)
     return 0
 

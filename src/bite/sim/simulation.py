@@ -13,6 +13,7 @@ so a seed always gives the same trace.
 """
 from __future__ import annotations
 
+import functools
 import heapq
 import itertools
 import random
@@ -30,6 +31,7 @@ from bite.team.messages import (CallAllocate, CallVote, EngineEvent, Entry, Halt
 from bite.plan.model import Plan
 from bite.behaviorbase import BehaviorBase
 from bite.sim.host import SimProcess, sample_behaviors
+from bite.sim.master import MasterLink
 from bite.sim.links import Links, NetConfig
 from bite.knowledge.stackfeed import StackFeed, status_view
 from bite.team.validate import refusal
@@ -91,11 +93,14 @@ class Simulation:
                  spawn_delay: Tuple[float, float] = (0.05, 0.3),
                  method_delay: float = 0.001,
                  methods: Optional[Mapping[str, Callable[..., object]]] = None,
-                 params: Optional[Mapping[str, object]] = None) -> None:
+                 params: Optional[Mapping[str, object]] = None,
+                 master: Optional[MasterLink] = None) -> None:
         """`behaviors`: BehaviorBase classes by behaviour name (default: those of bite's
         own BehaviorLauncher.py); a name missing there runs BehaviorBase itself, which
         does nothing. `params`: global parameters the behaviours read with getParam,
-        beside `/bite/seed` (the seed) and `/bite/time_scale`."""
+        beside `/bite/seed` (the seed) and `/bite/time_scale`. `master`: the ROS master
+        across a lossy link from some robots (bite.sim.master): they start late, and so
+        does each behaviour they start; none (the default): no master in the way."""
         self.plan = plan
         self._policy = policy
         self._handlers = {Send: self._send, ToEngine: self._to_engine, Inform: self._inform,
@@ -111,6 +116,7 @@ class Simulation:
         self.params: Dict[str, object] = {"/bite/seed": seed, "/bite/time_scale": time_scale,
                                           **(params or {})}
         self.spawn_delay = spawn_delay
+        self.master = master
         self.method_delay = method_delay
         # allocation and vote methods by name, as plan.xml names them; by default the
         # standard ones of Allocate.py and Vote.py
@@ -236,6 +242,14 @@ class Simulation:
     def run(self, until: float = 3600.0, max_events: int = 5_000_000) -> bool:
         """Run until every live robot halted (True) or `until` virtual seconds pass."""
         for robot in self.robots.values():
+            late = self.master.start_delay(robot.name, self.rng) if self.master else 0.0
+            if late:
+                # its main node still registering with the master: not there yet
+                robot.alive = False
+                self._restarts_until = max(self._restarts_until, self.now + late)
+                heapq.heappush(self._queue, (self.now + late, next(self._seq),
+                                             functools.partial(self._start_late, robot)))
+                continue
             self._apply(robot, robot.engine.start(self.now))
             self._schedule_tick(robot)
         events = 0
@@ -250,6 +264,11 @@ class Simulation:
             action()
             events += 1
         return all(r.halted is not None or not r.alive for r in self.robots.values())
+
+    def _start_late(self, robot: SimRobot) -> None:
+        robot.alive = True
+        self._apply(robot, robot.engine.start(self.now))
+        self._schedule_tick(robot)
 
     def _lingers(self, robot: SimRobot) -> bool:
         """A halted robot goes on a while, as BITE.py does (LINGER): heartbeats that say
@@ -356,7 +375,10 @@ class Simulation:
         def spawned() -> None:
             if robot.alive and robot.behaviors.get(entry.ident) is process:
                 process.spawn(robot.kb.attach(entry.ident))
-        self.at(self.rng.uniform(*self.spawn_delay), self._when_running(robot, spawned))
+        delay = self.rng.uniform(*self.spawn_delay)
+        if self.master is not None:
+            delay += self.master.spawn_delay(robot.name, self.rng)
+        self.at(delay, self._when_running(robot, spawned))
 
     def _exited(self, robot: SimRobot, entry: Entry, code: int) -> None:
         """A behaviour crashed: the engine hears its exit code, as from the spawner."""

@@ -27,6 +27,7 @@ from bite.missions.generate import generate, generate_inconsistent
 from bite.missions.simulate import NETWORKS, differences, disagreement_problems, simulate
 from bite.tools.ownfiles import NotInstalled, package_dir, program
 from bite.plan.model import PlanError, load_plan, package_plan_paths
+from bite.sim.master import MasterLink
 from bite.sim.simulation import NetConfig, Simulation
 from bite.sim.host import BehaviorClasses
 from bite.sim.links import LINUX_RTO_MAX
@@ -75,6 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="with --tcp-loss: retransmissions that wait the least "
                         "timeout before it doubles (6, thin-stream linear timeouts; 0 "
                         "is Linux's default, as rospy leaves it)")
+    parser.add_argument("--one-master", action="store_true",
+                        help="with --udp-loss or --tcp-loss: one ROS master, on the first "
+                        "host, which the second host's robots call across the lossy link "
+                        "(they start late, and so does each of their behaviours; "
+                        "bite.sim.master), as test_netns with one master")
     parser.add_argument("--replay", default="", metavar="TRACE",
                         help="run a counterexample bite_explore wrote (--trace) again and "
                              "print it as a story")
@@ -136,12 +142,32 @@ def _launcher(args: argparse.Namespace) -> Tuple[str, bool]:
     return launcher, os.path.realpath(launcher) == os.path.realpath(own)
 
 
+def _wrong_arguments(args: argparse.Namespace) -> str:
+    """What is wrong with a run's arguments ('' when nothing)."""
+    if args.robots < 2:
+        return "the sample mission needs at least 2 robots (--robots 2 or more)"
+    if args.one_master and not (args.udp_loss or args.tcp_loss):
+        return "--one-master needs a lossy link between the hosts (--udp-loss P or " \
+            "--tcp-loss P)"
+    return ""
+
+
+def _master(args: argparse.Namespace, robots: List[str]) -> Optional[MasterLink]:
+    """With --one-master: the master on the first host, across the lossy link from the
+    second (a packet's loss each way: --tcp-loss is a try's, a segment's or its ACK's)."""
+    if not args.one_master:
+        return None
+    each_way = args.udp_loss or 1 - (1 - args.tcp_loss) ** 0.5
+    return MasterLink(frozenset(robots[len(robots) // 2:]), each_way,
+                      rto_max=args.tcp_rto_max)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     if args.replay or args.mission_seed is not None:
         return run_trace(args.replay) if args.replay else replay(args)
-    if args.robots < 2:
-        print("bite_sim: the sample mission needs at least 2 robots (--robots 2 or more)")
+    if _wrong_arguments(args):
+        print(f"bite_sim: {_wrong_arguments(args)}")
         return 2
     try:
         launcher, sample = _launcher(args)
@@ -161,7 +187,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     except (OSError, ValueError, SyntaxError) as error:
         print(f"bite_sim: {error}")
         return 2
-    sim = Simulation(plan, robots, seed=args.seed, net=net, behaviors=behaviors)
+    sim = Simulation(plan, robots, args.seed, net, behaviors=behaviors,
+                     master=_master(args, robots))
     for item in args.kill:
         name, _, when = item.partition("@")
         if name not in sim.robots:

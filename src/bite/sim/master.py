@@ -1,0 +1,70 @@
+"""The ROS master across a lossy link, as the simulation's robots feel it.
+
+Why: with one master for a team on two hosts, the far host's nodes call it over TCP
+across the link: BITE.py's start-up (registration, parameters, its topics and services)
+and every behaviour process it starts (rospy's registration, the behaviour's
+parameters). On ROS at 30 % loss each way this, not the team channel, costs most of a
+run (bench/RESULTS.md: 2.9x the clean run with one master, 1.1x with one per host), so a
+simulation without it predicted a link that does not exist.
+
+Each call is one XMLRPC request on a connection of its own (rosmaster answers HTTP/1.0,
+which closes after each answer): a handshake whose SYN and SYN-ACK each cross the link
+once, resent after Linux's initial timeout (1 s, doubled at each loss), then the request
+and the answer, each resent after the least retransmission timeout (0.2 s, doubled), both
+timeouts at most `rto_max` (bite's cap, or Linux's 120 s). How many calls a start makes
+is `start_calls` and `spawn_calls`, fitted to the ROS rows (bench/sim_vs_ros.py writes
+both side by side; bench/PROFILE.md says with which figures and where they still differ).
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from typing import FrozenSet
+
+from bite.sim.links import LINUX_RTO_MAX, RTO_MIN
+
+SYN_TIMEOUT = 1.0   # Linux's TCP_TIMEOUT_INIT: a handshake's first retransmission
+
+
+@dataclass(frozen=True)
+class MasterLink:
+    """Robots in `far` reach the master across a link that loses each packet with `loss`
+    (each way)."""
+
+    far: FrozenSet[str]
+    loss: float
+    # Calls in a row, fitted (bench/sim_vs_ros.py, udp with one master at 30 % each way:
+    # 2.9x the clean run on ROS), not counted: a node makes many more, but most in
+    # parallel threads or on one connection, and a pre-started launcher has made its
+    # own before it is assigned.
+    start_calls: int = 5      # a main node's, before its engine starts
+    spawn_calls: int = 3      # a behaviour start's, before the behaviour runs
+    rto_max: float = LINUX_RTO_MAX
+
+    def call(self, rng: random.Random) -> float:
+        """Seconds one call to the master takes beyond the network's delay (none on a
+        clean link, which draws nothing: the run is the one without a master)."""
+        if self.loss <= 0.0:
+            return 0.0
+        waited, timeout = 0.0, SYN_TIMEOUT
+        while rng.random() < self.loss or rng.random() < self.loss:   # SYN, SYN-ACK
+            waited += timeout
+            timeout = min(2 * timeout, self.rto_max)
+        for _crossing in ("request", "answer"):
+            timeout = RTO_MIN
+            while rng.random() < self.loss:
+                waited += timeout
+                timeout = min(2 * timeout, self.rto_max)
+        return waited
+
+    def calls(self, count: int, rng: random.Random) -> float:
+        """Seconds `count` calls made one after the other take."""
+        return sum(self.call(rng) for _ in range(count))
+
+    def start_delay(self, robot: str, rng: random.Random) -> float:
+        """How late `robot`'s main node starts (0 on the master's host)."""
+        return self.calls(self.start_calls, rng) if robot in self.far else 0.0
+
+    def spawn_delay(self, robot: str, rng: random.Random) -> float:
+        """How much later `robot`'s behaviour runs than without the link (0 near)."""
+        return self.calls(self.spawn_calls, rng) if robot in self.far else 0.0
