@@ -8,6 +8,7 @@ from typing import List, Tuple
 
 import pytest
 
+from bite.explore.steps import take
 from bite.explore.world import World
 from helpers import sample_plan
 
@@ -48,6 +49,10 @@ def step(world: World, words: List[str]) -> World:
         world.end(args[0], args[1], int(args[2]) if len(args) > 2 else 1)
     elif verb == "kill":
         world.kill(args[0])
+    elif verb == "restart":
+        world.restart(args[0])
+    elif verb == "step":
+        take(world, (args[0], args[1]))
     elif verb == "cut":
         world.cuts.add((args[0], args[1]))
     elif verb == "isolate":
