@@ -47,3 +47,26 @@ def test_no_work_and_unknown_work():
     assert exchange.per_message_work("", "robot1", 8) is None
     with pytest.raises(SystemExit, match="convert or spin"):
         exchange.per_message_work("sleep", "robot1", 8)
+
+
+def test_the_floor_over_datagrams_sends_each_message_to_each_other_peer_as_one_frame():
+    """`bench.py exchange --transport udp`: what one peer publishes reaches every other
+    peer's socket whole, in BITE's frame, and never its own."""
+    from bite.team.datagrams import MAGIC, MAX_FRAME
+    ports = exchange._free_udp_ports(TEAM[:3])
+    peers = {r: exchange._Datagrams(r, ports) for r in TEAM[:3]}
+    ready = exchange._message("READY", "robot1", "round:4", TEAM[:3])
+    assert len(exchange._datagrams_of(ready, 0)) == 1
+    assert len(exchange._datagrams_of(ready, 0)[0]) <= MAX_FRAME
+    assert exchange._datagrams_of(ready, 0)[0].startswith(MAGIC)
+    peers["robot1"].publish(ready)
+    for robot in ("robot2", "robot3"):
+        got = peers[robot].receive(10.0)
+        assert got is not None and (got.kind, got.sender, got.barrier) == \
+            ("READY", "robot1", "round:4") and list(got.team) == TEAM[:3]
+    assert peers["robot1"].receive(0.0) is None
+    for peer in peers.values():
+        peer.sock.close()
+    assert exchange._ports_argument("robot1=7001,robot2=7002") == \
+        {"robot1": 7001, "robot2": 7002}
+    assert exchange._ports_argument("-") == {}
