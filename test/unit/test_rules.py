@@ -90,11 +90,28 @@ def expect(world: World, robot: str, what: str, args: List[str]) -> None:
             assert matching, f"{robot} published no {' '.join(args)}: {shown}"
         else:
             assert not matching, f"{robot} published {matching[0]}"
+    elif what in ("sends", "sends-no"):
+        fields = dict(arg.split("=", 1) for arg in args[1:])
+        matching = [f.msg for f in world.flights if f.sender == robot and
+                    f.msg.kind == args[0] and
+                    all(_shown(getattr(f.msg, k)) == v for k, v in fields.items())]
+        shown = [(f.msg.kind, f.receiver) for f in world.flights if f.sender == robot]
+        if what == "sends":
+            assert matching, f"{robot} has no {' '.join(args)} in flight: {shown}"
+        else:
+            assert not matching, f"{robot} sends {matching[0]}"
     elif what == "halted":
         halt = world.halted.get(robot)
         assert halt is not None and halt.cause == args[0], f"{robot} halt: {halt}"
     else:
         raise ValueError(f"unknown expectation '{what}'")
+
+
+def _shown(value: object) -> str:
+    """A message field as a table writes it: a sequence comma-joined (empty: '')."""
+    if isinstance(value, (tuple, list)):
+        return ",".join(map(str, value))
+    return str(value)
 
 
 @pytest.mark.parametrize("path,first,steps", cases())
