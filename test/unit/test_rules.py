@@ -64,11 +64,52 @@ def step(world: World, words: List[str]) -> World:
         index = next(i for i, f in enumerate(world.flights) if f.sender == args[0] and
                      f.receiver == args[1] and f.msg.kind == args[2])
         world.lose(index)
+    elif verb == "run-until":
+        run_until(world, args[0], args[2])
+    elif verb == "hold":
+        hold(world, args[0], float(args[1]))
     elif verb == "expect":
         expect(world, args[0], args[1], args[2:])
     else:
         raise ValueError(f"unknown step '{verb}'")
     return world
+
+
+CALLS = {"allocate": "CallAllocate", "vote": "CallVote"}
+
+
+def _next(world: World, holding: str = "") -> bool:
+    """One step of the fault-free continuation, leaving `holding`'s method calls
+    unanswered: a call answered, else a message delivered, else the earliest deadline
+    of a live robot. False when nothing is left to do."""
+    answerable = [i for i, (r, _c) in enumerate(world.calls) if r != holding]
+    if answerable:
+        world.answer(answerable[0])
+    elif world.flights:
+        world.deliver(0)
+    else:
+        live = [r for r in world.team if r not in world.dead and r not in world.halted]
+        if not live:
+            return False
+        world.tick(min(live, key=lambda r: (world.deadline(r), r)))
+    return True
+
+
+def run_until(world: World, robot: str, kind: str) -> None:
+    """The continuation until `robot` calls its `kind` method (not answered yet)."""
+    for _ in range(10_000):
+        if any(r == robot and type(c).__name__ == CALLS[kind] for r, c in world.calls):
+            return
+        assert _next(world), f"{robot} never called its {kind} method"
+    raise AssertionError(f"{robot} did not call its {kind} method within 10,000 steps")
+
+
+def hold(world: World, robot: str, seconds: float) -> None:
+    """`seconds` of the continuation while `robot`'s method calls go unanswered (a slow
+    service)."""
+    until = world.now + seconds
+    while world.now < until and _next(world, holding=robot):
+        pass
 
 
 def expect(world: World, robot: str, what: str, args: List[str]) -> None:
@@ -84,7 +125,7 @@ def expect(world: World, robot: str, what: str, args: List[str]) -> None:
     elif what in ("event", "no-event"):
         fields = dict(arg.split("=", 1) for arg in args[1:])
         matching = [e for e in world.events(robot, args[0])
-                    if all(str(getattr(e, k)) == v for k, v in fields.items())]
+                    if all(_shown(getattr(e, k)) == v for k, v in fields.items())]
         shown = [(e.kind, e.node, e.cause) for e in world.events(robot)]
         if what == "event":
             assert matching, f"{robot} published no {' '.join(args)}: {shown}"
