@@ -39,6 +39,8 @@ def step(world: World, words: List[str]) -> World:
     verb, args = words[0], words[1:]
     if verb == "robots":
         return World(sample_plan(), args)
+    if verb == "robots-knowing":
+        return World(sample_plan(), args, knowledge=True)
     if verb == "start":
         world.start()
     elif verb == "run":
@@ -133,14 +135,19 @@ def expect(world: World, robot: str, what: str, args: List[str]) -> None:
             assert not matching, f"{robot} published {matching[0]}"
     elif what in ("sends", "sends-no"):
         fields = dict(arg.split("=", 1) for arg in args[1:])
+        to = fields.pop("to", None)
         matching = [f.msg for f in world.flights if f.sender == robot and
-                    f.msg.kind == args[0] and
+                    f.msg.kind == args[0] and to in (None, f.receiver) and
                     all(_shown(getattr(f.msg, k)) == v for k, v in fields.items())]
         shown = [(f.msg.kind, f.receiver) for f in world.flights if f.sender == robot]
         if what == "sends":
             assert matching, f"{robot} has no {' '.join(args)} in flight: {shown}"
         else:
             assert not matching, f"{robot} sends {matching[0]}"
+    elif what == "knows":
+        assert world.knowledge, "`knows` needs a world of robots-knowing"
+        believed = world.knowing[robot].kb.value(args[0])
+        assert believed == args[1], f"{robot}'s knowledge base has {args[0]} = {believed}"
     elif what == "halted":
         halt = world.halted.get(robot)
         assert halt is not None and halt.cause == args[0], f"{robot} halt: {halt}"
