@@ -64,3 +64,13 @@ def test_bite_sim_one_master_runs_the_sample_and_says_what_it_needs(capsys):
     assert capsys.readouterr().out.splitlines()[-1].startswith("OK: 4 robots")
     assert main(["--robots", "4", "--one-master", "--quiet"]) == 2
     assert "--one-master needs a lossy link" in capsys.readouterr().out
+
+
+def test_a_far_robot_killed_before_it_started_never_starts():
+    sim = Simulation(PLAN, ROBOTS, seed=1, net=NET,
+                     master=MasterLink(HOST_B, 0.3, start_calls=5, spawn_calls=3))
+    Fault("dropping", HOST_A, 0.0, 3600.0, 0.3).apply(sim)
+    sim.kill("robot4", 0.0)
+    sim.run(until=3600.0)
+    assert [t.kind for t in sim.trace if t.robot == "robot4"] == ["KILLED"]
+    assert not sim.robots["robot4"].alive

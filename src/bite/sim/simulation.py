@@ -117,6 +117,7 @@ class Simulation:
                                           **(params or {})}
         self.spawn_delay = spawn_delay
         self.master = master
+        self._late: set = set()      # robots whose main node has not started yet
         self.method_delay = method_delay
         # allocation and vote methods by name, as plan.xml names them; by default the
         # standard ones of Allocate.py and Vote.py
@@ -153,7 +154,10 @@ class Simulation:
         """Robot `name` stops dead at virtual time `at` (no goodbye message)."""
         def die() -> None:
             robot = self.robots[name]
-            if robot.alive and robot.halted is None:
+            if name in self._late:          # killed before it started: it never will
+                self._late.discard(name)
+                self.trace.append(TraceLine(self.now, name, "KILLED"))
+            elif robot.alive and robot.halted is None:
                 robot.alive = False
                 self._end_behaviors(robot)
                 self.trace.append(TraceLine(self.now, name, "KILLED"))
@@ -246,6 +250,7 @@ class Simulation:
             if late:
                 # its main node still registering with the master: not there yet
                 robot.alive = False
+                self._late.add(robot.name)
                 self._restarts_until = max(self._restarts_until, self.now + late)
                 heapq.heappush(self._queue, (self.now + late, next(self._seq),
                                              functools.partial(self._start_late, robot)))
@@ -266,9 +271,11 @@ class Simulation:
         return all(r.halted is not None or not r.alive for r in self.robots.values())
 
     def _start_late(self, robot: SimRobot) -> None:
-        robot.alive = True
-        self._apply(robot, robot.engine.start(self.now))
-        self._schedule_tick(robot)
+        if robot.name in self._late:     # (not killed while it was registering)
+            self._late.discard(robot.name)
+            robot.alive = True
+            self._apply(robot, robot.engine.start(self.now))
+            self._schedule_tick(robot)
 
     def _lingers(self, robot: SimRobot) -> bool:
         """A halted robot goes on a while, as BITE.py does (LINGER): heartbeats that say
