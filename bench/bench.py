@@ -62,7 +62,7 @@ def main_decisions(args: argparse.Namespace) -> int:
     one_hop = (results["floor"].get("one_hop_ms") or {}).get("p50")
     for n in args.robots:
         # the floor over the topic, and with --transport udp the same over datagrams
-        for transport in sorted({"topic", args.transport}, reverse=True):
+        for transport in ("topic",) if args.transport == "topic" else ("topic", "udp"):
             scenario = Scenario("<launch/>", free_port())
             time.sleep(2.0)
             floor = scenario.probe("probe-exchange", str(n), str(args.transitions),

@@ -196,14 +196,12 @@ def per_message_work(work: str, robot: str, n: int) -> Optional[Callable[[object
 
 class _Datagrams:
     """The floor's team channel over UDP (bench.py decisions --transport udp): each
-    peer's socket, read by the peer's own loop, as BITE.py's main thread reads its own
-    (bite.ros.nodes.inbox), and each message sent to each other peer as one datagram
-    in bite.team.datagrams' frame, as BITE.py sends it."""
+    peer's socket, read by the peer's own loop (the least any implementation pays: no
+    thread hands a datagram on), and each message sent to each other peer as one
+    datagram in bite.team.datagrams' frame, as BITE.py sends it."""
 
     def __init__(self, robot: str, ports: Dict[str, int]) -> None:
         import socket
-        self._socket_module = socket
-        self.robot = robot
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", ports[robot]))
         self.others = [("127.0.0.1", p) for r, p in sorted(ports.items()) if r != robot]

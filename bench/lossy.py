@@ -28,12 +28,13 @@ bench/results.json ("lossy") and the table into bench/RESULTS.md; `--robots 6 --
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import multiprocessing
 import os
 import random
 import sys
 import time
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 # --src TREE: measure another tree's bite (a worktree of an earlier commit), as
@@ -59,19 +60,20 @@ OUTCOMES = ("one team", "apart", "two parts", "halted", "churn")
 
 def run_once(robots: int, seed: int, loss: float, silence: float, kind: str = "lossy",
              net: Optional[NetConfig] = None, time_scale: float = 1.0,
-             master: Optional[Callable[[Sequence[str]], MasterLink]] = None
-             ) -> Dict[str, object]:
+             master: Optional[MasterLink] = None) -> Dict[str, object]:
     """One simulated run: its outcome and figures. `kind`: the link between the hosts
     under TCP (`lossy`) or carrying datagrams (`dropping`); `net`: the network otherwise
     (NetConfig's defaults: TCP as bite sets it on Linux 6.15+); `master`: the ROS master
-    on host a, made for host b's robots (bite.sim.master), or none in the way."""
+    on host a (bite.sim.master), its far robots set here to host b's, or none in the
+    way."""
     plan = load_plan(*package_plan_paths(package_dir()))
     names = [f"robot{i}" for i in range(1, robots + 1)]
     behaviors = BehaviorClasses(program("BehaviorLauncher.py"))
     host_a, host_b = names[:robots // 2], names[robots // 2:]
     sim = Simulation(plan, names, seed=seed, behaviors=behaviors, net=net or NetConfig(),
                      time_scale=time_scale,
-                     master=master(host_b) if master is not None else None)
+                     master=None if master is None else
+                     dataclasses.replace(master, far=frozenset(host_b)))
     if loss:
         Fault(kind, tuple(host_a), 0.0, LIMIT, loss).apply(sim)
     if silence:

@@ -26,12 +26,11 @@ How a ROS row becomes a simulated one:
 from __future__ import annotations
 
 import argparse
-import functools
 import multiprocessing
 import os
 import sys
 import time
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Tuple
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
@@ -58,17 +57,14 @@ def simulated(shape: Shape) -> Tuple[str, float, NetConfig]:
     return "lossy", 1 - (1 - p) ** 2, NetConfig(rto_max=1.0 if cap == "on" else LINUX_RTO_MAX)
 
 
-def master_of(shape: Shape, calls: Calls) -> Optional[Callable[[Sequence[str]], MasterLink]]:
-    """One master on host a: what host b's robots go through to reach it."""
+def master_of(shape: Shape, calls: Calls) -> Optional[MasterLink]:
+    """One master on host a: what host b's robots (run_once names them) go through to
+    reach it."""
     _transport, cap, masters, percent = shape
     if masters != 1 or not percent:
         return None
-    return functools.partial(_master, percent / 100.0, 1.0 if cap == "on" else LINUX_RTO_MAX,
-                             calls)
-
-
-def _master(loss: float, rto_max: float, calls: Calls, far: Sequence[str]) -> MasterLink:
-    return MasterLink(frozenset(far), loss, calls[0], calls[1], rto_max)
+    return MasterLink(frozenset(), percent / 100.0, calls[0], calls[1],
+                      1.0 if cap == "on" else LINUX_RTO_MAX)
 
 
 def _job(job: Tuple[Shape, int, Calls]) -> Tuple[Shape, int, Dict[str, object]]:
@@ -89,11 +85,11 @@ def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict],
     for shape in shapes:
         # judged as test_netns judges a ROS run: one that has not ended by its limit
         # has no end (slow or stuck), and no time
-        runs = [run if run["time"] <= NETNS_LIMIT else {**run, "outcome": "no end"}
-                for s, _seed, run in done if s == shape]
-        ratios = [run["time"] / clean[seed] for s, seed, run in done
-                  if s == shape and run["outcome"] != "churn" and
-                  run["time"] <= NETNS_LIMIT and clean.get(seed)]
+        judged = [(seed, run if run["time"] <= NETNS_LIMIT else {**run, "outcome": "no end"})
+                  for s, seed, run in done if s == shape]
+        runs = [run for _seed, run in judged]
+        ratios = [run["time"] / clean[seed] for seed, run in judged
+                  if run["outcome"] not in ("churn", "no end") and clean.get(seed)]
         them = ros[shape]
         rows.append({"transport": shape[0], "rto_cap": shape[1], "masters": shape[2],
                      "loss": shape[3], "seeds": seeds,

@@ -59,9 +59,12 @@ def test_with_one_master_across_a_lossy_link_the_far_robots_start_late_and_it_co
 
 
 def test_bite_sim_one_master_runs_the_sample_and_says_what_it_needs(capsys):
+    """The README's command as typed (`bite_sim --robots 4 --udp-loss 0.3 --one-master`),
+    then the flag without a lossy link."""
     from bite.tools.sim import main
-    assert main(["--robots", "4", "--udp-loss", "0.3", "--one-master", "--quiet"]) == 0
-    assert capsys.readouterr().out.splitlines()[-1].startswith("OK: 4 robots")
+    assert main(["--robots", "4", "--udp-loss", "0.3", "--one-master"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1].startswith("OK: 4 robots") and "--- robot4" in out
     assert main(["--robots", "4", "--one-master", "--quiet"]) == 2
     assert "--one-master needs a lossy link" in capsys.readouterr().out
 

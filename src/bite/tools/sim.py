@@ -166,8 +166,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     if args.replay or args.mission_seed is not None:
         return run_trace(args.replay) if args.replay else replay(args)
-    if _wrong_arguments(args):
-        print(f"bite_sim: {_wrong_arguments(args)}")
+    if (wrong := _wrong_arguments(args)):
+        print(f"bite_sim: {wrong}")
         return 2
     try:
         launcher, sample = _launcher(args)
