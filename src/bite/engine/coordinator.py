@@ -61,23 +61,16 @@ from __future__ import annotations
 
 from typing import Dict, FrozenSet, Iterable, List, Optional, Sequence, Tuple
 
-from bite.engine.answerbook import AnswerBook
 from bite.engine.barrierbook import NO_OUTCOME
 from bite.team.barriernames import EXPAND, NEXT
 from bite.behaviors.crashnote import CrashNote
 from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, JOINING, EngineConfig, answer_problem
-from bite.engine.healer import Healer
-from bite.engine.outbox import Outbox
-from bite.engine.peers import Peers
-from bite.engine.planstack import PlanStack
-from bite.engine.relay import Relay
-from bite.engine.rendezvous import Rendezvous
-from bite.engine.snapshot import digest, snapshot
+from bite.engine.state import RobotState
 from bite.engine.teaminput import TeamInput
 from bite.engine.transitions import Transitions
 from bite.engine.view import StatusView
-from bite.knowledge.facts import Fact, FusePolicy, KnowledgeStore
+from bite.knowledge.facts import Fact, FusePolicy
 from bite.team.messages import Counters, Entry, Halt, TeamMsg
 from bite.plan.model import Plan
 
@@ -89,30 +82,16 @@ class Engine:
     def __init__(self, robot: str, plan: Plan, team: Iterable[str],
                  config: EngineConfig = EngineConfig(),
                  policy: Optional[FusePolicy] = None, incarnation: int = 1) -> None:
-        self.robot = robot
-        self.incarnation = incarnation
-        self.plan = plan
-        self.team: Tuple[str, ...] = tuple(sorted(set(team)))
-        if robot not in self.team:
-            raise ValueError(f"robot '{robot}' is not in the team {list(self.team)}")
-        self.config = config
-        self.facts = KnowledgeStore(policy)
-        self.out = Outbox(plan, incarnation)
-        self.plan_stack = PlanStack(plan, self.out)
-        self.peers = Peers(robot, self.team, config.failure_timeout,
-                           config.heartbeat_period)
-        self.rendezvous = Rendezvous(robot, config, self.peers)
-        self.answers = AnswerBook(robot, config.remember_barriers)
-        self.healer = Healer(robot, config, self.plan_stack, self.peers, self.rendezvous,
-                             self.answers)
-        self.steps = Transitions(robot, self.team, plan, config, self.facts, self.out,
-                                 self.plan_stack, self.peers, self.rendezvous, self.healer,
-                                 self.answers)
-        self.inbox = TeamInput(robot, self.team, self.facts, self.out, self.plan_stack,
-                               self.peers, self.rendezvous, self.healer, self.answers,
-                               self.steps, Relay(robot, self.peers, config.remember_barriers,
-                                                 config.failure_timeout))
-        self._join_by = 0.0
+        self.state = RobotState.initial(robot, team, plan, config, policy, incarnation)
+        self.robot, self.team, self.incarnation = robot, self.state.team, incarnation
+        self.plan, self.config = plan, config
+        # the parts of the state the inputs reach, each changed only through its methods
+        self.facts, self.out, self.plan_stack = (self.state.facts, self.state.out,
+                                                 self.state.stack)
+        self.peers, self.rendezvous = self.state.peers, self.state.rendezvous
+        self.healer = self.state.healer
+        self.steps = Transitions(self.state, plan, config)
+        self.inbox = TeamInput(self.state, self.steps)
 
     # ----------------------------------------------------------------- inputs
     def start(self, now: float, rejoin: bool = False) -> List[object]:
@@ -122,11 +101,10 @@ class Engine:
         listens: teammates that hear its new incarnation merge with it at the deepest
         entry they ran with it, and it takes the stack below that entry from their
         heartbeats. Heard by nobody within the startup grace, it starts at the root."""
-        self.steps.at(now)
+        self.state.at(now)
         self.peers.liveness.expect_all(now, self.config.startup_grace)
         if rejoin:
-            self.steps.join()
-            self._join_by = now + self.config.startup_grace
+            self.state.join_until(now + self.config.startup_grace)
             self.steps.heartbeat()
         else:
             self.steps.start_root()
@@ -200,7 +178,7 @@ class Engine:
         exception it crashed with, when it left one (`crash`), goes into the FAILURE."""
         self._advance(now)
         halt = self.plan_stack.exited(entry_id, code, crash, self.config)
-        if halt is not None and self.steps.phase != HALTED:
+        if halt is not None and self.state.phase != HALTED:
             self.steps.halt(halt)
         return self.out.take()
 
@@ -208,19 +186,19 @@ class Engine:
         """The shell cannot go on (the ROS master is gone for good: causes.MASTER_LOST):
         halt, not ok, stopping every running entry."""
         self._advance(now)
-        if self.steps.phase != HALTED:
+        if self.state.phase != HALTED:
             self.steps.halt(Halt(False, reason, cause))
         return self.out.take()
 
     def on_tick(self, now: float) -> List[object]:
         """Time passed: heartbeats, retransmissions, failure detection."""
         self._advance(now)
-        steps = self.steps
-        if now >= steps.beats.next:
+        steps, state = self.steps, self.state
+        if now >= state.beats.next:
             steps.heartbeat()
-        if steps.phase == HALTED:
+        if state.phase == HALTED:
             return self.out.take()
-        if steps.phase == JOINING and now >= self._join_by:
+        if state.phase == JOINING and now >= state.join_by:
             steps.start_root()             # nobody took it back: the team is new
         self.inbox.silences()
         steps.carry_out(self.healer.merge_back_due(now))
@@ -234,7 +212,7 @@ class Engine:
     # ------------------------------------------------- views for shells and tests
     @property
     def phase(self) -> str:
-        return self.steps.phase
+        return self.state.phase
 
     @property
     def stack(self) -> List[Entry]:
@@ -269,18 +247,18 @@ class Engine:
     def view(self) -> StatusView:
         """The robot's status now, one snapshot (bite.engine.view)."""
         barrier = self.rendezvous.open
-        return StatusView(self.steps.phase, tuple(self.plan_stack.entries),
+        return StatusView(self.state.phase, tuple(self.plan_stack.entries),
                           tuple(sorted(self.plan_stack.running)),
                           barrier.ident if barrier else "", self.waiting_for(),
                           tuple(sorted(self.peers.failed)))
 
     def snapshot(self) -> tuple:
-        """This robot's whole state as one value (bite.engine.snapshot)."""
-        return snapshot(self)
+        """This robot's whole state as plain data (RobotState.snapshot)."""
+        return self.state.snapshot()
 
     def digest(self) -> str:
         """A stable name of that state: equal states, equal digests."""
-        return digest(self)
+        return self.state.digest()
 
     def deciding(self) -> bool:
         """Whether a barrier is open (the team decides; a shell puts other work off)."""
@@ -295,12 +273,12 @@ class Engine:
 
     def waiting_for(self) -> Tuple[str, ...]:
         """Members whose READY the current barrier still lacks."""
-        return self.rendezvous.waiting_for(self.steps.now)
+        return self.rendezvous.waiting_for(self.state.now)
 
     def next_deadline(self) -> float:
         """When on_tick next has something to do (heartbeats go on while halted)."""
-        deadline = self.steps.beats.next
-        if self.steps.phase == HALTED:
+        deadline = self.state.beats.next
+        if self.state.phase == HALTED:
             return deadline
         barrier = self.rendezvous.undecided()
         due = self.healer.merge_due
@@ -308,7 +286,7 @@ class Engine:
             deadline = min(deadline, self.rendezvous.resend_at(barrier, due))
         if due is not None:
             deadline = min(deadline, due[0])
-        return min(deadline, self.peers.next_silence(self.steps.now, deadline))
+        return min(deadline, self.peers.next_silence(self.state.now, deadline))
 
     # ------------------------------------------------------------- routing
     def _advance(self, now: float) -> None:
@@ -318,11 +296,11 @@ class Engine:
         doing, and their failure and divergence clocks move on by the gap. Otherwise it
         would declare the whole team failed as it resumes, before it reads what they sent
         meanwhile."""
-        gap = now - self.steps.now
+        gap = now - self.state.now
         if gap > self.config.failure_timeout / 2:
             self.peers.liveness.shift(gap)
             self.rendezvous.pause(gap)
-        self.steps.at(now)
+        self.state.at(now)
 
     def _asked(self, request: int, kind: str) -> Optional[Barrier]:
         """The open barrier whose method call `request` is, if it is of `kind`."""

@@ -1,12 +1,12 @@
-"""One robot's engine state as one value: printed, compared, and digested.
+"""A state as plain data: printed, compared, and digested.
 
-The engine's parts each own a piece of the state (docs/architecture.md); a snapshot
-walks them all, from the Engine down, and writes every field that can change as plain
-data: numbers, strings, tuples, and records named by their class. What cannot change in
-a run (the plan, the configuration) and what only counts (the message counters) are left
-out, and so are a part's caches of what its other fields determine (the names in its
-class's DERIVED: filled or not, they say nothing). Two engines with equal snapshots behave alike from then on, for any input: that is
-what `bite_explore` needs to deduplicate states, and what a test compares.
+`snapshot` walks a state (a robot's bite.engine.state.RobotState, or a knowledge base)
+and writes every field that can change as plain data: numbers, strings, tuples, and
+records named by their class. What cannot change in a run (the plan, the configuration)
+and what only counts (the message counters) are left out, and so are a part's caches of
+what its other fields determine (the names in its class's DERIVED: filled or not, they
+say nothing). Two engines with equal snapshots behave alike from then on, for any input:
+that is what `bite_explore` needs to deduplicate states, and what a test compares.
 
 Canonical: a set is written sorted (its iteration order follows PYTHONHASHSEED, and the
 engine never depends on it); a dict keeps its insertion order (the engine reads some in
@@ -28,14 +28,26 @@ from bite.team.messages import Counters
 LEFT_OUT = (Plan, EngineConfig, Counters)
 
 
-def snapshot(engine: object) -> tuple:
-    """The state of `engine` (a bite.engine.Engine) as nested tuples of plain values."""
-    return _value(engine, {})
+def snapshot(state: object) -> tuple:
+    """`state` as nested tuples of plain values."""
+    return _value(state, {})
 
 
-def digest(engine: object) -> str:
-    """A short, stable name of the state: equal snapshots, equal digests."""
-    return hashlib.sha256(repr(snapshot(engine)).encode("utf-8")).hexdigest()[:16]
+def digest(state: object) -> str:
+    """A short, stable name of `state`: equal snapshots, equal digests."""
+    return hashlib.sha256(repr(snapshot(state)).encode("utf-8")).hexdigest()[:16]
+
+
+def pretty(value: Any, indent: str = "") -> str:
+    """A snapshot for a reader: one field a line, records indented under their class."""
+    if isinstance(value, tuple) and value and isinstance(value[0], str) and all(
+            isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], str)
+            for item in value[1:]) and len(value) > 1:
+        inner = indent + "  "
+        lines = [value[0]] + [f"{inner}{name}: {pretty(item, inner)}"
+                              for name, item in value[1:]]
+        return "\n".join(lines)
+    return repr(value)
 
 
 def _value(value: Any, seen: Dict[int, int]) -> Any:

@@ -12,20 +12,15 @@ from __future__ import annotations
 from typing import Iterable, Tuple
 
 from bite.team import causes
-from bite.engine.answerbook import AnswerBook
 from bite.engine.barrierbook import Outcome
 from bite.team.barriernames import merge_prefix, parse_merge
 from bite.engine.barrier import Barrier
 from bite.engine.config import HALTED, HALTED_NOT_OK
-from bite.engine.healer import Healer
-from bite.engine.outbox import Outbox
-from bite.engine.peers import Peers
 from bite.engine.teammate import APART, STOPPED, UNSETTLED
-from bite.engine.relay import Relay
-from bite.engine.planstack import PlanStack
-from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN, Rendezvous
+from bite.engine.rendezvous import LATE, NOT_A_MEMBER, OPEN
+from bite.engine.state import RobotState
 from bite.engine.transitions import Transitions
-from bite.knowledge.facts import Fact, KnowledgeStore
+from bite.knowledge.facts import Fact
 from bite.engine.liveness import DIVERGED
 from bite.team.messages import COMMIT, ENGINE_KINDS, FACT, HEARTBEAT, READY, Inform, TeamMsg
 from bite.team.eventkinds import READMIT
@@ -34,18 +29,17 @@ from bite.team.eventkinds import READMIT
 class TeamInput:
     """Team messages and silences, read for one robot."""
 
-    def __init__(self, robot: str, team: Tuple[str, ...], facts: KnowledgeStore,
-                 out: Outbox, stack: PlanStack, peers: Peers, rendezvous: Rendezvous,
-                 healer: Healer, answers: AnswerBook, steps: Transitions,
-                 relay: Relay) -> None:
-        self.robot, self.team, self.facts, self.out = robot, team, facts, out
-        self.stack, self.peers, self.rendezvous = stack, peers, rendezvous
-        self.healer, self.answers, self.steps = healer, answers, steps
-        self.relay = relay
+    def __init__(self, state: RobotState, steps: Transitions) -> None:
+        self.state, self.steps = state, steps
+        # the parts of the state it reads, each changed only through its methods
+        self.robot, self.team, self.facts, self.out = (state.robot, state.team, state.facts,
+                                                       state.out)
+        self.stack, self.peers, self.rendezvous = state.stack, state.peers, state.rendezvous
+        self.healer, self.answers, self.relay = state.healer, state.answers, state.relay
 
     def message(self, msg: TeamMsg) -> None:
         """A message from the team channel (any kind; the engine keeps its own)."""
-        sender, steps = msg.sender, self.steps
+        sender = msg.sender
         if sender == self.robot:
             return
         if sender not in self.team:
@@ -54,13 +48,13 @@ class TeamInput:
         if msg.kind == FACT:
             # knowledge, even from a robot declared failed: its knowledge base takes it too
             self._on_fact_message(msg)
-        copy = self.relay.copy_of(msg, steps.now)
+        copy = self.relay.copy_of(msg, self.state.now)
         if copy is not None:
             self.out.send_on(copy)
-        restarted = self.peers.heard(msg, steps.now)
+        restarted = self.peers.heard(msg, self.state.now)
         if restarted:
             self.peers.started_again(sender)     # it takes part again
-        if steps.phase == HALTED:
+        if self.state.phase == HALTED:
             # finished: it only answers late READYs, also of a robot it had as failed
             if msg.kind in ENGINE_KINDS:
                 self.out.received(msg.kind)
@@ -114,7 +108,7 @@ class TeamInput:
         if msg.kind == HEARTBEAT and msg.phase == HALTED and not peers.is_halted(msg.sender):
             peers.finished(msg.sender)
             self.steps.finish_with(msg.sender)
-            if self.steps.phase == HALTED:
+            if self.state.phase == HALTED:
                 return False
         if msg.kind != HEARTBEAT or (msg.heard and self.robot not in msg.heard) or \
                 msg.phase == HALTED_NOT_OK:
@@ -134,7 +128,7 @@ class TeamInput:
 
     def _on_heartbeat(self, msg: TeamMsg) -> None:
         peers, sender = self.peers, msg.sender
-        news = peers.heartbeat(msg, self.steps.now)
+        news = peers.heartbeat(msg, self.state.now)
         if news == STOPPED:
             self.steps.declare_failed(sender, f"robot '{sender}' halted with an error: "
                                       "the team goes on without it", causes.ROBOT_STOPPED)
@@ -148,7 +142,7 @@ class TeamInput:
             peers.settled(sender)
             self.steps.finish_with(sender)
         elif news == UNSETTLED:
-            settled, intent = self.healer.reconcile(sender, self.steps.phase)
+            settled, intent = self.healer.reconcile(sender, self.state.phase)
             self.steps.carry_out(intent)
             if settled:
                 peers.settled(sender)
@@ -170,7 +164,7 @@ class TeamInput:
                 self.out.dropped("not_a_member")   # its facts were informed above
         else:
             intent = self.healer.from_ready(msg.barrier) or \
-                self.healer.join_merge(msg.barrier, msg.team, self.steps.phase)
+                self.healer.join_merge(msg.barrier, msg.team, self.state.phase)
             if intent is not None:
                 self.steps.carry_out(intent)
                 return
@@ -180,9 +174,9 @@ class TeamInput:
             self.steps.try_complete(self.rendezvous.open)
 
     def _answer_late_ready(self, msg: TeamMsg) -> None:
-        commit = self.rendezvous.late_answer(msg, self.steps.now)
+        commit = self.rendezvous.late_answer(msg, self.state.now)
         if commit is not None:
-            self.out.send(commit, self.steps.now)
+            self.out.send(commit, self.state.now)
 
     def _on_commit(self, msg: TeamMsg) -> None:
         barrier = self.rendezvous.undecided()
@@ -208,7 +202,7 @@ class TeamInput:
 
     def _decided_without_me(self, msg: TeamMsg, barrier: Barrier) -> None:
         """A COMMIT for the barrier this robot waits at leaves it out."""
-        peers, now = self.peers, self.steps.now
+        peers, now = self.peers, self.state.now
         live = [m for m in barrier.members if m != self.robot and not peers.is_halted(m)
                 and self.rendezvous.awaited(m, barrier, now)]
         if peers.is_halted(msg.sender) and not msg.nodes and \
@@ -226,7 +220,7 @@ class TeamInput:
             # its answer is in: if half the team finished so, this robot finishes with
             # them (deciding here without them would run the rest of the plan again)
             self.steps.finish_with(msg.sender, gone=True)
-            if self.steps.phase != HALTED:
+            if self.state.phase != HALTED:
                 self.steps.try_complete(barrier)
         else:
             self.steps.carry_out(self.healer.left_out(msg, now))
@@ -236,12 +230,12 @@ class TeamInput:
         has departed: apart, if this robot is not done with it); members heard at
         another barrier for too long have diverged."""
         steps, peers = self.steps, self.peers
-        for member, timeout in peers.newly_silent(steps.now):
+        for member, timeout in peers.newly_silent(self.state.now):
             if peers.is_halted(member):
                 # done lingering, and this robot is still not done with it: apart
                 peers.departed(member)
                 steps.finish_with(member, gone=True)
-                if steps.phase == HALTED:
+                if self.state.phase == HALTED:
                     return
                 continue
             steps.declare_failed(member, f"robot '{member}' silent for more than "
@@ -249,10 +243,10 @@ class TeamInput:
                                  causes.ROBOT_SILENT)
         barrier = self.rendezvous.undecided()
         if barrier is not None:
-            waiting = self.rendezvous.waiting_for(steps.now)
+            waiting = self.rendezvous.waiting_for(self.state.now)
             for member, elsewhere, timeout in peers.diverged(
                     waiting, barrier.ident, barrier.entered, self.rendezvous.book,
-                    steps.now):
+                    self.state.now):
                 if peers.is_joining(member) and not (barrier.merge and barrier.at_root):
                     # started again, it waits to be taken back and could not join this
                     # barrier (a vote at the root that is not a merge, or a merge at an

@@ -4,8 +4,8 @@ Push an entry and expand it, settle (start and stop behaviours, then monitor), p
 terminated and vote, enter a barrier, decide from its count, take the method's answer,
 halt; and the team-maintenance steps the Healer's intents call for (repair a level,
 merge at an entry or at the root) and the declarations and readmissions the coordinator
-hears of. It owns the robot's phase, the method requests and the heartbeat schedule. It
-is the one place that moves the robot from state to state; the parts it drives
+hears of. It keeps no state of its own: it is the one place that moves the robot's
+RobotState (bite.engine.state) from phase to phase; the parts of that state it drives
 (PlanStack, Rendezvous, Healer, Peers) decide, it carries out, and nothing here calls an
 entry point of the Engine.
 """
@@ -14,22 +14,14 @@ from __future__ import annotations
 from typing import Optional, Sequence, Tuple
 
 from bite.team import causes
-from bite.engine.answerbook import AnswerBook
-from bite.team.answers import Answer
+from bite.team.answers import Answer, described
 from bite.engine.barrierbook import NO_OUTCOME, Outcome
 from bite.team.barriernames import (EXPAND, NEXT, ROOT, at_root, barrier_name, entry_ident,
                                merge_prefix, merge_subject, parse_merge, repair_subject)
-from bite.engine.disagreement import described
 from bite.engine.barrier import Barrier, count, ending_at_once, kind_of_barrier
-from bite.engine.config import (EXPANDING, HALTED, IDLE, JOINING, MONITORING, VOTING,
-                                EngineConfig)
-from bite.engine.healer import ExpandAgain, Healer, Intent, Repair, VoteRootAgain
-from bite.engine.heartbeats import Heartbeats
-from bite.engine.outbox import Outbox
-from bite.engine.peers import Peers
-from bite.engine.planstack import PlanStack
-from bite.engine.rendezvous import Rendezvous
-from bite.knowledge.facts import KnowledgeStore
+from bite.engine.config import EXPANDING, HALTED, IDLE, JOINING, MONITORING, VOTING, EngineConfig
+from bite.engine.healer import ExpandAgain, Intent, Repair, VoteRootAgain
+from bite.engine.state import RobotState
 from bite.team.messages import READY, CallAllocate, CallVote, Entry, Halt, Inform, TeamMsg
 from bite.plan.model import Plan
 from bite.team.eventkinds import DECISION, DISAGREEMENT, FAILURE, HALT, MERGE, READMIT
@@ -38,24 +30,13 @@ from bite.team.eventkinds import DECISION, DISAGREEMENT, FAILURE, HALT, MERGE, R
 class Transitions:
     """The steps of one robot's BITE, carried out on its parts."""
 
-    def __init__(self, robot: str, team: Tuple[str, ...], plan: Plan, config: EngineConfig,
-                 facts: KnowledgeStore, out: Outbox, stack: PlanStack, peers: Peers,
-                 rendezvous: Rendezvous, healer: Healer, answers: AnswerBook) -> None:
-        self.robot, self.team, self.plan, self.config = robot, team, plan, config
-        self.facts, self.out, self.stack, self.peers = facts, out, stack, peers
-        self.rendezvous, self.healer, self.answers = rendezvous, healer, answers
-        self.phase = IDLE
-        self.now = 0.0
-        self.beats = Heartbeats(robot, team, config, out, stack, peers, rendezvous, answers)
-        self._requests = 0
-
-    def at(self, now: float) -> None:
-        """The engine's clock reads `now`: the steps from here are taken at that time."""
-        self.now = now
-
-    def join(self) -> None:
-        """This robot's node restarted while its team runs: it listens before it acts."""
-        self.phase = JOINING
+    def __init__(self, state: RobotState, plan: Plan, config: EngineConfig) -> None:
+        self.state, self.plan, self.config = state, plan, config
+        # the parts of the state the steps drive, each changed only through its methods
+        self.robot, self.team, self.facts, self.out = (state.robot, state.team, state.facts,
+                                                       state.out)
+        self.stack, self.peers, self.rendezvous = state.stack, state.peers, state.rendezvous
+        self.healer, self.answers, self.beats = state.healer, state.answers, state.beats
 
     # ------------------------------------------------------------ the stack
     def start_root(self) -> None:
@@ -73,20 +54,20 @@ class Transitions:
         if not children:
             self.settle()
             return
-        self.phase = EXPANDING
+        self.state.enter(EXPANDING)
         self.enter_barrier(EXPAND, entry, children, entry.team)
 
     def settle(self) -> None:
         """Lines 14-18: stop what left the stack, start what is new, then monitor; then
         the repairs that failures during the decision left pending, in name order (as
         every teammate judges them, not in a set's order, which differs by process)."""
-        self.stack.settle(self.now)
+        self.stack.settle(self.state.now)
         self.rendezvous.close()
-        self.phase = MONITORING
-        self.beats.announce(self.now)
+        self.state.enter(MONITORING)
+        self.beats.announce(self.state.now)
         if self.check_termination():
             return
-        while self.phase == MONITORING:
+        while self.state.phase == MONITORING:
             member = self.peers.take_pending_repair()
             if member is None:
                 break
@@ -96,7 +77,7 @@ class Transitions:
 
     def react(self) -> None:
         """A condition fact changed: it may end an entry (barriers re-check on READYs)."""
-        if self.phase not in (HALTED, IDLE, JOINING):
+        if self.state.phase not in (HALTED, IDLE, JOINING):
             self.check_termination()
 
     def check_termination(self) -> bool:
@@ -107,7 +88,7 @@ class Transitions:
         done = self.stack.entries[index]
         self.stack.pop_from(index, f"'{done.node}' terminated")
         self.rendezvous.close()
-        self.phase = VOTING
+        self.state.enter(VOTING)
         self.enter_barrier(NEXT, done, self.stack.followers(done.node), done.team)
         return True
 
@@ -128,7 +109,7 @@ class Transitions:
                        else self.stack.qualifying(options, self.facts.holds),
                        facts=tuple(self.facts.believed_facts(self.stack.condition_keys)))
         barrier = kind_of_barrier(kind, subject, merge)(
-            ident, kind, subject, members, mine, tuple(options), entered=self.now,
+            ident, kind, subject, members, mine, tuple(options), entered=self.state.now,
             excluded=excluded)
         self.rendezvous.enter(barrier)
         if len(members) > 1:
@@ -142,13 +123,13 @@ class Transitions:
     def send_ready(self, barrier: Barrier, again: bool = False) -> None:
         """Send this robot's READY at `barrier`; a READY that changed (`again` false)
         starts its retransmissions over at the shortest wait."""
-        barrier.last_sent = self.now
+        barrier.last_sent = self.state.now
         if not again:
             barrier.resends = 0
-        self.out.send(barrier.mine, self.now)
+        self.out.send(barrier.mine, self.state.now)
 
     def try_complete(self, barrier: Barrier) -> None:
-        if self.rendezvous.complete(barrier, self.now):
+        if self.rendezvous.complete(barrier, self.state.now):
             self.decide(barrier, count(barrier, self.robot, self.stack.qualifying,
                                        ending_at_once(barrier, self.rendezvous.book,
                                                       self.stack.ends),
@@ -166,8 +147,7 @@ class Transitions:
         if not outcome.candidates:
             self._no_candidates(barrier)
             return
-        self._requests += 1
-        barrier.request = self._requests
+        barrier.request = self.state.next_request()
         subject = self.plan.node(barrier.subject.node)
         if barrier.kind == EXPAND:
             self.out.put(CallAllocate(barrier.request, subject.allocate_method,
@@ -232,7 +212,7 @@ class Transitions:
     def halt(self, halt: Halt) -> None:
         self.stack.stop_all("halt")
         self.rendezvous.close()
-        self.phase = HALTED
+        self.state.enter(HALTED)
         self.beats.halted(halt.ok)
         self.out.event(HALT, None, halt.reason, halt.cause, team=self.team)
         self.heartbeat()
@@ -241,7 +221,7 @@ class Transitions:
     # ------------------------------------------------------- disagreements
     def disagreement(self, mine: Answer, peer: str, theirs: Answer) -> None:
         """Two answers at one barrier that contradict each other are a disagreement of
-        the methods, never a failure (bite.engine.disagreement): report it; the entry
+        the methods, never a failure (bite.team.answers): report it; the entry
         this robot pushed goes on without `peer`, who did not join it."""
         index = self.stack.index_of(mine.ident)
         params = self.stack.entries[index].params if index is not None else ""
@@ -262,7 +242,7 @@ class Transitions:
 
     # ------------------------------------------------------------ heartbeats
     def heartbeat(self) -> None:
-        self.beats.send(self.now, self.phase)
+        self.beats.send(self.state.now, self.state.phase)
 
     # ------------------------------------------------------ team maintenance
     def declare_failed(self, member: str, detail: str, cause: str) -> None:
@@ -274,8 +254,8 @@ class Transitions:
             barrier.fail(member)
         self.out.event(FAILURE, None, detail, cause,
                        barrier.ident if barrier is not None else "", team=(member,))
-        self.beats.at_once(self.now)
-        repair = self.healer.on_failure(member, self.phase == MONITORING)
+        self.beats.at_once(self.state.now)
+        repair = self.healer.on_failure(member, self.state.phase == MONITORING)
         if repair is not None:
             self.start_repair(repair)
 
@@ -283,12 +263,12 @@ class Transitions:
         """`member`, declared failed, is heard again and hears this robot: the
         declaration is withdrawn, and its stack is compared with ours at its heartbeat.
         Its later failures are judged afresh."""
-        self.peers.readmit(member, self.now)
+        self.peers.readmit(member, self.state.now)
         self.healer.forget(member)
         self.out.event(READMIT, None,
                        f"robot '{member}' is heard again (incarnation {incarnation}) and "
                        "hears this robot: readmitted", causes.HEARD_AGAIN, team=(member,))
-        self.beats.at_once(self.now)
+        self.beats.at_once(self.state.now)
 
     def carry_out(self, intent: Optional[Intent]) -> None:
         """What the Healer decided (None: nothing)."""
@@ -307,7 +287,7 @@ class Transitions:
         self.healer.repaired(entry.ident, member)
         self.stack.cut_above(repair.index, f"re-allocating '{entry.node}' without '{member}'")
         self.stack.set_team(repair.index, survivors)
-        self.phase = EXPANDING
+        self.state.enter(EXPANDING)
         subject = Entry(repair_subject(entry.ident, member), entry.node, survivors,
                         entry.params)
         self.enter_barrier(EXPAND, subject, self.stack.children(entry.node), survivors)
@@ -330,7 +310,7 @@ class Transitions:
         barrier = barrier_name(EXPAND, subject.ident)
         self.out.event(MERGE, kept, f"{barrier}: the team expands '{entry.node}' again "
                        f"as one, with {list(members)}", causes.MERGE_ENTRY, barrier)
-        self.phase = EXPANDING
+        self.state.enter(EXPANDING)
         self.enter_barrier(EXPAND, subject, self.stack.children(entry.node), members,
                            merge=True)
 
@@ -350,7 +330,7 @@ class Transitions:
         self.out.event(MERGE, None, f"{barrier}: the team chooses the root's node again "
                        f"as one, with {list(members)}", causes.MERGE_ROOT, barrier,
                        team=members, node=self.plan.root)
-        self.phase = VOTING
+        self.state.enter(VOTING)
         self.enter_barrier(NEXT, subject, self.stack.root_chain, members, merge=True,
                            going_on=bottom)
 
@@ -376,7 +356,7 @@ class Transitions:
         merge any more, and the other half would run the plan again alone. A peer that
         was at the barrier this robot waits at answers its READYs with the COMMIT that
         ended the plan: that one is waited for."""
-        if self.phase == HALTED or not self.peers.half_halted():
+        if self.state.phase == HALTED or not self.peers.half_halted():
             return
         barrier = self.rendezvous.undecided()
         if not gone and barrier is not None and peer in barrier.readies:

@@ -14,6 +14,11 @@ method was asked about (its currentTeam). Robots that decided with different mem
 because one of them had declared a teammate failed, are the failure detector's business
 (bite.engine's divergence rule), not a disagreement of the methods.
 
+What a disagreement says (`described`): each robot keeps its own answer, and the entry
+this robot pushed goes on without the teammate that did not join it (nor waits for it:
+its barriers never come). The event names this robot's answer as it gave it (its entry
+may have gone on without someone since), with its params.
+
 One answer travels as `barrier@entry@node@member+member@asked+asked`: a plain string[]
 field, readable in `rostopic echo` and in bags, like the heartbeat's stack.
 """
@@ -22,6 +27,10 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 from typing import Optional, Sequence, Tuple
+
+from bite.team import causes
+from bite.team.barriernames import EXPAND, kind_of
+from bite.team.messages import Entry
 
 
 @dataclass(frozen=True)
@@ -78,3 +87,17 @@ def disagree(mine: Answer, mine_robot: str, theirs: Answer, their_robot: str) ->
             mine.ident == theirs.ident:
         return False
     return their_robot in mine.team or mine_robot in theirs.team
+
+
+def described(robot: str, mine: Answer, peer: str, theirs: Answer, params: str
+              ) -> Tuple[Entry, str, str]:
+    """The DISAGREEMENT event of `robot` about `peer`: its entry (this robot's answer),
+    detail and cause."""
+    kind = "allocation" if kind_of(mine.barrier) == EXPAND else "vote"
+    rule = (f"'{robot}' goes on without '{peer}' in '{mine.node}'"
+            if peer in mine.team else f"'{robot}' goes on in '{mine.node}'")
+    entry = Entry(mine.ident, mine.node, mine.team, params, origin=mine.barrier)
+    detail = (f"the {kind} answers at barrier '{mine.barrier}' disagree: "
+              f"{mine.describe(robot)}; {theirs.describe(peer)}; each robot keeps its own "
+              f"answer: {rule}")
+    return entry, detail, causes.ALLOCATION if kind == "allocation" else causes.VOTE
