@@ -56,6 +56,26 @@ class Barrier:
         """Its robot was paused for `gap` seconds: its wait began that much later."""
         self.entered += gap
 
+    def sent(self, now: float, again: bool) -> None:
+        """This robot's READY went out at `now`: `again`, a retransmission of the same
+        READY (the next waits longer); otherwise a READY that changed, whose
+        retransmissions start over at the shortest wait."""
+        self.last_sent = now
+        self.resends = self.resends + 1 if again else 0
+
+    def decided(self, outcome: Outcome) -> None:
+        """The decision's basis, computed here or adopted from a COMMIT."""
+        self.outcome = outcome
+
+    def asked(self, request: int) -> None:
+        """The method call the decision made is `request` (its answer is matched by it)."""
+        self.request = request
+
+    def widen(self, members: Tuple[str, ...]) -> None:
+        """A merge that grew: it waits for `members`, and this robot's READY names them."""
+        self.members = members
+        self.mine = replace(self.mine, team=members)
+
     def drop(self, member: str) -> bool:
         """Whether `member` was one of the members; from now it is not."""
         if member not in self.members:

@@ -205,7 +205,6 @@ class Engine:
         barrier = self.rendezvous.undecided()
         if barrier is not None and \
                 now >= self.rendezvous.resend_at(barrier, self.healer.merge_due):
-            barrier.resends += 1
             steps.send_ready(barrier, again=True)
         return self.out.take()
 

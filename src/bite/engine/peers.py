@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Container, Dict, FrozenSet, Iterator, List, Optional, Sequence, Tuple
 
-from bite.engine.config import HALTED, HALTED_NOT_OK, JOINING
 from bite.engine.liveness import Liveness
 from bite.engine.teammate import DEPARTED, RUNNING, Teammate
 from bite.team.messages import ENGINE_KINDS, KNOWLEDGE_KINDS, TeamMsg
@@ -123,7 +122,7 @@ class Peers:
         starts = 0 if kind in KNOWLEDGE_KINDS else msg.incarnation
         if starts <= known:
             return False
-        mate.incarnation = starts
+        mate.starts(starts)
         if known == 0:
             return False
         self.liveness.restarted(sender)
@@ -137,12 +136,7 @@ class Peers:
         self.liveness.at_barrier(msg.sender, msg.barrier, now)
         self.liveness.vouched(msg.sender, tuple(msg.heard), now)
         mate = self._mates[msg.sender]
-        if msg.phase == HALTED:
-            mate.finished()
-        elif msg.phase == HALTED_NOT_OK:
-            mate.stopped = True
-        mate.declares_me = bool(msg.team) and self.robot not in msg.team
-        mate.joining = msg.phase == JOINING
+        mate.told(msg.phase, bool(msg.team) and self.robot not in msg.team)
         return mate.calls_for()
 
     def after_heartbeat(self, member: str) -> str:
@@ -186,7 +180,7 @@ class Peers:
     def restarted_while_failed(self, member: str) -> None:
         """`member`, held failed, was heard in a new incarnation: remembered now, as the
         heartbeat that readmits it may be a later one."""
-        self._mates[member].restarted = True
+        self._mates[member].restarted_while_declared()
 
     def finished(self, member: str) -> None:
         """`member`'s heartbeat says it halted (also while this robot holds it failed)."""
@@ -200,11 +194,11 @@ class Peers:
 
     def settled(self, member: str) -> None:
         """The stacks of `member` and this robot were compared after its readmission."""
-        self._mates[member].unsettled = False
+        self._mates[member].settled()
 
     def repair_later(self, member: str) -> None:
         """`member`'s repair waits until this robot monitors again."""
-        self._mates[member].repair_pending = True
+        self._mates[member].repair_later()
 
     def take_pending_repair(self) -> Optional[str]:
         """The first teammate (by name) whose repair waited, no longer waiting; None."""
@@ -212,12 +206,12 @@ class Peers:
         if not pending:
             return None
         member = min(pending)
-        self._mates[member].repair_pending = False
+        self._mates[member].repair_taken()
         return member
 
     def merged_back(self, member: str) -> None:
         """A merge takes in `member`, which had started again."""
-        self._mates[member].restarted = False
+        self._mates[member].merged_back()
 
     def readmit(self, member: str, now: float) -> None:
         """`member`, declared failed, is heard again and hears this robot."""

@@ -9,7 +9,6 @@ coordinator sends, decides and moves on.
 """
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Optional, Sequence, Tuple
 
 from bite.engine.barrierbook import BarrierBook, first_answerers
@@ -186,6 +185,5 @@ class Rendezvous:
         wider = tuple(sorted(set(barrier.members) | set(members)))
         if wider == barrier.members:
             return True, ()
-        barrier.members = wider
-        barrier.mine = replace(barrier.mine, team=wider)
+        barrier.widen(wider)
         return True, wider

@@ -16,6 +16,8 @@ import enum
 from dataclasses import dataclass
 from typing import Optional
 
+from bite.engine.config import HALTED as SAYS_HALTED, HALTED_NOT_OK, JOINING
+
 
 class Finish(enum.Enum):
     RUNNING = "running"
@@ -61,6 +63,20 @@ class Teammate:
             return APART
         return UNSETTLED if self.unsettled else ""
 
+    def starts(self, incarnation: int) -> None:
+        """A message says its node started at `incarnation`, later than any known."""
+        self.incarnation = incarnation
+
+    def told(self, phase: str, leaves_me_out: bool) -> None:
+        """Its heartbeat: the phase it is in (halted, halted with an error, joining)
+        and whether the members it counts leave this robot out."""
+        if phase == SAYS_HALTED:
+            self.finished()
+        elif phase == HALTED_NOT_OK:
+            self.stopped = True
+        self.declares_me = leaves_me_out
+        self.joining = phase == JOINING
+
     def finished(self) -> None:
         """Its heartbeat says it halted (ok): still waited for at barriers, it answers
         late READYs with COMMIT."""
@@ -93,3 +109,24 @@ class Teammate:
         """Started again while not held failed: it rejoins, not settled yet."""
         self.unsettled = True
         self.restarted = True
+
+    def restarted_while_declared(self) -> None:
+        """Heard in a new incarnation while declared failed: remembered, as the
+        heartbeat that readmits it may be a later one."""
+        self.restarted = True
+
+    def merged_back(self) -> None:
+        """A merge took it in after its restart."""
+        self.restarted = False
+
+    def settled(self) -> None:
+        """Its stack and this robot's were compared after its readmission or rejoin."""
+        self.unsettled = False
+
+    def repair_later(self) -> None:
+        """Failed while this robot decided: its repair waits until it monitors again."""
+        self.repair_pending = True
+
+    def repair_taken(self) -> None:
+        """Its waiting repair is being judged now."""
+        self.repair_pending = False

@@ -123,9 +123,7 @@ class Transitions:
     def send_ready(self, barrier: Barrier, again: bool = False) -> None:
         """Send this robot's READY at `barrier`; a READY that changed (`again` false)
         starts its retransmissions over at the shortest wait."""
-        barrier.last_sent = self.state.now
-        if not again:
-            barrier.resends = 0
+        barrier.sent(self.state.now, again)
         self.out.send(barrier.mine, self.state.now)
 
     def try_complete(self, barrier: Barrier) -> None:
@@ -139,7 +137,7 @@ class Transitions:
         """The barrier completed: call the method on C, or handle an empty C. Hold
         what the decision was computed from: a member that decided by COMMIT must not
         act on an older belief than its teammates (INFORM of the barrier)."""
-        barrier.outcome = outcome
+        barrier.decided(outcome)
         self.rendezvous.book.complete(barrier.ident, outcome)
         new = self.facts.fuse_all(outcome.facts)
         if new:
@@ -147,7 +145,7 @@ class Transitions:
         if not outcome.candidates:
             self._no_candidates(barrier)
             return
-        barrier.request = self.state.next_request()
+        barrier.asked(self.state.next_request())
         subject = self.plan.node(barrier.subject.node)
         if barrier.kind == EXPAND:
             self.out.put(CallAllocate(barrier.request, subject.allocate_method,
