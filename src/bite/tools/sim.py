@@ -22,6 +22,7 @@ import time
 from typing import List, Optional, Tuple
 
 from bite.team import causes
+from bite.team.eventkinds import DECISION
 from bite.sim.faults import Fault, draw, healed_problems
 from bite.missions.generate import generate, generate_inconsistent
 from bite.missions.simulate import NETWORKS, differences, disagreement_problems, simulate
@@ -220,5 +221,5 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("PROBLEM:", problem)
     print(f"{'OK' if not problems else 'FAILED'}: {len(robots)} robots, seed {args.seed}, "
           f"{len(survivors)} survived, {sim.now:.1f} s virtual in {wall:.3f} s real, "
-          f"{sim.messages} team messages, {len(sim.lines(kind='DECISION'))} decisions")
+          f"{sim.messages} team messages, {len(sim.lines(kind=DECISION))} decisions")
     return 0 if not problems else 1
