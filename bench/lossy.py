@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import multiprocessing
 import os
 import random
@@ -43,6 +44,7 @@ _SRC = next((sys.argv[i + 1] for i, a in enumerate(sys.argv[:-1]) if a == "--src
 sys.path.insert(0, os.path.join(_SRC or os.path.dirname(HERE), "src"))
 
 from bite.team import causes  # noqa: E402
+from bite.runs.story import STARTUP  # noqa: E402
 from bite.sim.faults import Fault  # noqa: E402
 from bite.plan.model import load_plan, package_plan_paths  # noqa: E402
 from bite.sim.links import NetConfig  # noqa: E402
@@ -84,6 +86,8 @@ def run_once(robots: int, seed: int, loss: float, silence: float, kind: str = "l
     began = time.perf_counter()
     sim.run(until=LIMIT)
     return {"outcome": outcome(sim), "time": finish_time(sim),
+            # the first event (bench/netns_lossy.py times a ROS run from its bag's first)
+            "first_event": min((t.time for t in sim.trace), default=0.0),
             "merges": len({t.barrier for t in sim.trace if t.kind == "MERGE" and t.node}),
             "declarations": sum(1 for t in sim.trace
                                 if t.kind == "FAILURE" and "declared failed" in t.detail),
@@ -91,11 +95,31 @@ def run_once(robots: int, seed: int, loss: float, silence: float, kind: str = "l
             "wall": time.perf_counter() - began}
 
 
+def came_up(sim: Simulation) -> List[str]:
+    """The robots bite_mission waits for: those whose main node started within STARTUP
+    seconds (with one master across the link, the others were still registering with
+    it), and any that started before those had all halted (it is back, and waited for)."""
+    end = STARTUP
+    while True:
+        up = [name for name, r in sim.robots.items()
+              if r.first_started is not None and r.first_started <= end]
+        last = max((sim.robots[n].halted_at if sim.robots[n].halted is not None
+                    else math.inf for n in up), default=end)
+        if last <= end or last == math.inf:
+            return up
+        end = last
+
+
 def outcome(sim: Simulation) -> str:
-    halts = [r.halted for r in sim.robots.values()]
-    if any(h is None for h in halts) and all(r.alive for r in sim.robots.values()):
+    """As test_netns judges a ROS run from bite_mission's verdict: a robot that never
+    came up ends the mission once the others halted, and the run is "halted" (that
+    robot never said how it halted); "churn" when the robots that came up did not halt."""
+    up = [sim.robots[name] for name in came_up(sim)]
+    missing = len(up) < len(sim.robots)
+    halts = [r.halted for r in up]
+    if any(h is None for h in halts) and all(r.alive for r in up):
         return "churn"
-    if any(h is None or not h.ok for h in halts):
+    if missing or any(h is None or not h.ok for h in halts):
         return "halted"
     if any(h.cause != causes.PLAN_FINISHED for h in halts):
         return "halted"
@@ -111,8 +135,10 @@ def outcome(sim: Simulation) -> str:
 
 
 def finish_time(sim: Simulation) -> float:
-    times = [r.halted_at for r in sim.robots.values() if r.halted is not None]
-    return max(times) if len(times) == len(sim.robots) else sim.now
+    """When the last robot that came up halted (bite_mission's end), else the run's."""
+    up = came_up(sim)
+    times = [sim.robots[n].halted_at for n in up if sim.robots[n].halted is not None]
+    return max(times) if times and len(times) == len(up) else sim.now
 
 
 def readys_per_decision(sim: Simulation) -> float:

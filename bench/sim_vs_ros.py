@@ -12,10 +12,14 @@ How a ROS row becomes a simulated one:
   since a segment and its acknowledgement each cross the link once; with the cap the
   retransmission timeout stops at 1 s, without it (`--rto-cap off`) at Linux's 120 s,
   both with the thin-stream linear timeouts bite sets on every kernel.
-- one master (on host a): host b's main nodes start late and each behaviour they start
-  runs late by the calls they make to the master across the link (bite.sim.master: each
-  call a TCP connection of its own, resent as Linux resends, capped as the row says);
-  `--start-calls` and `--spawn-calls` say how many, fitted to the ROS rows. With a
+- one master (on host a): host b's roslaunch calls the master across the link before it
+  starts any node, each main node then makes calls of its own, and each behaviour it
+  starts runs late by more (bite.sim.master: each call a TCP connection of its own,
+  resent as Linux resends, capped as the row says); `--launch-calls`, `--start-calls`
+  and `--spawn-calls` say how many, fitted to the ROS rows. A run is judged as
+  bite_mission judges it: a robot whose main node had not started 30 s into the run
+  never came up, and the mission ends once the others halted ("halted"); its time is
+  from its first event to its last, as netns_lossy times a ROS run from its bag. With a
   master per host nothing but datagrams crosses, and no master is in the way.
 - the time scale: test_netns runs the sample at time scale 3, and so does this, since
   the link's stalls and timeouts are seconds of the wall clock either way; a simulated
@@ -45,7 +49,8 @@ ROBOTS = 4
 TIME_SCALE = 3.0                        # test_netns's (its launch's time_scale argument)
 NETNS_LIMIT = 240.0                     # s test_netns waits for a mission's end
 Shape = Tuple[str, str, int, int]      # transport, rto_cap, masters, loss (percent)
-Calls = Tuple[int, int]                # a main node's calls to the master, a behaviour's
+Calls = Tuple[int, int, int]   # calls to the master: host b's roslaunch's, a main node's,
+                               # a behaviour's
 
 
 def simulated(shape: Shape) -> Tuple[str, float, NetConfig]:
@@ -63,8 +68,8 @@ def master_of(shape: Shape, calls: Calls) -> Optional[MasterLink]:
     _transport, cap, masters, percent = shape
     if masters != 1 or not percent:
         return None
-    return MasterLink(frozenset(), percent / 100.0, calls[0], calls[1],
-                      1.0 if cap == "on" else LINUX_RTO_MAX)
+    return MasterLink(frozenset(), percent / 100.0, *calls,
+                      rto_max=1.0 if cap == "on" else LINUX_RTO_MAX)
 
 
 def _job(job: Tuple[Shape, int, Calls]) -> Tuple[Shape, int, Dict[str, object]]:
@@ -74,13 +79,21 @@ def _job(job: Tuple[Shape, int, Calls]) -> Tuple[Shape, int, Dict[str, object]]:
                                  master_of(shape, calls))
 
 
+def _span(run: Dict[str, object]) -> float:
+    """A run's time as bench/netns_lossy.py measures a ROS run's: from its first
+    recorded event to its last (a team that waits for robots that never come up records
+    nothing until it declares them failed)."""
+    return float(run["time"]) - float(run["first_event"])  # type: ignore[arg-type]
+
+
 def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict],
-             calls: Calls = (MasterLink.start_calls, MasterLink.spawn_calls)) -> List[dict]:
+             calls: Calls = (MasterLink.launch_calls, MasterLink.start_calls,
+                             MasterLink.spawn_calls)) -> List[dict]:
     jobs = [(shape, seed, calls) for shape in shapes for seed in range(1, seeds + 1)]
     clean_jobs = [(("udp", "on", 1, 0), seed, calls) for seed in range(1, seeds + 1)]
     with multiprocessing.Pool(min(2, os.cpu_count() or 1)) as pool:
         done = pool.map(_job, jobs + clean_jobs)
-    clean = {seed: run["time"] for shape, seed, run in done if shape == ("udp", "on", 1, 0)}
+    clean = {seed: _span(run) for shape, seed, run in done if shape == ("udp", "on", 1, 0)}
     rows = []
     for shape in shapes:
         # judged as test_netns judges a ROS run: one that has not ended by its limit
@@ -88,7 +101,7 @@ def rows_for(shapes: List[Shape], seeds: int, ros: Dict[Shape, dict],
         judged = [(seed, run if run["time"] <= NETNS_LIMIT else {**run, "outcome": "no end"})
                   for s, seed, run in done if s == shape]
         runs = [run for _seed, run in judged]
-        ratios = [run["time"] / clean[seed] for seed, run in judged
+        ratios = [_span(run) / clean[seed] for seed, run in judged
                   if run["outcome"] not in ("churn", "no end") and clean.get(seed)]
         them = ros[shape]
         rows.append({"transport": shape[0], "rto_cap": shape[1], "masters": shape[2],
@@ -109,6 +122,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--no-save", action="store_true")
+    parser.add_argument("--launch-calls", type=int, default=MasterLink.launch_calls,
+                        help="host b's roslaunch's calls to the master before any node")
     parser.add_argument("--start-calls", type=int, default=MasterLink.start_calls,
                         help="a main node's calls to the master before it starts")
     parser.add_argument("--spawn-calls", type=int, default=MasterLink.spawn_calls,
@@ -128,7 +143,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             row["over_clean"] = netns_over_clean(row, list(ros.values()))
     shapes = sorted(s for s in ros if s[3] > 0 and (
         not args.only or f"{s[0]}:{s[2]}" == args.only))
-    rows = rows_for(shapes, args.seeds, ros, (args.start_calls, args.spawn_calls))
+    rows = rows_for(shapes, args.seeds, ros,
+                    (args.launch_calls, args.start_calls, args.spawn_calls))
     for row in rows:
         print(row, flush=True)
     if not args.no_save:

@@ -38,7 +38,7 @@ def test_a_call_waits_as_tcp_resends_and_only_the_far_host_pays():
     assert any(w >= SYN_TIMEOUT for w in waits), "a lost SYN waits a second at least"
     assert sum(w > 0 for w in waits) > len(waits) / 2, "at 30 % most calls lose a packet"
     state = rng.getstate()
-    assert master.start_delay("robot1", rng) == 0.0 == master.spawn_delay("robot2", rng)
+    assert master.start_delays(HOST_A, rng) == {} and master.spawn_delay("robot2", rng) == 0
     assert rng.getstate() == state, "the master's host draws nothing"
     capped = MasterLink(HOST_B, 0.6, rto_max=1.0)
     assert all(w < 200 for w in (capped.call(random.Random(s)) for s in range(50)))
@@ -49,9 +49,9 @@ def test_with_one_master_across_a_lossy_link_the_far_robots_start_late_and_it_co
     behaviour they start runs late, so the mission takes longer than over the same
     datagram link with a master per host (none in the way); the team still ends."""
     per_host = run(None, 0.3)
-    one_master = run(MasterLink(HOST_B, 0.3, start_calls=5, spawn_calls=3), 0.3)
-    first = {r: min(t.time for t in one_master.trace if t.robot == r) for r in ROBOTS}
-    assert min(first[r] for r in HOST_B) > max(first[r] for r in HOST_A)
+    one_master = run(MasterLink(HOST_B, 0.3), 0.3)
+    first = {r: one_master.robots[r].first_started for r in ROBOTS}
+    assert min(first[r] for r in HOST_B) > max(first[r] for r in HOST_A) == 0.0
     ends = [max(r.halted_at for r in sim.robots.values()) for sim in (per_host, one_master)]
     assert ends[1] > ends[0]
     assert all(r.halted is not None and r.halted.cause == causes.PLAN_FINISHED
@@ -71,7 +71,7 @@ def test_bite_sim_one_master_runs_the_sample_and_says_what_it_needs(capsys):
 
 def test_a_far_robot_killed_before_it_started_never_starts():
     sim = Simulation(PLAN, ROBOTS, seed=1, net=NET,
-                     master=MasterLink(HOST_B, 0.3, start_calls=5, spawn_calls=3))
+                     master=MasterLink(HOST_B, 0.3))
     Fault("dropping", HOST_A, 0.0, 3600.0, 0.3).apply(sim)
     sim.kill("robot4", 0.0)
     sim.run(until=3600.0)

@@ -15,6 +15,11 @@ from bite.team.eventkinds import DECISION, HALT, START, STOP
 
 Triple = Tuple[str, Tuple[str, ...], str]
 
+# bite_mission counts a robot whose main node has not shown up this long after the
+# mission began as never come up (its roslaunch could not reach the master), and ends
+# the mission once the others halted; bench/lossy.py judges a simulated run alike
+STARTUP = 30.0
+
 
 def sample_starts(robot: str, team: Sequence[str], rounds: int = 2) -> List[Triple]:
     """The START sequence the sample mission gives `robot` in a team of 2 or more."""

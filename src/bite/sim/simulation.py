@@ -78,8 +78,16 @@ class SimRobot:
     feed: KnowledgeFeed = field(default_factory=lambda: KnowledgeFeed(""))
     stacks: StackFeed = field(default_factory=StackFeed)
 
+    first_started: Optional[float] = None   # when its main node first ran
+
     def __post_init__(self) -> None:
         self.feed = KnowledgeFeed(self.name)
+
+    def start(self, now: float, rejoin: bool = False) -> List[object]:
+        """Its main node starts (again, with `rejoin`): what its engine does first."""
+        if self.first_started is None:
+            self.first_started = now
+        return self.engine.start(now, rejoin=rejoin)
 
 
 class Simulation:
@@ -180,7 +188,7 @@ class Simulation:
             robot.feed, robot.stacks = KnowledgeFeed(name), StackFeed()   # a new process
             robot.alive = True
             self.trace.append(TraceLine(self.now, name, "RESTARTED"))
-            self._apply(robot, robot.engine.start(self.now, rejoin=True))
+            self._apply(robot, robot.start(self.now, rejoin=True))
             self._schedule_tick(robot)
         heapq.heappush(self._queue, (up, next(self._seq), start_again))
 
@@ -245,17 +253,16 @@ class Simulation:
 
     def run(self, until: float = 3600.0, max_events: int = 5_000_000) -> bool:
         """Run until every live robot halted (True) or `until` virtual seconds pass."""
+        lates = self.master.start_delays(self.robots, self.rng) if self.master else {}
         for robot in self.robots.values():
-            late = self.master.start_delay(robot.name, self.rng) if self.master else 0.0
-            if late:
-                # its main node still registering with the master: not there yet
+            if (late := lates.get(robot.name, 0.0)):   # still registering with the master
                 robot.alive = False
                 self._late.add(robot.name)
                 self._restarts_until = max(self._restarts_until, self.now + late)
                 heapq.heappush(self._queue, (self.now + late, next(self._seq),
                                              functools.partial(self._start_late, robot)))
                 continue
-            self._apply(robot, robot.engine.start(self.now))
+            self._apply(robot, robot.start(self.now))
             self._schedule_tick(robot)
         events = 0
         while self._queue and events < max_events:
@@ -274,7 +281,7 @@ class Simulation:
         if robot.name in self._late:     # (not killed while it was registering)
             self._late.discard(robot.name)
             robot.alive = True
-            self._apply(robot, robot.engine.start(self.now))
+            self._apply(robot, robot.start(self.now))
             self._schedule_tick(robot)
 
     def _lingers(self, robot: SimRobot) -> bool:

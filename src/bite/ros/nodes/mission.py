@@ -25,11 +25,10 @@ from bite.ros.names import ORIGINAL_ROOT
 from bite.ros.link.master_watch import publishers_answer
 from bite.ros.link.reregister import keep_registered
 from bite.ros.link.sockets import tune_this_process
-from bite.runs.story import check_agreement, check_sample
+from bite.runs.story import STARTUP, check_agreement, check_sample
 from bite.team.eventkinds import DETAIL_SHOWN
 from bite.team.eventkinds import DECISION, FAILURE, HALT, MERGE, READMIT
 
-STARTUP = 30.0   # a robot whose main node never shows up in this long is gone
 GONE_AFTER = 5.0  # a robot whose status we lost for this long has gone
 QUIET = (0.3, 2.0, 5.0)   # the end: at least, without a new event, at most (seconds)
 UNREACHABLE = 30.0  # or whose node cannot be asked for this long (its host is away)
