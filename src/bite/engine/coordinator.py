@@ -5,7 +5,9 @@ happened to the part that owns it (docs/architecture.md has the map): the PlanSt
 stack and the behaviours), Peers (what is known of each teammate), the Rendezvous (the
 open barrier and the book), the Healer (repairs and merges, as intents), and the
 Transitions (the algorithm's steps, carried out on those parts); the Outbox collects
-what to do, in order.
+what to do, in order. Those parts, the phase and the clock are one value, the robot's
+RobotState (bite.engine.state): `Engine.state`, which a test builds, prints, compares
+and digests.
 
 The engine never sleeps and never does I/O. Its shell (the ROS node `BITE.py`, or
 `bite.sim.simulation`) feeds it what happened (a team message, a condition fact from the knowledge
