@@ -4,11 +4,13 @@ fails the cases that name it, where a recorded story would only say that somethi
 changed."""
 import glob
 import os
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import pytest
 
 from bite.explore.steps import take
+from bite.team import causes
+from bite.team.messages import CallAllocate
 from bite.explore.world import World
 from helpers import sample_plan
 
@@ -70,6 +72,10 @@ def step(world: World, words: List[str]) -> World:
         run_until(world, args[0], args[2])
     elif verb == "hold":
         hold(world, args[0], float(args[1]))
+    elif verb == "answer":
+        answer(world, args[0], args[1], args[2].split(",") if len(args) > 2 else None)
+    elif verb == "abandon":
+        world.take(args[0], "on_abandon", "ROS master lost", causes.MASTER_LOST)
     elif verb == "expect":
         expect(world, args[0], args[1], args[2:])
     else:
@@ -104,6 +110,19 @@ def run_until(world: World, robot: str, kind: str) -> None:
             return
         assert _next(world), f"{robot} never called its {kind} method"
     raise AssertionError(f"{robot} did not call its {kind} method within 10,000 steps")
+
+
+def answer(world: World, robot: str, node: str, team: Optional[List[str]]) -> None:
+    """`robot`'s method call answered with `node` (and, for an allocation, `team`: the
+    call's own team when not given), whatever its method would say."""
+    index = next((i for i, (r, _c) in enumerate(world.calls) if r == robot), None)
+    assert index is not None, f"{robot} has no method call to answer"
+    _robot, call = world.calls.pop(index)
+    if isinstance(call, CallAllocate):
+        world.take(robot, "on_allocate_answer", call.request, node,
+                   tuple(team if team is not None else call.team), "")
+    else:
+        world.take(robot, "on_vote_answer", call.request, node, "")
 
 
 def hold(world: World, robot: str, seconds: float) -> None:

@@ -150,6 +150,12 @@ class World:
             actions = engine.on_vote_answer(call.request, got.node, got.params, self.now)
         self._apply(robot, actions)
 
+    def take(self, robot: str, entry: str, *args: object) -> None:
+        """`robot`'s engine takes one input by name (`on_vote_answer`, `on_abandon`, ...)
+        at the world's clock, and what it does is carried out: a scripted answer, or
+        what a shell reports, for a rule table."""
+        self._apply(robot, getattr(self.engines[robot], entry)(*args, self.now))
+
     def runs_method(self, index: int) -> bool:
         """Whether the `index`th call is answered by a method this world runs (else:
         one of the answers its contract allows, chosen)."""
