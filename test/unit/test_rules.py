@@ -3,6 +3,7 @@ script of steps on a few real engines and what must follow, so a change of one r
 fails the cases that name it, where a recorded story would only say that something
 changed."""
 import glob
+import math
 import os
 from typing import List, Optional, Tuple
 
@@ -86,29 +87,12 @@ def step(world: World, words: List[str]) -> World:
 CALLS = {"allocate": "CallAllocate", "vote": "CallVote"}
 
 
-def _next(world: World, holding: str = "") -> bool:
-    """One step of the fault-free continuation, leaving `holding`'s method calls
-    unanswered: a call answered, else a message delivered, else the earliest deadline
-    of a live robot. False when nothing is left to do."""
-    answerable = [i for i, (r, _c) in enumerate(world.calls) if r != holding]
-    if answerable:
-        world.answer(answerable[0])
-    elif world.flights:
-        world.deliver(0)
-    else:
-        live = [r for r in world.team if r not in world.dead and r not in world.halted]
-        if not live:
-            return False
-        world.tick(min(live, key=lambda r: (world.deadline(r), r)))
-    return True
-
-
 def run_until(world: World, robot: str, kind: str) -> None:
     """The continuation until `robot` calls its `kind` method (not answered yet)."""
     for _ in range(10_000):
         if any(r == robot and type(c).__name__ == CALLS[kind] for r, c in world.calls):
             return
-        assert _next(world), f"{robot} never called its {kind} method"
+        assert world.advance(math.inf), f"{robot} never called its {kind} method"
     raise AssertionError(f"{robot} did not call its {kind} method within 10,000 steps")
 
 
@@ -129,7 +113,7 @@ def hold(world: World, robot: str, seconds: float) -> None:
     """`seconds` of the continuation while `robot`'s method calls go unanswered (a slow
     service)."""
     until = world.now + seconds
-    while world.now < until and _next(world, holding=robot):
+    while world.advance(until, holding=robot):
         pass
 
 

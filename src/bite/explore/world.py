@@ -302,26 +302,34 @@ class World:
         self.running[robot] = {}
 
     def run(self, seconds: float) -> None:
-        """`seconds` of the fault-free fair continuation: calls answered and messages
-        delivered at once, in order, then the earliest deadline of any live robot, until
-        the clock would pass now + `seconds` or everyone alive has halted and nothing
-        is in flight."""
+        """`seconds` of the fault-free fair continuation (`advance`), until the clock
+        would pass now + `seconds` or everyone alive has halted and nothing is in flight."""
         until = self.now + seconds
-        while True:
-            if self.calls:
-                self.answer(0)
-            elif self.flights:
-                self.now += LATENCY
-                self.deliver(0)
-            else:
-                live = [r for r in self.team if r not in self.dead]
-                if all(r in self.halted for r in live):
-                    return
-                robot = min(live, key=lambda r: (self.deadline(r), r))
-                if self.deadline(robot) > until:
-                    self.now = max(self.now, until)
-                    return
-                self.tick(robot)
+        while self.advance(until):
+            pass
+
+    def advance(self, until: float, holding: str = "") -> bool:
+        """One step of the fault-free fair continuation: a call answered (none of
+        `holding`'s: a slow service), else the first message in flight delivered, else
+        the earliest deadline of a live robot, if it is not past `until`. False when
+        nothing is left to do by then (the clock moved on to `until`)."""
+        answerable = next((i for i, (r, _c) in enumerate(self.calls) if r != holding),
+                          None)
+        if answerable is not None:
+            self.answer(answerable)
+        elif self.flights:
+            self.now += LATENCY
+            self.deliver(0)
+        else:
+            live = [r for r in self.team if r not in self.dead]
+            if all(r in self.halted for r in live):
+                return False
+            robot = min(live, key=lambda r: (self.deadline(r), r))
+            if self.deadline(robot) > until:
+                self.now = max(self.now, until)
+                return False
+            self.tick(robot)
+        return True
 
     # ----------------------------------------------------------- copies, digests
     def copy(self) -> "World":
