@@ -4,8 +4,7 @@ Why: with one master for a team on two hosts, the far host's nodes call it over 
 across the link: the far host's roslaunch (it asks whether the master runs and uploads
 the launch's parameters before it starts any node), then each main node's start-up
 (registration, parameters, its topics and services), and every behaviour process it
-starts (rospy's registration, the behaviour's
-parameters). On ROS at 30 % loss each way this, not the team channel, costs most of a
+starts (rospy's registration, the behaviour's parameters). On ROS at 30 % loss each way this, not the team channel, costs most of a
 run (bench/RESULTS.md: 2.9x the clean run with one master, 1.1x with one per host), so a
 simulation without it predicted a link that does not exist.
 
@@ -15,9 +14,11 @@ once, resent after Linux's initial timeout (1 s, doubled at each loss), then the
 and the answer, each resent after the least retransmission timeout (0.2 s, doubled), both
 timeouts at most `rto_max` (bite's cap, or Linux's 120 s). How many calls each makes is
 `launch_calls` (the far host's roslaunch, once: its nodes all wait for them; a call of
-more than LAUNCH_TIMEOUT makes roslaunch give up, and test_netns launches it again),
-`start_calls` (each main node's) and `spawn_calls` (each behaviour's), fitted to the ROS rows (bench/sim_vs_ros.py writes
-both side by side; bench/PROFILE.md says with which figures and where they still differ).
+more than LAUNCH_TIMEOUT makes roslaunch give up, and test_netns's shell launches it
+again with `--wait`, which asks the master until it answers), `start_calls` (each main
+node's) and `spawn_calls` (each behaviour's), fitted to the ROS rows
+(bench/sim_vs_ros.py writes both side by side; bench/PROFILE.md says with which figures
+and where they still differ).
 """
 from __future__ import annotations
 
@@ -71,12 +72,14 @@ class MasterLink:
 
     def launch_delay(self, rng: random.Random) -> float:
         """Seconds until the far host's roslaunch has made its calls: each try gives up
-        at a call that takes LAUNCH_TIMEOUT, and the next try starts RELAUNCH later."""
+        at a call that takes LAUNCH_TIMEOUT; the next starts RELAUNCH later and first
+        asks the master until it answers (`roslaunch --wait`: one more call, however
+        long)."""
         waited, made = 0.0, 0
         while made < self.launch_calls:
             call = self.call(rng)
             if call >= LAUNCH_TIMEOUT:
-                waited, made = waited + LAUNCH_TIMEOUT + RELAUNCH, 0
+                waited, made = waited + LAUNCH_TIMEOUT + RELAUNCH + self.call(rng), 0
                 continue
             waited, made = waited + call, made + 1
         return waited
