@@ -10,7 +10,7 @@ OUT="$1"
 PURE=(test_engine.py test_plan.py test_knowledge.py test_knowledge_exchange.py
       test_kbfeed.py test_protocols.py test_barriernames.py test_barrierbook.py
       test_stories.py test_sim_sample.py test_rules.py test_rule_teammate.py
-      test_snapshot.py test_explore.py test_action_order.py)
+      test_state.py test_explore.py test_action_order.py)
 
 say() { echo "bite test: $*"; }
 
