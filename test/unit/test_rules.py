@@ -10,6 +10,7 @@ from typing import List, Optional, Tuple
 import pytest
 
 from bite.explore.steps import take
+from bite.protocols import Assignment, Choice
 from bite.team import causes
 from bite.team.messages import CallAllocate
 from bite.explore.world import World
@@ -74,7 +75,7 @@ def step(world: World, words: List[str]) -> World:
     elif verb == "hold":
         hold(world, args[0], float(args[1]))
     elif verb == "answer":
-        answer(world, args[0], args[1], args[2].split(",") if len(args) > 2 else None)
+        answer(world, args[0], args[1], tuple(args[2].split(",")) if len(args) > 2 else None)
     elif verb == "abandon":
         world.take(args[0], "on_abandon", "ROS master lost", causes.MASTER_LOST)
     elif verb == "expect":
@@ -96,17 +97,14 @@ def run_until(world: World, robot: str, kind: str) -> None:
     raise AssertionError(f"{robot} did not call its {kind} method within 10,000 steps")
 
 
-def answer(world: World, robot: str, node: str, team: Optional[List[str]]) -> None:
+def answer(world: World, robot: str, node: str, team: Optional[Tuple[str, ...]]) -> None:
     """`robot`'s method call answered with `node` (and, for an allocation, `team`: the
     call's own team when not given), whatever its method would say."""
     index = next((i for i, (r, _c) in enumerate(world.calls) if r == robot), None)
     assert index is not None, f"{robot} has no method call to answer"
-    _robot, call = world.calls.pop(index)
-    if isinstance(call, CallAllocate):
-        world.take(robot, "on_allocate_answer", call.request, node,
-                   tuple(team if team is not None else call.team), "")
-    else:
-        world.take(robot, "on_vote_answer", call.request, node, "")
+    call = world.calls[index][1]
+    world.answer(index, given=Assignment(node, call.team if team is None else team)
+                 if isinstance(call, CallAllocate) else Choice(node))
 
 
 def hold(world: World, robot: str, seconds: float) -> None:

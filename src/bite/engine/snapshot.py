@@ -40,9 +40,9 @@ def digest(state: object) -> str:
 
 def pretty(value: Any, indent: str = "") -> str:
     """A snapshot for a reader: one field a line, records indented under their class."""
-    if isinstance(value, tuple) and value and isinstance(value[0], str) and all(
+    if isinstance(value, tuple) and len(value) > 1 and isinstance(value[0], str) and all(
             isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], str)
-            for item in value[1:]) and len(value) > 1:
+            for item in value[1:]):
         inner = indent + "  "
         lines = [value[0]] + [f"{inner}{name}: {pretty(item, inner)}"
                               for name, item in value[1:]]

@@ -120,15 +120,18 @@ class World:
         robot, call = self.calls[index]
         return 1 if self._runs(call.method) else max(1, len(allowed(call, robot)))
 
-    def answer(self, index: int = 0, choice: int = 0) -> None:
+    def answer(self, index: int = 0, choice: int = 0, given: object = None) -> None:
         """The `index`th method call is answered: by its method, or with the `choice`th
-        answer the contract allows when this world does not run the method."""
+        answer the contract allows when this world does not run the method, or with
+        `given` (an Assignment or a Choice) whatever either would say."""
         robot, call = self.calls.pop(index)
         if robot in self.dead:
             return
         engine = self.engines[robot]
         assert isinstance(call, (CallAllocate, CallVote))
-        if self._runs(call.method):
+        if given is not None:
+            got = given
+        elif self._runs(call.method):
             try:
                 got = self._methods[call.method](call.nodes, call.team, robot)
             except protocols.ProtocolError as error:
@@ -151,9 +154,8 @@ class World:
         self._apply(robot, actions)
 
     def take(self, robot: str, entry: str, *args: object) -> None:
-        """`robot`'s engine takes one input by name (`on_vote_answer`, `on_abandon`, ...)
-        at the world's clock, and what it does is carried out: a scripted answer, or
-        what a shell reports, for a rule table."""
+        """`robot`'s engine takes one input by name (`on_abandon`, ...) at the world's
+        clock, and what it does is carried out (a rule table's shell event)."""
         self._apply(robot, getattr(self.engines[robot], entry)(*args, self.now))
 
     def runs_method(self, index: int) -> bool:
@@ -324,8 +326,9 @@ class World:
             live = [r for r in self.team if r not in self.dead]
             if all(r in self.halted for r in live):
                 return False
-            robot = min(live, key=lambda r: (self.deadline(r), r))
-            if self.deadline(robot) > until:
+            due = {r: self.deadline(r) for r in live}
+            robot = min(live, key=lambda r: (due[r], r))
+            if due[robot] > until:
                 self.now = max(self.now, until)
                 return False
             self.tick(robot)
